@@ -1,0 +1,71 @@
+//! Equations of state: pressure from density (and, for a gas, internal energy).
+
+mod ideal_gas;
+mod linear;
+mod tait;
+
+pub use ideal_gas::IdealGas;
+pub use linear::Linear;
+pub use tait::Tait;
+
+/// The equation of state of a scene. Evaluated once per particle per rate evaluation, never
+/// in the pair loop, so an enum costs nothing measurable.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum EquationOfState {
+    /// Tait (Batchelor 1967; Monaghan 1994): p = B((ρ/ρ0)^7 − 1), B = ρ0 c0²/7.
+    Tait(Tait),
+    /// Linear (Morris et al. 1997): p = c0²(ρ − ρ0).
+    Linear(Linear),
+    /// Ideal gas: p = (γ − 1) ρ e.
+    IdealGas(IdealGas),
+}
+
+impl EquationOfState {
+    /// Pressure, Pa.
+    #[inline]
+    pub fn pressure(&self, density: f64, energy: f64) -> f64 {
+        match self {
+            EquationOfState::Tait(eos) => eos.pressure(density),
+            EquationOfState::Linear(eos) => eos.pressure(density),
+            EquationOfState::IdealGas(eos) => eos.pressure(density, energy),
+        }
+    }
+
+    /// Density giving `pressure` (inverse, used for extrapolated wall pressure), kg/m^D.
+    #[inline]
+    pub fn density_from_pressure(&self, pressure: f64, energy: f64) -> f64 {
+        match self {
+            EquationOfState::Tait(eos) => eos.density_from_pressure(pressure),
+            EquationOfState::Linear(eos) => eos.density_from_pressure(pressure),
+            EquationOfState::IdealGas(eos) => eos.density_from_pressure(pressure, energy),
+        }
+    }
+
+    /// Local sound speed, m/s.
+    #[inline]
+    pub fn sound_speed(&self, density: f64, energy: f64) -> f64 {
+        match self {
+            EquationOfState::Tait(eos) => eos.sound_speed(density),
+            EquationOfState::Linear(eos) => eos.sound_speed,
+            EquationOfState::IdealGas(eos) => eos.sound_speed(energy),
+        }
+    }
+
+    /// Reference density for liquids (the density band check is relative to it); `None` for a gas.
+    pub fn reference_density(&self) -> Option<f64> {
+        match self {
+            EquationOfState::Tait(eos) => Some(eos.reference_density),
+            EquationOfState::Linear(eos) => Some(eos.reference_density),
+            EquationOfState::IdealGas(_) => None,
+        }
+    }
+
+    /// Reference sound speed for liquids, m/s (for the time step); `None` for a gas.
+    pub fn reference_sound_speed(&self) -> Option<f64> {
+        match self {
+            EquationOfState::Tait(eos) => Some(eos.sound_speed),
+            EquationOfState::Linear(eos) => Some(eos.sound_speed),
+            EquationOfState::IdealGas(_) => None,
+        }
+    }
+}

@@ -1,0 +1,67 @@
+//! Kick-drift-kick (velocity Verlet), second order, one rate evaluation per step.
+
+use super::{RateCache, RateModel, StateView, TimeIntegrator};
+use crate::particles::Particles;
+use crate::terms::ParticleRate;
+
+/// Velocity Verlet: v½ = v + ½dt·a(xⁿ); x' = x + dt·v½; ρ, e kicked alike; a' = a(x', v½);
+/// v' = v½ + ½dt·a'. The rates at the end of a step are reused at the start of the next.
+#[derive(Debug, Clone, Default)]
+pub struct KickDriftKick<const D: usize> {
+    cache: RateCache<D>,
+}
+
+impl<const D: usize> TimeIntegrator<D> for KickDriftKick<D> {
+    fn name(&self) -> &'static str {
+        "kick-drift-kick"
+    }
+    fn order(&self) -> u32 {
+        2
+    }
+    fn evaluations_per_step(&self) -> u32 {
+        1
+    }
+    fn advance<M: RateModel<D>>(&mut self, particles: &mut Particles<D>, model: &mut M, dt: f64) {
+        self.cache.ensure(particles, model);
+        let half = 0.5 * dt;
+        kick(particles, &self.cache.rates, half);
+        for (position, velocity) in particles.position.iter_mut().zip(&particles.velocity) {
+            *position += velocity * dt;
+        }
+        model.wrap_positions(&mut particles.position);
+        model.rates(
+            StateView {
+                position: &particles.position,
+                velocity: &particles.velocity,
+                density: &particles.density,
+                energy: &particles.energy,
+                mass: &particles.mass,
+                kind: &particles.kind,
+            },
+            &mut self.cache.rates,
+        );
+        kick(particles, &self.cache.rates, half);
+    }
+    fn last_rates(&self) -> &[ParticleRate<D>] {
+        &self.cache.rates
+    }
+    fn gather(&mut self, indices: &[u32]) {
+        self.cache.gather(indices);
+    }
+    fn invalidate(&mut self) {
+        self.cache.valid = false;
+    }
+}
+
+/// v += dt·a, ρ += dt·dρ/dt, e += dt·de/dt.
+pub(crate) fn kick<const D: usize>(
+    particles: &mut Particles<D>,
+    rates: &[ParticleRate<D>],
+    dt: f64,
+) {
+    for (k, rate) in rates.iter().enumerate() {
+        particles.velocity[k] += rate.acceleration * dt;
+        particles.density[k] += rate.density_rate * dt;
+        particles.energy[k] += rate.energy_rate * dt;
+    }
+}

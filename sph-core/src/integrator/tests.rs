@@ -1,0 +1,88 @@
+//! Integrator order on a harmonic oscillator x'' = −ω²x, whose exact solution is known.
+
+use super::*;
+use crate::dimension::Vector;
+use crate::particles::{ParticleKind, Particles};
+use crate::terms::ParticleRate;
+
+/// x'' = −ω² x in 2D, with a density that decays as dρ/dt = −λρ (exact: ρ0 e^{−λt}).
+struct Oscillator {
+    angular_frequency: f64,
+    decay: f64,
+}
+
+impl RateModel<2> for Oscillator {
+    fn rates(&mut self, state: StateView<'_, 2>, rates: &mut Vec<ParticleRate<2>>) {
+        rates.clear();
+        for k in 0..state.position.len() {
+            rates.push(ParticleRate {
+                acceleration: -state.position[k] * self.angular_frequency.powi(2),
+                density_rate: -self.decay * state.density[k],
+                energy_rate: 0.0,
+            });
+        }
+    }
+}
+
+fn position_error<I: TimeIntegrator<2> + Default>(steps: usize) -> (f64, f64) {
+    let omega = 2.0;
+    let end = 3.0;
+    let mut particles = Particles::<2>::new();
+    particles.push(
+        Vector::<2>::new(1.0, 0.0),
+        Vector::<2>::new(0.0, omega),
+        1.0,
+        1.0,
+        ParticleKind::Fluid,
+    );
+    let mut model = Oscillator {
+        angular_frequency: omega,
+        decay: 0.7,
+    };
+    let mut integrator = I::default();
+    let dt = end / steps as f64;
+    for _ in 0..steps {
+        integrator.advance(&mut particles, &mut model, dt);
+    }
+    // Exact: x = (cos ωt, sin ωt) (a circular orbit), ρ = e^{−λt}.
+    let exact = Vector::<2>::new((omega * end).cos(), (omega * end).sin());
+    let density_error = (particles.density[0] - (-0.7 * end).exp()).abs();
+    ((particles.position[0] - exact).norm(), density_error)
+}
+
+fn observed_order<I: TimeIntegrator<2> + Default>() -> (f64, f64) {
+    let (coarse, coarse_density) = position_error::<I>(200);
+    let (fine, fine_density) = position_error::<I>(400);
+    (
+        (coarse / fine).log2(),
+        (coarse_density / fine_density).log2(),
+    )
+}
+
+#[test]
+fn kick_drift_kick_is_second_order_on_a_harmonic_oscillator() {
+    let (order, _) = observed_order::<KickDriftKick<2>>();
+    assert!(order >= 1.9, "observed order {order}");
+}
+
+#[test]
+fn lammps_verlet_is_second_order_on_a_harmonic_oscillator() {
+    let (order, _) = observed_order::<LammpsVerlet<2>>();
+    assert!(order >= 1.9, "observed order {order}");
+}
+
+#[test]
+fn predictor_corrector_is_second_order_on_a_harmonic_oscillator() {
+    let (order, density_order) = observed_order::<PredictorCorrector<2>>();
+    assert!(order >= 1.9, "observed order {order}");
+    assert!(density_order >= 1.9, "density order {density_order}");
+}
+
+#[test]
+fn every_integrator_reports_the_order_it_shows() {
+    for choice in IntegratorChoice::ALL {
+        let integrator: AnyIntegrator<2> = choice.build();
+        assert_eq!(integrator.order(), 2, "{}", choice.name());
+        assert_eq!(integrator.name(), choice.name());
+    }
+}

@@ -1,0 +1,370 @@
+//! `Simulation`: particles + model + integrator + time-step control, advanced step by step.
+//!
+//! [`Simulation::step`] reads top to bottom: reorder by cell → choose dt → integrate (the model
+//! evaluates neighbour search → density → pressure → wall values → pair terms → body force) →
+//! sinks → checks. A broken step is returned as a [`StepError`], never a panic.
+
+use crate::boundary::Sink;
+use crate::dimension::Vector;
+use crate::error::{StepError, StepFailure};
+use crate::integrator::{AnyIntegrator, RateModel, TimeIntegrator};
+use crate::kernel::Kernel;
+use crate::model::Model;
+use crate::particles::{GatherScratch, ParticleKind, Particles};
+use crate::terms::PairTerm;
+use crate::time_step::{TimeStepControl, TimeStepInputs, TimeStepLimit, adaptive_step};
+
+/// Checks made after every step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepChecks<const D: usize> {
+    /// Allowed fluid density ratio ρ/ρ0 (liquids only), e.g. (0.5, 1.5).
+    pub density_ratio_band: Option<(f64, f64)>,
+    /// Box the fluid must stay inside (walls enclose it); leaving it is a wall crossing.
+    pub containment: Option<(Vector<D>, Vector<D>)>,
+}
+
+impl<const D: usize> Default for StepChecks<D> {
+    fn default() -> Self {
+        Self {
+            density_ratio_band: Some((0.5, 1.5)),
+            containment: None,
+        }
+    }
+}
+
+/// What one step did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepReport {
+    /// Step number after this step.
+    pub step: u64,
+    /// Time after this step, s.
+    pub time: f64,
+    /// The step taken, s.
+    pub dt: f64,
+    /// The criterion that set it.
+    pub limit: TimeStepLimit,
+}
+
+/// Fluid removed by sinks so far.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RemovedFluid {
+    /// Particles removed.
+    pub count: usize,
+    /// Mass removed, kg.
+    pub mass: f64,
+}
+
+/// A running scene.
+#[derive(Debug, Clone)]
+pub struct Simulation<const D: usize, K: Kernel<D>, T: PairTerm<D>, I = AnyIntegrator<D>> {
+    /// The particles.
+    pub particles: Particles<D>,
+    /// The physics.
+    pub model: Model<D, K, T>,
+    /// The time integrator.
+    pub integrator: I,
+    /// How the step is chosen.
+    pub time_step: TimeStepControl,
+    /// Failure checks.
+    pub checks: StepChecks<D>,
+    /// Outlets.
+    pub sinks: Vec<Sink<D>>,
+    /// Reorder particles by cell every this many steps (0: never).
+    pub reorder_interval: u64,
+    time: f64,
+    step: u64,
+    removed: RemovedFluid,
+    last_limit: TimeStepLimit,
+    order_scratch: Vec<u32>,
+    gather_scratch: GatherScratch<D>,
+}
+
+impl<const D: usize, K: Kernel<D>, T: PairTerm<D>, I: TimeIntegrator<D>> Simulation<D, K, T, I> {
+    /// A simulation at t = 0.
+    pub fn new(
+        particles: Particles<D>,
+        model: Model<D, K, T>,
+        integrator: I,
+        time_step: TimeStepControl,
+    ) -> Self {
+        Self {
+            particles,
+            model,
+            integrator,
+            time_step,
+            checks: StepChecks::default(),
+            sinks: Vec::new(),
+            reorder_interval: 10,
+            time: 0.0,
+            step: 0,
+            removed: RemovedFluid::default(),
+            last_limit: TimeStepLimit::Fixed,
+            order_scratch: Vec::new(),
+            gather_scratch: GatherScratch::default(),
+        }
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.step
+    }
+
+    /// Fluid removed by sinks.
+    pub fn removed(&self) -> RemovedFluid {
+        self.removed
+    }
+
+    /// The limit that set the last step.
+    pub fn last_limit(&self) -> TimeStepLimit {
+        self.last_limit
+    }
+
+    /// The step the control would take now, and its limit (before output-time shortening).
+    pub fn proposed_step(&self) -> (f64, TimeStepLimit) {
+        match self.time_step {
+            TimeStepControl::Fixed(dt) => (dt, TimeStepLimit::Fixed),
+            TimeStepControl::Adaptive(factors) => {
+                let settings = &self.model.settings;
+                let reference_density = settings
+                    .equation_of_state
+                    .reference_density()
+                    .unwrap_or(1.0);
+                let fields = self.model.fields();
+                let sound_speed = settings
+                    .equation_of_state
+                    .reference_sound_speed()
+                    .unwrap_or_else(|| fields.sound_speed.iter().copied().fold(0.0, f64::max));
+                let mut max_speed: f64 = 0.0;
+                for (velocity, kind) in self.particles.velocity.iter().zip(&self.particles.kind) {
+                    if *kind == ParticleKind::Fluid {
+                        max_speed = max_speed.max(velocity.norm());
+                    }
+                }
+                let rates = self.integrator.last_rates();
+                let max_acceleration = if rates.len() == self.particles.len() {
+                    rates
+                        .iter()
+                        .map(|r| r.acceleration.norm())
+                        .fold(0.0, f64::max)
+                } else {
+                    settings.body_force.norm()
+                };
+                adaptive_step(
+                    TimeStepInputs {
+                        smoothing_length: self.model.kernel.smoothing_length(),
+                        sound_speed,
+                        max_speed,
+                        diffusivity: self.model.terms.diffusivity(reference_density),
+                        max_acceleration,
+                    },
+                    factors,
+                )
+            }
+        }
+    }
+
+    /// Advances one step, at most to `limit_time`.
+    pub fn step_until(&mut self, limit_time: f64) -> Result<StepReport, StepError> {
+        // Reorder by cell now and then, for memory locality in the pair loops.
+        if self.reorder_interval > 0 && self.step.is_multiple_of(self.reorder_interval) {
+            self.reorder_by_cell();
+        }
+        // Choose the step.
+        let (mut dt, mut limit) = self.proposed_step();
+        let remaining = limit_time - self.time;
+        if remaining <= dt * (1.0 + 1e-9) {
+            dt = remaining;
+            if limit != TimeStepLimit::Fixed {
+                limit = TimeStepLimit::OutputTime;
+            }
+        }
+        // Integrate.
+        self.integrator
+            .advance(&mut self.particles, &mut self.model, dt);
+        self.step += 1;
+        self.time += dt;
+        if (limit_time - self.time).abs() <= 1e-12 * dt.abs().max(f64::MIN_POSITIVE) {
+            self.time = limit_time;
+        }
+        self.last_limit = limit;
+        self.copy_derived_density();
+        // Outlets, then failure checks.
+        self.apply_sinks();
+        self.check()?;
+        Ok(StepReport {
+            step: self.step,
+            time: self.time,
+            dt,
+            limit,
+        })
+    }
+
+    /// Advances to `end_time` exactly (the last step is shortened to land on it).
+    pub fn advance_to(&mut self, end_time: f64) -> Result<(), StepError> {
+        while end_time - self.time > 1e-12 * end_time.abs().max(1e-300) {
+            self.step_until(end_time)?;
+        }
+        Ok(())
+    }
+
+    fn reorder_by_cell(&mut self) {
+        let grid = self.model.grid_mut();
+        grid.rebuild(&self.particles.position);
+        self.order_scratch.clear();
+        self.order_scratch.extend_from_slice(grid.sorted_order());
+        self.particles
+            .gather(&self.order_scratch, &mut self.gather_scratch);
+        self.integrator.gather(&self.order_scratch);
+    }
+
+    /// Summation density and Adami wall density live in the model's fields; copy them into
+    /// the particles so outputs and checks see them.
+    fn copy_derived_density(&mut self) {
+        use crate::boundary::WallTreatment;
+        use crate::model::DensityMethod;
+        let settings = self.model.settings;
+        let fields = self.model.fields();
+        if fields.density.len() != self.particles.len() {
+            return;
+        }
+        let summation = settings.density_method == DensityMethod::Summation;
+        let adami = settings.wall_treatment == WallTreatment::Adami;
+        for (k, kind) in self.particles.kind.iter().enumerate() {
+            let derived = match kind {
+                ParticleKind::Fluid => summation,
+                ParticleKind::Wall => summation || adami,
+            };
+            if derived {
+                self.particles.density[k] = fields.density[k];
+            }
+        }
+    }
+
+    fn apply_sinks(&mut self) {
+        if self.sinks.is_empty() {
+            return;
+        }
+        self.order_scratch.clear();
+        let mut removed = RemovedFluid::default();
+        for k in 0..self.particles.len() {
+            let fluid = self.particles.kind[k] == ParticleKind::Fluid;
+            if fluid
+                && self
+                    .sinks
+                    .iter()
+                    .any(|sink| sink.contains(&self.particles.position[k]))
+            {
+                removed.count += 1;
+                removed.mass += self.particles.mass[k];
+            } else {
+                self.order_scratch.push(k as u32);
+            }
+        }
+        if removed.count > 0 {
+            self.removed.count += removed.count;
+            self.removed.mass += removed.mass;
+            self.particles
+                .gather(&self.order_scratch, &mut self.gather_scratch);
+            self.integrator.gather(&self.order_scratch);
+        }
+    }
+
+    fn check(&self) -> Result<(), StepError> {
+        let particles = &self.particles;
+        let reference_density = self.model.settings.equation_of_state.reference_density();
+        let fail = |k: usize, field: &str, failure: StepFailure, detail: String| StepError {
+            step: self.step,
+            time: self.time,
+            particle: particles.id[k],
+            field: field.to_string(),
+            failure,
+            detail,
+        };
+        for k in 0..particles.len() {
+            let position = &particles.position[k];
+            if !position.iter().all(|x| x.is_finite()) {
+                return Err(fail(
+                    k,
+                    "position",
+                    StepFailure::NonFinite,
+                    format!("{:?}", position.as_slice()),
+                ));
+            }
+            let velocity = &particles.velocity[k];
+            if !velocity.iter().all(|x| x.is_finite()) {
+                return Err(fail(
+                    k,
+                    "velocity",
+                    StepFailure::NonFinite,
+                    format!("{:?}", velocity.as_slice()),
+                ));
+            }
+            let density = particles.density[k];
+            if !density.is_finite() {
+                return Err(fail(
+                    k,
+                    "density",
+                    StepFailure::NonFinite,
+                    density.to_string(),
+                ));
+            }
+            if !particles.energy[k].is_finite() {
+                return Err(fail(
+                    k,
+                    "energy",
+                    StepFailure::NonFinite,
+                    particles.energy[k].to_string(),
+                ));
+            }
+            if particles.kind[k] != ParticleKind::Fluid {
+                continue;
+            }
+            if let (Some((low, high)), Some(rho0)) =
+                (self.checks.density_ratio_band, reference_density)
+            {
+                let ratio = density / rho0;
+                if !(low..=high).contains(&ratio) {
+                    return Err(fail(
+                        k,
+                        "density",
+                        StepFailure::DensityOutOfBand,
+                        format!("ρ/ρ0 = {ratio:.4} outside [{low}, {high}]"),
+                    ));
+                }
+            }
+            if let Some((lower, upper)) = self.checks.containment {
+                let inside = (0..D)
+                    .all(|axis| position[axis] >= lower[axis] && position[axis] <= upper[axis]);
+                if !inside {
+                    return Err(fail(
+                        k,
+                        "position",
+                        StepFailure::ThroughWall,
+                        format!(
+                            "{:?} outside the walls' box {:?}–{:?}",
+                            position.as_slice(),
+                            lower.as_slice(),
+                            upper.as_slice()
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Evaluates the model's rates at the particles' current state (for diagnostics and tests).
+pub fn evaluate_rates<const D: usize, K: Kernel<D>, T: PairTerm<D>>(
+    model: &mut Model<D, K, T>,
+    particles: &Particles<D>,
+) -> Vec<crate::terms::ParticleRate<D>> {
+    let mut rates = Vec::new();
+    model.rates(crate::integrator::view(particles), &mut rates);
+    rates
+}

@@ -1,0 +1,40 @@
+//! δ-SPH density diffusion (Molteni & Colagrossi 2009).
+
+use super::{Pair, PairTerm, ParticleRate};
+
+/// Molteni & Colagrossi (2009): dρᵢ/dt += δ h c0 Σⱼ 2(ρⱼ − ρᵢ) (rⱼᵢ·∇ᵢWᵢⱼ)/(rᵢⱼ² + 0.01h²) mⱼ/ρⱼ,
+/// fluid neighbours only (a wall's extrapolated density carries the hydrostatic jump).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DensityDiffusion {
+    /// δ, dimensionless (0.1 is usual).
+    pub delta: f64,
+    /// Reference sound speed c0, m/s.
+    pub sound_speed: f64,
+}
+
+impl<const D: usize> PairTerm<D> for DensityDiffusion {
+    #[inline(always)]
+    fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>) {
+        if !pair.j_is_fluid {
+            return;
+        }
+        let fields = pair.fields;
+        let h = pair.smoothing_length;
+        // rⱼᵢ·∇ᵢWᵢⱼ = −F r².
+        let projection =
+            -pair.gradient_factor * pair.distance_squared / (pair.distance_squared + 0.01 * h * h);
+        let density_i = fields.density[pair.i];
+        let density_j = fields.density[pair.j];
+        rate.density_rate += self.delta
+            * h
+            * self.sound_speed
+            * 2.0
+            * (density_j - density_i)
+            * projection
+            * pair.mass_j
+            / density_j;
+    }
+    fn names(&self, out: &mut Vec<&'static str>) {
+        out.push("density-diffusion");
+    }
+}

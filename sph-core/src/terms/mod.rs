@@ -1,0 +1,151 @@
+//! Physics terms: small pure functions of a precomputed pair context, composed per scene.
+//!
+//! A scene's pair terms are a tuple, e.g. `(Continuity, PressureGradient, MorrisViscosity)`;
+//! the tuple's [`PairTerm`] impl calls each member in turn, so a term a scene does not name is
+//! not in its loop at all (monomorphised away, not skipped at run time).
+
+mod artificial_viscosity;
+mod continuity;
+mod density_diffusion;
+mod energy_equation;
+mod heat_conduction;
+mod morris_viscosity;
+mod pressure_gradient;
+
+pub use artificial_viscosity::ArtificialViscosity;
+pub use continuity::Continuity;
+pub use density_diffusion::DensityDiffusion;
+pub use energy_equation::EnergyEquation;
+pub use heat_conduction::HeatConduction;
+pub use morris_viscosity::MorrisViscosity;
+pub use pressure_gradient::PressureGradient;
+
+use crate::dimension::Vector;
+
+/// Per-particle values derived once per rate evaluation and read by the pair terms.
+#[derive(Debug, Clone, Default)]
+pub struct ParticleFields<const D: usize> {
+    /// Density ρ, kg/m^D (walls: their own, or extrapolated for Adami walls).
+    pub density: Vec<f64>,
+    /// Pressure p, Pa.
+    pub pressure: Vec<f64>,
+    /// p/ρ², precomputed so the pair loop does not divide.
+    pub pressure_over_density_squared: Vec<f64>,
+    /// Local sound speed, m/s.
+    pub sound_speed: Vec<f64>,
+    /// The velocity viscous terms see (Adami walls: 2 v_wall − ṽ; otherwise the velocity).
+    pub viscous_velocity: Vec<Vector<D>>,
+    /// Temperature T = e / c_v, K (only filled when a term needs it).
+    pub temperature: Vec<f64>,
+}
+
+/// One interacting pair (i, j) as a term sees it. `offset = xᵢ − xⱼ` (minimum image) and
+/// ∇ᵢWᵢⱼ = `gradient_factor · offset`.
+#[derive(Debug, Clone, Copy)]
+pub struct Pair<'a, const D: usize> {
+    /// Index of the particle receiving the rates.
+    pub i: usize,
+    /// Index of its neighbour.
+    pub j: usize,
+    /// xᵢ − xⱼ, m.
+    pub offset: Vector<D>,
+    /// |xᵢ − xⱼ|², m².
+    pub distance_squared: f64,
+    /// (1/r)·dW/dr at this distance.
+    pub gradient_factor: f64,
+    /// vᵢ − vⱼ with the velocities the state carries (walls: prescribed), m/s.
+    pub velocity_difference: Vector<D>,
+    /// Mass of j, kg.
+    pub mass_j: f64,
+    /// Whether j is a fluid particle.
+    pub j_is_fluid: bool,
+    /// Smoothing length h, m.
+    pub smoothing_length: f64,
+    /// Per-particle derived values.
+    pub fields: &'a ParticleFields<D>,
+}
+
+impl<const D: usize> Pair<'_, D> {
+    /// ∇ᵢWᵢⱼ.
+    #[inline(always)]
+    pub fn kernel_gradient(&self) -> Vector<D> {
+        self.offset * self.gradient_factor
+    }
+}
+
+/// Time derivatives of one particle: acceleration, dρ/dt, de/dt.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParticleRate<const D: usize> {
+    /// dv/dt, m/s².
+    pub acceleration: Vector<D>,
+    /// dρ/dt, kg/(m^D s).
+    pub density_rate: f64,
+    /// de/dt, W/kg.
+    pub energy_rate: f64,
+}
+
+impl<const D: usize> Default for ParticleRate<D> {
+    fn default() -> Self {
+        Self {
+            acceleration: Vector::<D>::zeros(),
+            density_rate: 0.0,
+            energy_rate: 0.0,
+        }
+    }
+}
+
+/// One term of the SPH equations, summed over the neighbours of a particle.
+pub trait PairTerm<const D: usize>: Send + Sync + std::fmt::Debug + Clone {
+    /// Adds this pair's contribution to particle i's rates.
+    fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>);
+    /// Largest diffusivity (kinematic viscosity, thermal diffusivity) the term applies, m²/s,
+    /// for the viscous time-step limit; `reference_density` converts dynamic to kinematic.
+    fn diffusivity(&self, _reference_density: f64) -> f64 {
+        0.0
+    }
+    /// Whether the term reads temperature (so the fields fill it).
+    fn needs_temperature(&self) -> bool {
+        false
+    }
+    /// Names of the terms, for summaries.
+    fn names(&self, out: &mut Vec<&'static str>);
+}
+
+impl<const D: usize> PairTerm<D> for () {
+    #[inline(always)]
+    fn accumulate(&self, _pair: &Pair<D>, _rate: &mut ParticleRate<D>) {}
+    fn names(&self, _out: &mut Vec<&'static str>) {}
+}
+
+macro_rules! tuple_pair_term {
+    ($($name:ident $index:tt),+) => {
+        impl<const D: usize, $($name: PairTerm<D>),+> PairTerm<D> for ($($name,)+) {
+            #[inline(always)]
+            fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>) {
+                $(self.$index.accumulate(pair, rate);)+
+            }
+            fn diffusivity(&self, reference_density: f64) -> f64 {
+                let mut largest: f64 = 0.0;
+                $(largest = largest.max(self.$index.diffusivity(reference_density));)+
+                largest
+            }
+            fn needs_temperature(&self) -> bool {
+                false $(|| self.$index.needs_temperature())+
+            }
+            fn names(&self, out: &mut Vec<&'static str>) {
+                $(self.$index.names(out);)+
+            }
+        }
+    };
+}
+
+tuple_pair_term!(A 0);
+tuple_pair_term!(A 0, B 1);
+tuple_pair_term!(A 0, B 1, C 2);
+tuple_pair_term!(A 0, B 1, C 2, E 3);
+tuple_pair_term!(A 0, B 1, C 2, E 3, F 4);
+tuple_pair_term!(A 0, B 1, C 2, E 3, F 4, G 5);
+tuple_pair_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6);
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,35 @@
+//! Morris, Fox & Zhu (1997) laminar viscosity.
+
+use super::{Pair, PairTerm, ParticleRate};
+
+/// Morris et al. (1997) eq. 8: dvᵢ/dt = Σⱼ mⱼ (μᵢ+μⱼ) rᵢⱼ·∇ᵢWᵢⱼ vᵢⱼ / (ρᵢρⱼ(rᵢⱼ² + η²)),
+/// η² = `regularisation` · h². LAMMPS uses η = 0; Morris chose η² = 0.01 h². The velocity of j
+/// is the one viscosity sees (Adami walls: the mirrored no-slip velocity).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MorrisViscosity {
+    /// Dynamic viscosity μ, Pa·s (per unit depth in 2D: ρ0 ν).
+    pub dynamic_viscosity: f64,
+    /// η²/h², dimensionless.
+    pub regularisation: f64,
+}
+
+impl<const D: usize> PairTerm<D> for MorrisViscosity {
+    #[inline(always)]
+    fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>) {
+        let fields = pair.fields;
+        let eta_squared = self.regularisation * pair.smoothing_length * pair.smoothing_length;
+        // rᵢⱼ·∇ᵢWᵢⱼ = F r².
+        let weight =
+            pair.gradient_factor * pair.distance_squared / (pair.distance_squared + eta_squared);
+        let velocity_difference = fields.viscous_velocity[pair.i] - fields.viscous_velocity[pair.j];
+        let coefficient = pair.mass_j * 2.0 * self.dynamic_viscosity * weight
+            / (fields.density[pair.i] * fields.density[pair.j]);
+        rate.acceleration += velocity_difference * coefficient;
+    }
+    fn diffusivity(&self, reference_density: f64) -> f64 {
+        self.dynamic_viscosity / reference_density
+    }
+    fn names(&self, out: &mut Vec<&'static str>) {
+        out.push("morris-viscosity");
+    }
+}

@@ -1,0 +1,21 @@
+//! Symmetric pressure gradient (paper eq. 14–15).
+
+use super::{Pair, PairTerm, ParticleRate};
+
+/// Monaghan (1992), paper eq. 14–15: dvᵢ/dt = −Σⱼ mⱼ (pᵢ/ρᵢ² + pⱼ/ρⱼ²) ∇ᵢWᵢⱼ.
+/// Antisymmetric in (i, j), so it conserves linear momentum exactly.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PressureGradient;
+
+impl<const D: usize> PairTerm<D> for PressureGradient {
+    #[inline(always)]
+    fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>) {
+        let fields = pair.fields;
+        let pressure_sum = fields.pressure_over_density_squared[pair.i]
+            + fields.pressure_over_density_squared[pair.j];
+        rate.acceleration -= pair.offset * (pair.mass_j * pressure_sum * pair.gradient_factor);
+    }
+    fn names(&self, out: &mut Vec<&'static str>) {
+        out.push("pressure-gradient");
+    }
+}

@@ -1,0 +1,2 @@
+//! The sph tool.
+fn main() {}
