@@ -206,13 +206,20 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
     }
 }
 
-impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> RateModel<D> for Model<D, K, T> {
+impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
     /// One evaluation, in stage order: neighbour search → density → pressure → wall values →
     /// pair terms → body force.
-    fn rates(&mut self, state: StateView<'_, D>, rates: &mut Vec<ParticleRate<D>>) {
+    fn evaluate(
+        &mut self,
+        state: StateView<'_, D>,
+        rates: &mut Vec<ParticleRate<D>>,
+        rebuild_neighbours: bool,
+    ) {
         let n = state.position.len();
         // 1. Neighbour search.
-        self.grid.rebuild(state.position);
+        if rebuild_neighbours {
+            self.grid.rebuild(state.position);
+        }
         // 2–4. Density, pressure, wall values.
         self.compute_fields(&state);
         // 5. Pair terms (gather: each particle writes only its own rates).
@@ -232,24 +239,8 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> RateModel<D> for Model<D, K, 
                 let mut sum = ParticleRate::default();
                 let is_fluid = state.kind[i] == ParticleKind::Fluid;
                 if is_fluid || !adami {
-                    let velocity_i = state.velocity[i];
-                    grid.for_each_neighbor(i, state.position, |j, offset, distance_squared| {
-                        if j == i {
-                            return;
-                        }
-                        let pair = Pair {
-                            i,
-                            j,
-                            offset,
-                            distance_squared,
-                            gradient_factor: kernel.gradient_factor(distance_squared.sqrt()),
-                            velocity_difference: velocity_i - state.velocity[j],
-                            mass_j: state.mass[j],
-                            j_is_fluid: state.kind[j] == ParticleKind::Fluid,
-                            smoothing_length,
-                            fields,
-                        };
-                        terms.accumulate(&pair, &mut sum);
+                    for_each_pair(grid, kernel, &state, fields, smoothing_length, i, |pair| {
+                        terms.accumulate(pair, &mut sum)
                     });
                 }
                 // 6. Body force on the fluid; walls are never accelerated.
@@ -258,6 +249,84 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> RateModel<D> for Model<D, K, 
                 } else {
                     sum.acceleration = Vector::<D>::zeros();
                     sum.energy_rate = 0.0;
+                }
+                *rate = sum;
+            });
+    }
+}
+
+/// Calls `visit` with the [`Pair`] of particle `i` and each neighbour `j ≠ i`.
+#[inline(always)]
+fn for_each_pair<const D: usize, K: Kernel<D>, F: FnMut(&Pair<D>)>(
+    grid: &NeighborGrid<D>,
+    kernel: &K,
+    state: &StateView<'_, D>,
+    fields: &ParticleFields<D>,
+    smoothing_length: f64,
+    i: usize,
+    mut visit: F,
+) {
+    let velocity_i = state.velocity[i];
+    grid.for_each_neighbor(i, state.position, |j, offset, distance_squared| {
+        if j == i {
+            return;
+        }
+        let pair = Pair {
+            i,
+            j,
+            offset,
+            distance_squared,
+            gradient_factor: kernel.gradient_factor(distance_squared.sqrt()),
+            velocity_difference: velocity_i - state.velocity[j],
+            mass_j: state.mass[j],
+            j_is_fluid: state.kind[j] == ParticleKind::Fluid,
+            smoothing_length,
+            fields,
+        };
+        visit(&pair);
+    });
+}
+
+impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> RateModel<D> for Model<D, K, T> {
+    fn rates(&mut self, state: StateView<'_, D>, rates: &mut Vec<ParticleRate<D>>) {
+        self.evaluate(state, rates, true);
+    }
+
+    fn rates_at_same_positions(
+        &mut self,
+        state: StateView<'_, D>,
+        rates: &mut Vec<ParticleRate<D>>,
+    ) {
+        self.evaluate(state, rates, false);
+    }
+
+    /// The density pass alone: neighbour search, then the density terms (continuity, δ-SPH).
+    fn density_rates(&mut self, state: StateView<'_, D>, density_rates: &mut Vec<f64>) {
+        let n = state.position.len();
+        self.grid.rebuild(state.position);
+        density_rates.resize(n, 0.0);
+        if self.settings.density_method == DensityMethod::Summation {
+            density_rates.iter_mut().for_each(|rate| *rate = 0.0);
+            return;
+        }
+        self.fields.density.clear();
+        self.fields.density.extend_from_slice(state.density);
+        let grid = &self.grid;
+        let kernel = &self.kernel;
+        let terms = &self.terms;
+        let fields = &self.fields;
+        let smoothing_length = kernel.smoothing_length();
+        let adami = self.settings.wall_treatment == WallTreatment::Adami;
+        density_rates
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(256)
+            .for_each(|(i, rate)| {
+                let mut sum = 0.0;
+                if state.kind[i] == ParticleKind::Fluid || !adami {
+                    for_each_pair(grid, kernel, &state, fields, smoothing_length, i, |pair| {
+                        terms.accumulate_density(pair, &mut sum)
+                    });
                 }
                 *rate = sum;
             });

@@ -4,11 +4,17 @@ use super::{RateCache, RateModel, StateView, TimeIntegrator};
 use crate::particles::Particles;
 use crate::terms::ParticleRate;
 
-/// Velocity Verlet: v½ = v + ½dt·a(xⁿ); x' = x + dt·v½; ρ, e kicked alike; a' = a(x', v½);
-/// v' = v½ + ½dt·a'. The rates at the end of a step are reused at the start of the next.
+/// Velocity Verlet: v½ = v + ½dt·a(xⁿ); x' = x + dt·v½; ρ' = ρ + dt·(dρ/dt)(x', v½);
+/// a' = a(x', v½, ρ'); v' = v½ + ½dt·a'; e is kicked like v. The rates at the end of a step
+/// are reused at the start of the next.
+///
+/// Density is advanced like a position (a drift with the half-step velocity), not kicked like
+/// a velocity: kicking it in two half steps makes the acoustic (v, ρ) oscillation grow by
+/// 1 + (ω dt)²/4 per step, which blew up a still-water tank in 150 steps at CFL 0.25.
 #[derive(Debug, Clone, Default)]
 pub struct KickDriftKick<const D: usize> {
     cache: RateCache<D>,
+    density_rates: Vec<f64>,
 }
 
 impl<const D: usize> TimeIntegrator<D> for KickDriftKick<D> {
@@ -24,12 +30,26 @@ impl<const D: usize> TimeIntegrator<D> for KickDriftKick<D> {
     fn advance<M: RateModel<D>>(&mut self, particles: &mut Particles<D>, model: &mut M, dt: f64) {
         self.cache.ensure(particles, model);
         let half = 0.5 * dt;
-        kick(particles, &self.cache.rates, half);
+        kick_velocity_and_energy(particles, &self.cache.rates, half);
         for (position, velocity) in particles.position.iter_mut().zip(&particles.velocity) {
             *position += velocity * dt;
         }
         model.wrap_positions(&mut particles.position);
-        model.rates(
+        model.density_rates(
+            StateView {
+                position: &particles.position,
+                velocity: &particles.velocity,
+                density: &particles.density,
+                energy: &particles.energy,
+                mass: &particles.mass,
+                kind: &particles.kind,
+            },
+            &mut self.density_rates,
+        );
+        for (density, rate) in particles.density.iter_mut().zip(&self.density_rates) {
+            *density += rate * dt;
+        }
+        model.rates_at_same_positions(
             StateView {
                 position: &particles.position,
                 velocity: &particles.velocity,
@@ -40,7 +60,7 @@ impl<const D: usize> TimeIntegrator<D> for KickDriftKick<D> {
             },
             &mut self.cache.rates,
         );
-        kick(particles, &self.cache.rates, half);
+        kick_velocity_and_energy(particles, &self.cache.rates, half);
     }
     fn last_rates(&self) -> &[ParticleRate<D>] {
         &self.cache.rates
@@ -53,15 +73,14 @@ impl<const D: usize> TimeIntegrator<D> for KickDriftKick<D> {
     }
 }
 
-/// v += dt·a, ρ += dt·dρ/dt, e += dt·de/dt.
-pub(crate) fn kick<const D: usize>(
+/// v += dt·a, e += dt·de/dt.
+fn kick_velocity_and_energy<const D: usize>(
     particles: &mut Particles<D>,
     rates: &[ParticleRate<D>],
     dt: f64,
 ) {
     for (k, rate) in rates.iter().enumerate() {
         particles.velocity[k] += rate.acceleration * dt;
-        particles.density[k] += rate.density_rate * dt;
         particles.energy[k] += rate.energy_rate * dt;
     }
 }

@@ -35,6 +35,23 @@ pub struct StateView<'a, const D: usize> {
 pub trait RateModel<const D: usize> {
     /// Fills `rates` (one entry per particle) for `state`.
     fn rates(&mut self, state: StateView<'_, D>, rates: &mut Vec<ParticleRate<D>>);
+    /// dρ/dt alone (the continuity rate), for schemes that advance density like a position.
+    /// The default evaluates everything and keeps the density rates.
+    fn density_rates(&mut self, state: StateView<'_, D>, density_rates: &mut Vec<f64>) {
+        let mut rates = Vec::new();
+        self.rates(state, &mut rates);
+        density_rates.clear();
+        density_rates.extend(rates.iter().map(|rate| rate.density_rate));
+    }
+    /// Like [`RateModel::rates`], for a state whose positions are those of the immediately
+    /// preceding [`RateModel::density_rates`] call: the neighbour search may be reused.
+    fn rates_at_same_positions(
+        &mut self,
+        state: StateView<'_, D>,
+        rates: &mut Vec<ParticleRate<D>>,
+    ) {
+        self.rates(state, rates);
+    }
     /// Wraps positions into the periodic box after a drift (default: nothing to wrap).
     fn wrap_positions(&self, _positions: &mut [Vector<D>]) {}
 }

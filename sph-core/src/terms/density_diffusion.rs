@@ -15,6 +15,10 @@ pub struct DensityDiffusion {
 impl<const D: usize> PairTerm<D> for DensityDiffusion {
     #[inline(always)]
     fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>) {
+        self.accumulate_density(pair, &mut rate.density_rate);
+    }
+    #[inline(always)]
+    fn accumulate_density(&self, pair: &Pair<D>, density_rate: &mut f64) {
         if !pair.j_is_fluid {
             return;
         }
@@ -25,7 +29,7 @@ impl<const D: usize> PairTerm<D> for DensityDiffusion {
             -pair.gradient_factor * pair.distance_squared / (pair.distance_squared + 0.01 * h * h);
         let density_i = fields.density[pair.i];
         let density_j = fields.density[pair.j];
-        rate.density_rate += self.delta
+        *density_rate += self.delta
             * h
             * self.sound_speed
             * 2.0

@@ -98,6 +98,10 @@ impl<const D: usize> Default for ParticleRate<D> {
 pub trait PairTerm<const D: usize>: Send + Sync + std::fmt::Debug + Clone {
     /// Adds this pair's contribution to particle i's rates.
     fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>);
+    /// Adds this pair's contribution to dρᵢ/dt only (the density pass of schemes that advance
+    /// density before the forces). Terms that do not change density leave this empty.
+    #[inline(always)]
+    fn accumulate_density(&self, _pair: &Pair<D>, _density_rate: &mut f64) {}
     /// Largest diffusivity (kinematic viscosity, thermal diffusivity) the term applies, m²/s,
     /// for the viscous time-step limit; `reference_density` converts dynamic to kinematic.
     fn diffusivity(&self, _reference_density: f64) -> f64 {
@@ -114,6 +118,8 @@ pub trait PairTerm<const D: usize>: Send + Sync + std::fmt::Debug + Clone {
 impl<const D: usize> PairTerm<D> for () {
     #[inline(always)]
     fn accumulate(&self, _pair: &Pair<D>, _rate: &mut ParticleRate<D>) {}
+    #[inline(always)]
+    fn accumulate_density(&self, _pair: &Pair<D>, _density_rate: &mut f64) {}
     fn names(&self, _out: &mut Vec<&'static str>) {}
 }
 
@@ -123,6 +129,10 @@ macro_rules! tuple_pair_term {
             #[inline(always)]
             fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>) {
                 $(self.$index.accumulate(pair, rate);)+
+            }
+            #[inline(always)]
+            fn accumulate_density(&self, pair: &Pair<D>, density_rate: &mut f64) {
+                $(self.$index.accumulate_density(pair, density_rate);)+
             }
             fn diffusivity(&self, reference_density: f64) -> f64 {
                 let mut largest: f64 = 0.0;
