@@ -1,1 +1,21 @@
-//! Placeholder.
+//! `sph-cases`: the paper's three scenes (transient Couette, body-force Poiseuille, tank
+//! drainage) and the hard stability cases, each carrying its reference and its checks.
+//!
+//! A case is built at a resolution with a [`scheme::Scheme`] (kernel × h/Δx × walls ×
+//! integrator), runs to its sample times and returns a [`run::CaseRun`]: the pre-run summary,
+//! the outcome (completed, or the [`sph_core::StepError`] that stopped it), profiles against
+//! the reference, and each check's error norms.
+
+pub mod channel;
+pub mod kernel_dispatch;
+pub mod registry;
+pub mod run;
+pub mod scheme;
+pub mod summary;
+pub mod tank_drainage;
+
+pub use channel::{ChannelDrive, ChannelFlow};
+pub use run::{CaseRun, CheckResult, Outcome, ProfileRow};
+pub use scheme::Scheme;
+pub use summary::PreRunSummary;
+pub use tank_drainage::TankDrainage;

@@ -14,6 +14,9 @@ pub use tait::Tait;
 pub enum EquationOfState {
     /// Tait (Batchelor 1967; Monaghan 1994): p = B((ρ/ρ0)^7 − 1), B = ρ0 c0²/7.
     Tait(Tait),
+    /// Tait with negative pressure clipped to zero: p = max(0, B((ρ/ρ0)^7 − 1)). For free
+    /// surfaces, where tension would glue fluid to walls (the films LAMMPS leaves in the tank).
+    TaitNonNegative(Tait),
     /// Linear (Morris et al. 1997): p = c0²(ρ − ρ0).
     Linear(Linear),
     /// Ideal gas: p = (γ − 1) ρ e.
@@ -26,6 +29,7 @@ impl EquationOfState {
     pub fn pressure(&self, density: f64, energy: f64) -> f64 {
         match self {
             EquationOfState::Tait(eos) => eos.pressure(density),
+            EquationOfState::TaitNonNegative(eos) => eos.pressure(density).max(0.0),
             EquationOfState::Linear(eos) => eos.pressure(density),
             EquationOfState::IdealGas(eos) => eos.pressure(density, energy),
         }
@@ -35,7 +39,9 @@ impl EquationOfState {
     #[inline]
     pub fn density_from_pressure(&self, pressure: f64, energy: f64) -> f64 {
         match self {
-            EquationOfState::Tait(eos) => eos.density_from_pressure(pressure),
+            EquationOfState::Tait(eos) | EquationOfState::TaitNonNegative(eos) => {
+                eos.density_from_pressure(pressure)
+            }
             EquationOfState::Linear(eos) => eos.density_from_pressure(pressure),
             EquationOfState::IdealGas(eos) => eos.density_from_pressure(pressure, energy),
         }
@@ -45,7 +51,9 @@ impl EquationOfState {
     #[inline]
     pub fn sound_speed(&self, density: f64, energy: f64) -> f64 {
         match self {
-            EquationOfState::Tait(eos) => eos.sound_speed(density),
+            EquationOfState::Tait(eos) | EquationOfState::TaitNonNegative(eos) => {
+                eos.sound_speed(density)
+            }
             EquationOfState::Linear(eos) => eos.sound_speed,
             EquationOfState::IdealGas(eos) => eos.sound_speed(energy),
         }
@@ -54,7 +62,9 @@ impl EquationOfState {
     /// Reference density for liquids (the density band check is relative to it); `None` for a gas.
     pub fn reference_density(&self) -> Option<f64> {
         match self {
-            EquationOfState::Tait(eos) => Some(eos.reference_density),
+            EquationOfState::Tait(eos) | EquationOfState::TaitNonNegative(eos) => {
+                Some(eos.reference_density)
+            }
             EquationOfState::Linear(eos) => Some(eos.reference_density),
             EquationOfState::IdealGas(_) => None,
         }
@@ -63,7 +73,9 @@ impl EquationOfState {
     /// Reference sound speed for liquids, m/s (for the time step); `None` for a gas.
     pub fn reference_sound_speed(&self) -> Option<f64> {
         match self {
-            EquationOfState::Tait(eos) => Some(eos.sound_speed),
+            EquationOfState::Tait(eos) | EquationOfState::TaitNonNegative(eos) => {
+                Some(eos.sound_speed)
+            }
             EquationOfState::Linear(eos) => Some(eos.sound_speed),
             EquationOfState::IdealGas(_) => None,
         }

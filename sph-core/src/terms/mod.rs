@@ -123,6 +123,35 @@ impl<const D: usize> PairTerm<D> for () {
     fn names(&self, _out: &mut Vec<&'static str>) {}
 }
 
+/// A term switched at run time (scene files): `None` adds nothing. Costs one predictable
+/// branch per pair; compile-time scenes use the plain term instead.
+impl<const D: usize, T: PairTerm<D>> PairTerm<D> for Option<T> {
+    #[inline(always)]
+    fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>) {
+        if let Some(term) = self {
+            term.accumulate(pair, rate);
+        }
+    }
+    #[inline(always)]
+    fn accumulate_density(&self, pair: &Pair<D>, density_rate: &mut f64) {
+        if let Some(term) = self {
+            term.accumulate_density(pair, density_rate);
+        }
+    }
+    fn diffusivity(&self, reference_density: f64) -> f64 {
+        self.as_ref()
+            .map_or(0.0, |term| term.diffusivity(reference_density))
+    }
+    fn needs_temperature(&self) -> bool {
+        self.as_ref().is_some_and(|term| term.needs_temperature())
+    }
+    fn names(&self, out: &mut Vec<&'static str>) {
+        if let Some(term) = self {
+            term.names(out);
+        }
+    }
+}
+
 macro_rules! tuple_pair_term {
     ($($name:ident $index:tt),+) => {
         impl<const D: usize, $($name: PairTerm<D>),+> PairTerm<D> for ($($name,)+) {

@@ -1,0 +1,37 @@
+//! Prints the channel errors per scheme and resolution (exploration aid).
+use sph_cases::{ChannelFlow, Scheme};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let case = if args.get(1).map(|s| s.as_str()) == Some("couette") {
+        ChannelFlow::couette()
+    } else {
+        ChannelFlow::poiseuille()
+    };
+    let scheme = match args.get(2).map(|s| s.as_str()) {
+        Some("lammps") => Scheme::lammps(),
+        Some("growing") => Scheme::adami_growing(),
+        _ => Scheme::adami(),
+    };
+    let resolutions: Vec<usize> = args
+        .get(3)
+        .map(|s| s.split(',').map(|x| x.parse().unwrap()).collect())
+        .unwrap_or(vec![10, 20]);
+    for n in resolutions {
+        let run = case.run::<2>(n, &scheme).unwrap();
+        println!("{}", run.summary);
+        let errors: Vec<String> = run
+            .checks
+            .iter()
+            .map(|c| format!("{:.4}:{:.3e}", c.time, c.error.relative_l2))
+            .collect();
+        println!(
+            "N={n} {:?} steps {} wall {:.2}s {:.2e} ps/s  {}",
+            run.outcome,
+            run.steps,
+            run.wall_seconds,
+            run.particle_steps_per_second,
+            errors.join(" ")
+        );
+    }
+}

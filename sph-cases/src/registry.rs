@@ -1,0 +1,87 @@
+//! The built-in cases by name: what `sph list` shows and `sph run <case>` runs.
+
+use sph_core::ConfigError;
+
+use crate::channel::ChannelFlow;
+use crate::run::CaseRun;
+use crate::scheme::Scheme;
+use crate::tank_drainage::TankDrainage;
+
+/// One built-in case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CaseInfo {
+    /// Name as the command line spells it.
+    pub name: &'static str,
+    /// One line on what it is.
+    pub description: &'static str,
+    /// Particles across the characteristic length when none is given.
+    pub default_resolution: usize,
+}
+
+/// Why a case could not run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CaseError {
+    /// No case by that name.
+    #[error("unknown case `{name}`: accepted {accepted}; fix: run `sph list` for the names")]
+    Unknown {
+        /// The name asked for.
+        name: String,
+        /// The names there are.
+        accepted: String,
+    },
+    /// The set-up was rejected.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+}
+
+/// Every built-in case.
+pub fn catalogue() -> Vec<CaseInfo> {
+    vec![
+        CaseInfo {
+            name: "couette",
+            description: "transient Couette start-up, 2D (Morris, Fox & Zhu 1997), vs the Fourier series",
+            default_resolution: 20,
+        },
+        CaseInfo {
+            name: "couette-3d",
+            description: "transient Couette start-up as a 3D slab periodic in x and z",
+            default_resolution: 10,
+        },
+        CaseInfo {
+            name: "poiseuille",
+            description: "body-force Poiseuille start-up, 2D, vs the series and the steady parabola",
+            default_resolution: 20,
+        },
+        CaseInfo {
+            name: "poiseuille-3d",
+            description: "body-force Poiseuille start-up as a 3D slab periodic in x and z",
+            default_resolution: 10,
+        },
+        CaseInfo {
+            name: "tank-drainage",
+            description: "2D tank draining through a hole strip (paper §3.3), vs Torricelli with fitted Cd",
+            default_resolution: 21,
+        },
+    ]
+}
+
+/// Runs the built-in case `name`.
+pub fn run_case(name: &str, resolution: usize, scheme: &Scheme) -> Result<CaseRun, CaseError> {
+    Ok(match name {
+        "couette" => ChannelFlow::couette().run::<2>(resolution, scheme)?,
+        "couette-3d" => ChannelFlow::couette().run::<3>(resolution, scheme)?,
+        "poiseuille" => ChannelFlow::poiseuille().run::<2>(resolution, scheme)?,
+        "poiseuille-3d" => ChannelFlow::poiseuille().run::<3>(resolution, scheme)?,
+        "tank-drainage" => TankDrainage::default().run(resolution, scheme)?,
+        _ => {
+            return Err(CaseError::Unknown {
+                name: name.to_string(),
+                accepted: catalogue()
+                    .iter()
+                    .map(|case| case.name)
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            });
+        }
+    })
+}

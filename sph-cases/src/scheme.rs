@@ -1,0 +1,127 @@
+//! `Scheme`: the numerical choices of a run — kernel, h/Δx, walls, integrator, density method,
+//! viscosity regularisation and time-step factor.
+
+use sph_core::boundary::WallTreatment;
+use sph_core::integrator::IntegratorChoice;
+use sph_core::kernel::KernelChoice;
+use sph_core::model::DensityMethod;
+
+/// How h/Δx changes with resolution in a study.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SmoothingRatio {
+    /// The same h/Δx at every resolution (the neighbour count stays fixed: an error floor).
+    Fixed(f64),
+    /// h/Δx = base · (N / reference_resolution)^exponent: the neighbour count grows, so the
+    /// SPH operator's floor falls with resolution.
+    Growing {
+        /// h/Δx at the reference resolution.
+        base: f64,
+        /// Resolution at which h/Δx = base.
+        reference_resolution: usize,
+        /// Growth exponent (h itself falls as N^(exponent − 1)).
+        exponent: f64,
+    },
+}
+
+impl SmoothingRatio {
+    /// h/Δx at `resolution`.
+    pub fn at(self, resolution: usize) -> f64 {
+        match self {
+            SmoothingRatio::Fixed(ratio) => ratio,
+            SmoothingRatio::Growing {
+                base,
+                reference_resolution,
+                exponent,
+            } => base * (resolution as f64 / reference_resolution as f64).powf(exponent),
+        }
+    }
+}
+
+/// The numerical scheme of a run.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Scheme {
+    /// Short label for tables.
+    pub name: String,
+    /// Smoothing kernel.
+    pub kernel: KernelChoice,
+    /// h/Δx, fixed or growing with resolution.
+    pub smoothing_ratio: SmoothingRatio,
+    /// Wall treatment.
+    pub wall_treatment: WallTreatment,
+    /// Time integrator.
+    pub integrator: IntegratorChoice,
+    /// Summation or continuity density.
+    pub density_method: DensityMethod,
+    /// Morris viscosity regularisation η²/h² (LAMMPS: 0; Morris 1997: 0.01).
+    pub viscosity_regularisation: f64,
+    /// Multiplies the default time-step factors (1 = default; stability sweeps vary it).
+    pub time_step_scale: f64,
+}
+
+impl Scheme {
+    /// LAMMPS `pair_style sph/taitwater/morris` with `fix sph` and `fix sph/stationary` walls:
+    /// Lucy kernel with support 2.6 Δx, continuity density, η = 0, fixed wall particles.
+    pub fn lammps() -> Self {
+        Self {
+            name: "lammps-walls".into(),
+            kernel: KernelChoice::Lucy,
+            smoothing_ratio: SmoothingRatio::Fixed(1.3),
+            wall_treatment: WallTreatment::FixedParticles,
+            integrator: IntegratorChoice::LammpsVerlet,
+            density_method: DensityMethod::Continuity,
+            viscosity_regularisation: 0.0,
+            time_step_scale: 1.0,
+        }
+    }
+
+    /// The accurate default: quintic spline at h = Δx (viscous floor −0.02 % with
+    /// η² = 1e-4 h²), Adami walls, continuity density, kick-drift-kick.
+    pub fn adami() -> Self {
+        Self {
+            name: "adami-quintic".into(),
+            kernel: KernelChoice::QuinticSpline,
+            smoothing_ratio: SmoothingRatio::Fixed(1.0),
+            wall_treatment: WallTreatment::Adami,
+            integrator: IntegratorChoice::KickDriftKick,
+            density_method: DensityMethod::Continuity,
+            viscosity_regularisation: 1e-4,
+            time_step_scale: 1.0,
+        }
+    }
+
+    /// The accurate scheme with h/Δx growing as (N/10)^(1/4) from 1.0 at N = 10.
+    pub fn adami_growing() -> Self {
+        Self {
+            name: "adami-quintic-growing".into(),
+            smoothing_ratio: SmoothingRatio::Growing {
+                base: 1.0,
+                reference_resolution: 10,
+                exponent: 0.25,
+            },
+            ..Self::adami()
+        }
+    }
+
+    /// Whether this scheme reproduces the LAMMPS set-up (fixed step 0.15 Δx²/ν as the deck).
+    pub fn is_lammps(&self) -> bool {
+        self.integrator == IntegratorChoice::LammpsVerlet
+    }
+
+    /// One line describing the choices.
+    pub fn describe(&self, resolution: usize) -> String {
+        format!(
+            "{}: {} kernel, h/Δx = {:.3}, {} walls, {} density, {}, η²/h² = {}",
+            self.name,
+            self.kernel.name(),
+            self.smoothing_ratio.at(resolution),
+            self.wall_treatment.name(),
+            match self.density_method {
+                DensityMethod::Summation => "summation",
+                DensityMethod::Continuity => "continuity",
+            },
+            self.integrator.name(),
+            self.viscosity_regularisation
+        )
+    }
+}
