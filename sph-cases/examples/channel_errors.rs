@@ -18,7 +18,11 @@ fn main() {
         .map(|s| s.split(',').map(|x| x.parse().unwrap()).collect())
         .unwrap_or(vec![10, 20]);
     for n in resolutions {
-        let run = case.run::<2>(n, &scheme).unwrap();
+        let run = if std::env::var("D3").is_ok() {
+            case.run::<3>(n, &scheme).unwrap()
+        } else {
+            case.run::<2>(n, &scheme).unwrap()
+        };
         println!("{}", run.summary);
         let errors: Vec<String> = run
             .checks

@@ -41,7 +41,9 @@ pub struct TankDrainage {
     pub end_time: f64,
     /// Interval between recorded heads, s.
     pub sample_interval: f64,
-    /// δ of the density diffusion for the Adami scheme (0: none).
+    /// δ of the density diffusion for the Adami scheme (0: none). 0.02, not the usual 0.1: the
+    /// Molteni–Colagrossi term lowers the density of the thin films left on the floor, which
+    /// then sink into it (measured: with 0.1 the drained film went through the floor at 0.53 s).
     pub density_diffusion: f64,
     /// True: the bottom wall ends at the tank's inner face, so the hole is a sharp-edged
     /// orifice at the corner; false: it runs under the hole to the right wall's outer face, a
@@ -64,7 +66,7 @@ impl Default for TankDrainage {
             sound_speed: 1.0,
             end_time: 0.6,
             sample_interval: 0.005,
-            density_diffusion: 0.1,
+            density_diffusion: 0.02,
             sharp_edged_hole: true,
         }
     }
@@ -274,10 +276,12 @@ impl TankRunner<'_> {
             lower: Vector::<2>::new(width - spacing, f64::NEG_INFINITY),
             upper: Vector::<2>::new(f64::INFINITY, -0.5 * spacing),
         });
-        // Through a wall = half a spacing past the first row of wall particles (which sits half a
-        // spacing behind the face): a particle grazing that row is not yet inside the wall.
+        // Through a wall = out past the walls' outer faces. A particle that only sinks into the
+        // wall layers is counted at the end (`penetrated_particles`), not a stop: thin films in
+        // the drained tank sink up to a spacing into the floor (a one-sided kernel supports
+        // about half their weight when their own pressure is zero).
         simulation.checks.containment = Some((
-            Vector::<2>::from_element(-spacing),
+            Vector::<2>::from_element(-wall_depth),
             Vector::<2>::from_element(f64::INFINITY),
         ));
         let (time_step, time_step_limit) = simulation.proposed_step();
@@ -399,6 +403,15 @@ impl TankRunner<'_> {
             })
             .count();
         scalars.push(("stuck_particles".into(), stuck as f64));
+        let penetrated = (0..particles.len())
+            .filter(|&k| {
+                let position = particles.position[k];
+                particles.kind[k] == ParticleKind::Fluid
+                    && position[0] < width - spacing
+                    && (position[1] < -0.5 * spacing || position[0] < -0.5 * spacing)
+            })
+            .count();
+        scalars.push(("penetrated_particles".into(), penetrated as f64));
         scalars.push(("remaining_in_tank".into(), in_tank(particles) as f64));
 
         let wall_seconds = result.wall_seconds;

@@ -9,7 +9,7 @@ use crate::equation_of_state::EquationOfState;
 use crate::error::ConfigError;
 use crate::integrator::{RateModel, StateView};
 use crate::kernel::Kernel;
-use crate::neighbor_grid::{Domain, NeighborGrid};
+use crate::neighbor_grid::{Domain, NeighborBuffer, NeighborGrid};
 use crate::particles::ParticleKind;
 use crate::terms::{Pair, PairTerm, ParticleFields, ParticleRate};
 
@@ -159,16 +159,26 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
             DensityMethod::Summation => {
                 let grid = &self.grid;
                 let kernel = &self.kernel;
+                let positions = state.position;
+                let mass = &state.mass[..positions.len()];
                 fields
                     .density
                     .par_iter_mut()
                     .enumerate()
                     .with_min_len(256)
-                    .for_each(|(i, density)| {
+                    .for_each_init(PairBuffer::<D>::new, |buffer, (i, density)| {
                         let mut sum = 0.0;
-                        grid.for_each_neighbor(i, state.position, |j, _, r2| {
-                            sum += state.mass[j] * kernel.value(r2.sqrt());
-                        });
+                        grid.for_each_neighbor_buffered(
+                            i,
+                            positions,
+                            buffer,
+                            |indices, _, squared| {
+                                for k in 0..indices.len() {
+                                    sum +=
+                                        mass[indices[k] as usize] * kernel.value(squared[k].sqrt());
+                                }
+                            },
+                        );
                         *density = sum;
                     });
             }
@@ -176,14 +186,24 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
 
         // Pressure from the equation of state.
         let eos = self.settings.equation_of_state;
-        for i in 0..n {
-            let density = fields.density[i];
-            let energy = state.energy[i];
-            let pressure = eos.pressure(density, energy);
-            fields.pressure[i] = pressure;
-            fields.pressure_over_density_squared[i] = pressure / (density * density);
-            fields.sound_speed[i] = eos.sound_speed(density, energy);
-        }
+        fields
+            .pressure
+            .par_iter_mut()
+            .zip(fields.pressure_over_density_squared.par_iter_mut())
+            .zip(fields.sound_speed.par_iter_mut())
+            .zip(fields.density.par_iter().zip(state.energy.par_iter()))
+            .with_min_len(4096)
+            .for_each(
+                |(
+                    ((pressure, pressure_over_density_squared), sound_speed),
+                    (&density, &energy),
+                )| {
+                    let p = eos.pressure(density, energy);
+                    *pressure = p;
+                    *pressure_over_density_squared = p / (density * density);
+                    *sound_speed = eos.sound_speed(density, energy);
+                },
+            );
         if self.terms.needs_temperature() {
             let heat_capacity = self.settings.heat_capacity;
             fields.temperature.clear();
@@ -235,13 +255,21 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
             .par_iter_mut()
             .enumerate()
             .with_min_len(256)
-            .for_each(|(i, rate)| {
+            .for_each_init(PairBuffer::<D>::new, |buffer, (i, rate)| {
                 let mut sum = ParticleRate::default();
                 let is_fluid = state.kind[i] == ParticleKind::Fluid;
                 if is_fluid || !adami {
-                    for_each_pair(grid, kernel, &state, fields, smoothing_length, i, |pair| {
-                        terms.accumulate(pair, &mut sum)
-                    });
+                    let visit = |pair: &Pair<D>| terms.accumulate(pair, &mut sum);
+                    for_each_pair(
+                        grid,
+                        kernel,
+                        &state,
+                        fields,
+                        smoothing_length,
+                        i,
+                        buffer,
+                        visit,
+                    );
                 }
                 // 6. Body force on the fluid; walls are never accelerated.
                 if is_fluid {
@@ -255,8 +283,15 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
     }
 }
 
+/// Neighbours buffered per particle in the pair passes (more are handed over in batches).
+const PAIR_BUFFER: usize = 256;
+
+/// Per-task scratch of the pair passes.
+type PairBuffer<const D: usize> = NeighborBuffer<D, PAIR_BUFFER>;
+
 /// Calls `visit` with the [`Pair`] of particle `i` and each neighbour `j ≠ i`.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn for_each_pair<const D: usize, K: Kernel<D>, F: FnMut(&Pair<D>)>(
     grid: &NeighborGrid<D>,
     kernel: &K,
@@ -264,26 +299,36 @@ fn for_each_pair<const D: usize, K: Kernel<D>, F: FnMut(&Pair<D>)>(
     fields: &ParticleFields<D>,
     smoothing_length: f64,
     i: usize,
+    buffer: &mut PairBuffer<D>,
     mut visit: F,
 ) {
-    let velocity_i = state.velocity[i];
-    grid.for_each_neighbor(i, state.position, |j, offset, distance_squared| {
-        if j == i {
-            return;
+    // Slices of one length, so one bounds check on j covers every array.
+    let n = state.position.len();
+    let velocity = &state.velocity[..n];
+    let mass = &state.mass[..n];
+    let kind = &state.kind[..n];
+    let velocity_i = velocity[i];
+    grid.for_each_neighbor_buffered(i, state.position, buffer, |indices, offsets, squared| {
+        for k in 0..indices.len() {
+            let j = indices[k] as usize;
+            if j == i {
+                continue;
+            }
+            let distance_squared = squared[k];
+            let pair = Pair {
+                i,
+                j,
+                offset: offsets[k],
+                distance_squared,
+                gradient_factor: kernel.gradient_factor(distance_squared.sqrt()),
+                velocity_difference: velocity_i - velocity[j],
+                mass_j: mass[j],
+                j_is_fluid: kind[j] == ParticleKind::Fluid,
+                smoothing_length,
+                fields,
+            };
+            visit(&pair);
         }
-        let pair = Pair {
-            i,
-            j,
-            offset,
-            distance_squared,
-            gradient_factor: kernel.gradient_factor(distance_squared.sqrt()),
-            velocity_difference: velocity_i - state.velocity[j],
-            mass_j: state.mass[j],
-            j_is_fluid: state.kind[j] == ParticleKind::Fluid,
-            smoothing_length,
-            fields,
-        };
-        visit(&pair);
     });
 }
 
@@ -321,12 +366,20 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> RateModel<D> for Model<D, K, 
             .par_iter_mut()
             .enumerate()
             .with_min_len(256)
-            .for_each(|(i, rate)| {
+            .for_each_init(PairBuffer::<D>::new, |buffer, (i, rate)| {
                 let mut sum = 0.0;
                 if state.kind[i] == ParticleKind::Fluid || !adami {
-                    for_each_pair(grid, kernel, &state, fields, smoothing_length, i, |pair| {
-                        terms.accumulate_density(pair, &mut sum)
-                    });
+                    let visit = |pair: &Pair<D>| terms.accumulate_density(pair, &mut sum);
+                    for_each_pair(
+                        grid,
+                        kernel,
+                        &state,
+                        fields,
+                        smoothing_length,
+                        i,
+                        buffer,
+                        visit,
+                    );
                 }
                 *rate = sum;
             });

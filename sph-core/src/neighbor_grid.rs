@@ -1,9 +1,11 @@
-//! `NeighborGrid<D>`: a cell-linked list (cell ≥ support radius) built by counting sort into
-//! CSR arrays, with periodic axes by minimum image and a deterministic visiting order.
+//! `NeighborGrid<D>`: a cell-linked list (cells of half a support radius) built by counting
+//! sort into CSR arrays, with periodic axes by minimum image and a deterministic visiting order.
 //!
-//! Each cell keeps a precomputed stencil of its 3^D neighbour cells together with the periodic
-//! image shift of each, so the pair loop never wraps a coordinate. A rebuild allocates nothing
-//! once the particle count is stable.
+//! Per axis and cell coordinate the grid keeps the stencil's neighbour coordinates together
+//! with their periodic image shifts, so the pair loop never wraps a coordinate. A query trims
+//! each stencil row to the cells the support can reach and tests the contiguous range of
+//! candidates without a branch per candidate. A rebuild allocates nothing once the particle
+//! count is stable.
 
 use crate::dimension::Vector;
 use crate::error::ConfigError;
@@ -59,31 +61,82 @@ impl<const D: usize> Domain<D> {
     }
 }
 
+/// How far (in cells) the stencil reaches along one axis, at most.
+const MAX_REACH: usize = 2;
+/// Stencil entries per axis and cell coordinate: offsets −reach..=reach.
+const MAX_ENTRIES: usize = 2 * MAX_REACH + 1;
+/// Candidate ranges of one query, at most: 5² rows in 3D, each split in two by a periodic
+/// wrap along axis 0 (rounded up to a power of two).
+const MAX_RANGES: usize = 64;
+
+/// One neighbour cell coordinate along an axis, with the periodic image shift that reaches it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct AxisEntry {
+    cell: u32,
+    shift: f64,
+}
+
+/// Neighbour cell coordinates of one cell coordinate along one axis, in offset order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct AxisStencil {
+    entries: [AxisEntry; MAX_ENTRIES],
+    count: u8,
+}
+
+/// A run of consecutive cells `first..end` along axis 0 seen with one image shift: within a
+/// row of cells (fixed coordinates on the other axes) it is one contiguous range of `sorted`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Run {
+    first: u32,
+    end: u32,
+    shift: f64,
+}
+
+/// The runs along axis 0 of one cell coordinate (at most two: a periodic wrap splits one).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct AxisRuns {
+    runs: [Run; 3],
+    count: u8,
+}
+
 /// Cell-linked list over a [`Domain`].
+///
+/// Cells are half a support radius wide (a full support when that would make too many
+/// cells), and the stencil reaches two cells each way. Per particle and stencil row the
+/// search trims the row to the cells the support sphere can touch, and skips rows it cannot
+/// touch at all, so about half the candidates it tests are neighbours (a third with
+/// support-sized cells and a 3^D stencil). Along axis 0 the cells of a row are adjacent in
+/// cell order, so each row is one contiguous range of the cell-sorted index array.
 #[derive(Debug, Clone)]
 pub struct NeighborGrid<const D: usize> {
     domain: Domain<D>,
     support_radius: f64,
     cells_per_axis: [usize; D],
     inverse_cell_size: [f64; D],
+    /// Cell edge length per axis, m.
+    cell_size: [f64; D],
+    /// Flat-index stride per axis (axis 0 is the fastest).
+    stride: [usize; D],
     /// `cell_start[c]..cell_start[c + 1]` indexes `sorted` for cell `c`.
     cell_start: Vec<u32>,
     /// Particle indices ordered by cell, ascending index within a cell.
     sorted: Vec<u32>,
     /// Cell of each particle.
     cell_of: Vec<u32>,
-    /// Stencil of cell `c`: `stencil[stencil_start[c]..stencil_start[c + 1]]`. A periodic
-    /// axis of two cells reaches the other cell twice with different shifts; since the axis is
-    /// at least two supports long, at most one of the two images is within the support.
-    stencil_start: Vec<u32>,
-    stencil: Vec<(u32, Vector<D>)>,
+    /// Per axis ≥ 1 and cell coordinate: the stencil's cell coordinates with their shifts.
+    /// A periodic axis of few cells reaches one cell twice with different shifts; since the
+    /// axis is at least two supports long, at most one of the two images is within the support.
+    axis_stencils: [Vec<AxisStencil>; D],
+    /// Per cell coordinate along axis 0: the stencil's runs of cells.
+    axis_runs: Vec<AxisRuns>,
 }
 
 impl<const D: usize> NeighborGrid<D> {
-    /// A grid for `domain` with cells no smaller than `support_radius`.
+    /// A grid for `domain` with cells no smaller than half of `support_radius`.
     ///
-    /// Rejects a non-positive support, an empty box, and a periodic axis shorter than two
-    /// supports (the minimum image would be ambiguous).
+    /// Rejects a non-positive support, an empty box, a periodic axis shorter than two
+    /// supports (the minimum image would be ambiguous), and a box of more than 5e7
+    /// support-sized cells.
     pub fn new(domain: Domain<D>, support_radius: f64) -> Result<Self, ConfigError> {
         #[allow(clippy::let_unit_value)]
         let () = crate::dimension::Dimension::<D>::CHECK;
@@ -92,8 +145,7 @@ impl<const D: usize> NeighborGrid<D> {
             support_radius,
             "give a positive smoothing length",
         )?;
-        let mut cells_per_axis = [1usize; D];
-        let mut inverse_cell_size = [0.0; D];
+        let mut coarse_counts = [1usize; D];
         for axis in 0..D {
             let length = domain.length(axis);
             if !(length.is_finite() && length > 0.0) {
@@ -112,106 +164,87 @@ impl<const D: usize> NeighborGrid<D> {
                     "lengthen the periodic axis or use a smaller smoothing length",
                 ));
             }
-            let count = ((length / support_radius).floor() as usize).clamp(1, 1 << 20);
-            cells_per_axis[axis] = count;
-            inverse_cell_size[axis] = count as f64 / length;
+            coarse_counts[axis] = ((length / support_radius).floor() as usize).clamp(1, 1 << 20);
         }
-        let cell_count: usize = cells_per_axis.iter().product();
-        if cell_count > 50_000_000 {
+        let coarse_cell_count: usize = coarse_counts.iter().product();
+        if coarse_cell_count > 50_000_000 {
             return Err(ConfigError::new(
                 "domain",
-                format!("{cell_count} cells"),
+                format!("{coarse_cell_count} cells"),
                 "at most 5e7 neighbour cells",
                 "shrink the domain box to the region particles can reach",
             ));
         }
-        let mut grid = Self {
+        // Half-support cells (reach 2) cut the candidates; fall back to support-sized cells
+        // (reach 1) when the finer grid would be too large for memory.
+        let fine_cell_count = coarse_cell_count.saturating_mul(1 << D);
+        let reach = if fine_cell_count <= 50_000_000 { 2 } else { 1 };
+        let mut cells_per_axis = [1usize; D];
+        let mut inverse_cell_size = [0.0; D];
+        let mut cell_size = [0.0; D];
+        let mut stride = [1usize; D];
+        for axis in 0..D {
+            let length = domain.length(axis);
+            let count =
+                ((length * reach as f64 / support_radius).floor() as usize).clamp(1, 1 << 21);
+            cells_per_axis[axis] = count;
+            inverse_cell_size[axis] = count as f64 / length;
+            cell_size[axis] = length / count as f64;
+            if axis > 0 {
+                stride[axis] = stride[axis - 1] * cells_per_axis[axis - 1];
+            }
+        }
+        let cell_count: usize = cells_per_axis.iter().product();
+        let axis_stencils = std::array::from_fn(|axis| {
+            if axis == 0 {
+                return Vec::new();
+            }
+            (0..cells_per_axis[axis])
+                .map(|coordinate| axis_stencil(&domain, &cells_per_axis, axis, coordinate, reach))
+                .collect()
+        });
+        let axis_runs = (0..cells_per_axis[0])
+            .map(|coordinate| {
+                let stencil = axis_stencil(&domain, &cells_per_axis, 0, coordinate, reach);
+                runs_of(&stencil)
+            })
+            .collect();
+        Ok(Self {
             domain,
             support_radius,
             cells_per_axis,
             inverse_cell_size,
+            cell_size,
+            stride,
             cell_start: vec![0; cell_count + 1],
             sorted: Vec::new(),
             cell_of: Vec::new(),
-            stencil_start: Vec::with_capacity(cell_count + 1),
-            stencil: Vec::new(),
+            axis_stencils,
+            axis_runs,
+        })
+    }
+
+    /// Cell coordinate along `axis` of a position; outside a non-periodic side: the edge cell.
+    #[inline(always)]
+    fn coordinate(&self, value: f64, axis: usize) -> usize {
+        let relative = (value - self.domain.lower[axis]) * self.inverse_cell_size[axis];
+        // The saturating cast is floor for relative ≥ 0, gives 0 below the box and for NaN,
+        // and usize::MAX for +∞ (clamped to the edge cell); `floor` would be a libm call on
+        // baseline x86-64.
+        let coordinate = if relative.is_finite() {
+            relative as usize
+        } else {
+            0
         };
-        grid.build_stencils();
-        Ok(grid)
-    }
-
-    fn build_stencils(&mut self) {
-        let cell_count = self.cell_start.len() - 1;
-        let offsets = 3usize.pow(D as u32);
-        self.stencil_start.push(0);
-        for cell in 0..cell_count {
-            let coords = self.coordinates_of(cell);
-            for code in 0..offsets {
-                let mut rest = code;
-                let mut neighbour = [0usize; D];
-                let mut shift = Vector::<D>::zeros();
-                let mut inside = true;
-                for axis in 0..D {
-                    let offset = (rest % 3) as i64 - 1;
-                    rest /= 3;
-                    let count = self.cells_per_axis[axis] as i64;
-                    let mut k = coords[axis] as i64 + offset;
-                    if k < 0 || k >= count {
-                        if self.domain.periodic[axis] {
-                            let length = self.domain.length(axis);
-                            if k < 0 {
-                                k += count;
-                                shift[axis] = -length;
-                            } else {
-                                k -= count;
-                                shift[axis] = length;
-                            }
-                        } else {
-                            inside = false;
-                        }
-                    }
-                    neighbour[axis] = k as usize;
-                }
-                if inside {
-                    self.stencil
-                        .push((self.flat_index(&neighbour) as u32, shift));
-                }
-            }
-            self.stencil_start.push(self.stencil.len() as u32);
-        }
-    }
-
-    fn coordinates_of(&self, mut cell: usize) -> [usize; D] {
-        let mut coords = [0usize; D];
-        for axis in 0..D {
-            coords[axis] = cell % self.cells_per_axis[axis];
-            cell /= self.cells_per_axis[axis];
-        }
-        coords
-    }
-
-    fn flat_index(&self, coords: &[usize; D]) -> usize {
-        let mut index = 0;
-        for axis in (0..D).rev() {
-            index = index * self.cells_per_axis[axis] + coords[axis];
-        }
-        index
+        coordinate.min(self.cells_per_axis[axis] - 1)
     }
 
     /// Cell of a position; positions outside a non-periodic side go to the edge cell.
     #[inline]
     pub fn cell_index(&self, position: &Vector<D>) -> usize {
         let mut index = 0;
-        for axis in (0..D).rev() {
-            let relative =
-                (position[axis] - self.domain.lower[axis]) * self.inverse_cell_size[axis];
-            let count = self.cells_per_axis[axis];
-            let k = if relative.is_finite() {
-                (relative.floor().max(0.0) as usize).min(count - 1)
-            } else {
-                0
-            };
-            index = index * count + k;
+        for axis in 0..D {
+            index += self.coordinate(position[axis], axis) * self.stride[axis];
         }
         index
     }
@@ -263,33 +296,260 @@ impl<const D: usize> NeighborGrid<D> {
         self.cell_start.len() - 1
     }
 
+    /// Lower bound of the distance along `axis` between `value` and any particle binned in
+    /// cell coordinate `cell` (edge cells of the box also hold the particles beyond it).
+    #[inline(always)]
+    fn gap(&self, value: f64, axis: usize, cell: usize) -> f64 {
+        let lower = self.domain.lower[axis] + cell as f64 * self.cell_size[axis];
+        let upper = lower + self.cell_size[axis];
+        let below = if cell == 0 {
+            f64::NEG_INFINITY
+        } else {
+            lower - value
+        };
+        let above = if cell + 1 == self.cells_per_axis[axis] {
+            f64::NEG_INFINITY
+        } else {
+            value - upper
+        };
+        below.max(above).max(0.0)
+    }
+
     /// Calls `visit(j, r_ij, r²)` for every particle `j` (including `i` itself) within the
     /// support radius of particle `i`, where `r_ij = x_i − x_j` by minimum image. The order is
-    /// fixed by cell and index, so sums over it are deterministic.
-    #[inline]
+    /// fixed by stencil row, cell and index, so sums over it are deterministic.
+    #[inline(always)]
     pub fn for_each_neighbor<F: FnMut(usize, Vector<D>, f64)>(
         &self,
         i: usize,
         positions: &[Vector<D>],
         mut visit: F,
     ) {
+        let mut buffer = NeighborBuffer::<D, 64>::new();
+        self.for_each_neighbor_buffered(i, positions, &mut buffer, |indices, offsets, squared| {
+            for k in 0..indices.len() {
+                visit(indices[k] as usize, offsets[k], squared[k]);
+            }
+        });
+    }
+
+    /// The neighbours of `i` (as [`NeighborGrid::for_each_neighbor`] visits them, in the same
+    /// order) collected in `buffer` and handed to `visit(j, r_ij, r²)` as slices: once per
+    /// particle unless more than `CAPACITY` candidates arrive. The candidates are tested
+    /// without a branch each (a hit advances the write cursor), and the caller's pair loop
+    /// runs over one slice, so the only unpredictable branches are the loop exits per row.
+    #[inline(always)]
+    pub(crate) fn for_each_neighbor_buffered<const CAPACITY: usize, F>(
+        &self,
+        i: usize,
+        positions: &[Vector<D>],
+        buffer: &mut NeighborBuffer<D, CAPACITY>,
+        mut visit: F,
+    ) where
+        F: FnMut(&[u32], &[Vector<D>], &[f64]),
+    {
+        const { assert!(CAPACITY.is_power_of_two()) };
         let support_squared = self.support_radius * self.support_radius;
+        // The trimming below is conservative by this margin; the r² test is exact.
+        let margin = 1e-9 * self.support_radius;
         let position = positions[i];
-        let cell = self.cell_of[i] as usize;
-        let range = self.stencil_start[cell] as usize..self.stencil_start[cell + 1] as usize;
-        for &(neighbour_cell, shift) in &self.stencil[range] {
-            let start = self.cell_start[neighbour_cell as usize] as usize;
-            let end = self.cell_start[neighbour_cell as usize + 1] as usize;
-            let image = position - shift;
-            for &j in &self.sorted[start..end] {
-                let offset = image - positions[j as usize];
-                let distance_squared = offset.norm_squared();
-                if distance_squared < support_squared {
-                    visit(j as usize, offset, distance_squared);
+        let sorted = &self.sorted[..];
+        let cell_start = &self.cell_start[..];
+        let mut remaining = self.cell_of[i];
+        let mut home = [0usize; D];
+        for axis in (1..D).rev() {
+            let stride = self.stride[axis] as u32;
+            home[axis] = (remaining / stride) as usize;
+            remaining %= stride;
+        }
+        home[0] = remaining as usize;
+        // Phase 1: the candidate ranges of every stencil row, with no unpredictable branch,
+        // so the rows' latency chains (gap → sqrt → cell → cell_start) overlap.
+        let mut ranges = [(0u32, 0u32); MAX_RANGES];
+        let mut images = [Vector::<D>::zeros(); MAX_RANGES];
+        let mut range_count = 0usize;
+        // Odometer over the stencil rows: one entry per axis ≥ 1.
+        let mut slot = [0usize; D];
+        let runs = &self.axis_runs[home[0]];
+        'rows: loop {
+            let mut row_base = 0usize;
+            let mut row_shift = Vector::<D>::zeros();
+            let mut gap_squared = 0.0;
+            for axis in 1..D {
+                let entry = self.axis_stencils[axis][home[axis]].entries[slot[axis]];
+                let cell = entry.cell as usize;
+                row_base += cell * self.stride[axis];
+                row_shift[axis] = entry.shift;
+                let gap = (self.gap(position[axis] - entry.shift, axis, cell) - margin).max(0.0);
+                gap_squared += gap * gap;
+            }
+            // A row out of reach gets a negative half width, hence an empty range.
+            let half_width = (support_squared - gap_squared).max(0.0).sqrt() + margin
+                - if gap_squared < support_squared {
+                    0.0
+                } else {
+                    4.0 * self.support_radius
+                };
+            for run in &runs.runs[..runs.count as usize] {
+                let image_x = position[0] - run.shift;
+                let first = self
+                    .coordinate(image_x - half_width, 0)
+                    .max(run.first as usize);
+                let last = self
+                    .coordinate(image_x + half_width, 0)
+                    .min(run.end as usize - 1);
+                let start = cell_start[row_base + first];
+                let end = cell_start[row_base + last + 1].max(start);
+                let mut shift = row_shift;
+                shift[0] = run.shift;
+                let slot = range_count & (MAX_RANGES - 1);
+                ranges[slot] = (start, end);
+                images[slot] = position - shift;
+                range_count += 1;
+            }
+            // Next row.
+            let mut axis = 1;
+            loop {
+                if axis >= D {
+                    break 'rows;
                 }
+                slot[axis] += 1;
+                if slot[axis] < self.axis_stencils[axis][home[axis]].count as usize {
+                    break;
+                }
+                slot[axis] = 0;
+                axis += 1;
             }
         }
+        // Phase 2: test the candidates without a branch each (a hit advances the cursor).
+        let mut count = 0usize;
+        for r in 0..range_count.min(MAX_RANGES) {
+            let (start, end) = ranges[r];
+            let image = images[r];
+            let mut k = start as usize;
+            let end = end as usize;
+            while k < end {
+                if count + (end - k).min(CAPACITY) > CAPACITY {
+                    visit(
+                        &buffer.index[..count],
+                        &buffer.offset[..count],
+                        &buffer.distance_squared[..count],
+                    );
+                    count = 0;
+                }
+                let stop = end.min(k + CAPACITY - count);
+                for &j in &sorted[k..stop] {
+                    let offset = image - positions[j as usize];
+                    let distance_squared = offset.norm_squared();
+                    let slot = count & (CAPACITY - 1);
+                    buffer.index[slot] = j;
+                    buffer.offset[slot] = offset;
+                    buffer.distance_squared[slot] = distance_squared;
+                    count += (distance_squared < support_squared) as usize;
+                }
+                k = stop;
+            }
+        }
+        if count > 0 {
+            visit(
+                &buffer.index[..count],
+                &buffer.offset[..count],
+                &buffer.distance_squared[..count],
+            );
+        }
     }
+}
+
+/// Scratch for [`NeighborGrid::for_each_neighbor_buffered`]: one particle's neighbours
+/// (index, r_ij, r²). Kept by the caller across particles so it is initialised once.
+#[derive(Debug, Clone)]
+pub(crate) struct NeighborBuffer<const D: usize, const CAPACITY: usize> {
+    index: [u32; CAPACITY],
+    offset: [Vector<D>; CAPACITY],
+    distance_squared: [f64; CAPACITY],
+}
+
+impl<const D: usize, const CAPACITY: usize> NeighborBuffer<D, CAPACITY> {
+    /// An empty buffer.
+    pub(crate) fn new() -> Self {
+        Self {
+            index: [0; CAPACITY],
+            offset: [Vector::<D>::zeros(); CAPACITY],
+            distance_squared: [0.0; CAPACITY],
+        }
+    }
+}
+
+/// The stencil's cell coordinates along `axis` for cell coordinate `coordinate`, with the
+/// periodic shift of each (the neighbour's image is at x_j + shift).
+fn axis_stencil<const D: usize>(
+    domain: &Domain<D>,
+    cells_per_axis: &[usize; D],
+    axis: usize,
+    coordinate: usize,
+    reach: usize,
+) -> AxisStencil {
+    let mut stencil = AxisStencil {
+        entries: [AxisEntry {
+            cell: 0,
+            shift: 0.0,
+        }; MAX_ENTRIES],
+        count: 0,
+    };
+    let count = cells_per_axis[axis] as i64;
+    let reach = reach as i64;
+    for offset in -reach..=reach {
+        let mut k = coordinate as i64 + offset;
+        let mut shift = 0.0;
+        if k < 0 || k >= count {
+            if !domain.periodic[axis] {
+                continue;
+            }
+            let length = domain.length(axis);
+            if k < 0 {
+                k += count;
+                shift = -length;
+            } else {
+                k -= count;
+                shift = length;
+            }
+        }
+        stencil.entries[stencil.count as usize] = AxisEntry {
+            cell: k as u32,
+            shift,
+        };
+        stencil.count += 1;
+    }
+    stencil
+}
+
+/// Merges consecutive stencil cells with the same shift into runs.
+fn runs_of(stencil: &AxisStencil) -> AxisRuns {
+    let empty = Run {
+        first: 0,
+        end: 0,
+        shift: 0.0,
+    };
+    let mut runs = AxisRuns {
+        runs: [empty; 3],
+        count: 0,
+    };
+    for entry in &stencil.entries[..stencil.count as usize] {
+        if runs.count > 0 {
+            let last = &mut runs.runs[runs.count as usize - 1];
+            if last.shift == entry.shift && last.end == entry.cell {
+                last.end += 1;
+                continue;
+            }
+        }
+        runs.runs[runs.count as usize] = Run {
+            first: entry.cell,
+            end: entry.cell + 1,
+            shift: entry.shift,
+        };
+        runs.count += 1;
+    }
+    runs
 }
 
 #[cfg(test)]

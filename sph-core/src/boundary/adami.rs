@@ -84,10 +84,12 @@ pub fn extrapolate_wall_values<const D: usize, K: Kernel<D>>(
             continue;
         }
         let values = scratch[i];
-        let density = eos.density_from_pressure(values.pressure, state.energy[i]);
-        fields.pressure[i] = values.pressure;
+        // A wall must not pull fluid in where the fluid's own equation cannot (clipped Tait).
+        let pressure = eos.apply_pressure_floor(values.pressure);
+        let density = eos.density_from_pressure(pressure, state.energy[i]);
+        fields.pressure[i] = pressure;
         fields.density[i] = density;
-        fields.pressure_over_density_squared[i] = values.pressure / (density * density);
+        fields.pressure_over_density_squared[i] = pressure / (density * density);
         fields.sound_speed[i] = eos.sound_speed(density, state.energy[i]);
         fields.viscous_velocity[i] = values.viscous_velocity;
     }

@@ -47,6 +47,16 @@ impl EquationOfState {
         }
     }
 
+    /// Applies the equation's pressure floor to a pressure obtained otherwise (an extrapolated
+    /// wall pressure): clipped Tait keeps it ≥ 0, the others leave it as it is.
+    #[inline]
+    pub fn apply_pressure_floor(&self, pressure: f64) -> f64 {
+        match self {
+            EquationOfState::TaitNonNegative(_) => pressure.max(0.0),
+            _ => pressure,
+        }
+    }
+
     /// Local sound speed, m/s.
     #[inline]
     pub fn sound_speed(&self, density: f64, energy: f64) -> f64 {

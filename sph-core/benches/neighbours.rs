@@ -1,0 +1,56 @@
+//! Neighbour grid: rebuild, and a full query sweep (every particle's neighbours visited).
+
+mod common;
+
+use common::{per_axis, periodic_box, standard_terms};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use sph_core::Vector;
+use sph_core::model::DensityMethod;
+use std::hint::black_box;
+
+fn bench_grid<const D: usize>(c: &mut Criterion, label: &str, target: usize) {
+    let mut scene = periodic_box::<D, _>(
+        per_axis::<D>(target),
+        standard_terms(),
+        DensityMethod::Continuity,
+    );
+    let positions: Vec<Vector<D>> = scene.particles.position.clone();
+    let n = positions.len();
+    let pairs = common::directed_pairs(&mut scene);
+    let grid = scene.model.grid_mut();
+    grid.rebuild(&positions);
+    let mut group = c.benchmark_group(format!("neighbours/{label}"));
+    group.throughput(Throughput::Elements(n as u64));
+    group.bench_function("rebuild", |b| {
+        b.iter(|| grid.rebuild(black_box(&positions)))
+    });
+    // The sweep's throughput is in directed pairs found (self pairs excluded).
+    group.throughput(Throughput::Elements(pairs));
+    group.bench_function("query_sweep", |b| {
+        b.iter(|| {
+            let mut found = 0usize;
+            let mut checksum = 0.0;
+            for i in 0..n {
+                grid.for_each_neighbor(i, &positions, |_, _, r2| {
+                    found += 1;
+                    checksum += r2;
+                });
+            }
+            (found, checksum)
+        })
+    });
+    group.finish();
+}
+
+fn neighbours(c: &mut Criterion) {
+    bench_grid::<2>(c, "2d/n1e4", 10_000);
+    bench_grid::<2>(c, "2d/n1e5", 100_000);
+    bench_grid::<3>(c, "3d/n1e4", 10_000);
+    if common::large() {
+        bench_grid::<2>(c, "2d/n1e6", 1_000_000);
+        bench_grid::<3>(c, "3d/n1e5", 100_000);
+    }
+}
+
+criterion_group!(benches, neighbours);
+criterion_main!(benches);

@@ -1,0 +1,49 @@
+//! The two pair passes of a kick-drift-kick step, in directed pair interactions per second:
+//! the density pass (`density_rates`: grid rebuild + continuity) and the force pass
+//! (`rates_at_same_positions`: EOS + pressure gradient + Morris viscosity + continuity).
+
+mod common;
+
+use common::{per_axis, periodic_box, pool, standard_terms};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use sph_core::integrator::{RateModel, view};
+use sph_core::model::DensityMethod;
+use sph_core::terms::ParticleRate;
+
+fn bench_passes<const D: usize>(c: &mut Criterion, label: &str, target: usize) {
+    let mut scene = periodic_box::<D, _>(
+        per_axis::<D>(target),
+        standard_terms(),
+        DensityMethod::Continuity,
+    );
+    let pairs = common::directed_pairs(&mut scene);
+    let mut group = c.benchmark_group(format!("passes/{label}"));
+    group.throughput(Throughput::Elements(pairs));
+    for threads in [1, 2] {
+        // The pool is entered inside each iteration: criterion's state is not `Send`.
+        let pool = pool(threads);
+        let mut density_rates: Vec<f64> = Vec::new();
+        let mut rates: Vec<ParticleRate<D>> = Vec::new();
+        let particles = &scene.particles;
+        let model = &mut scene.model;
+        group.bench_function(format!("density/{threads}t"), |b| {
+            b.iter(|| pool.install(|| model.density_rates(view(particles), &mut density_rates)))
+        });
+        model.density_rates(view(particles), &mut density_rates);
+        group.bench_function(format!("force/{threads}t"), |b| {
+            b.iter(|| pool.install(|| model.rates_at_same_positions(view(particles), &mut rates)))
+        });
+    }
+    group.finish();
+}
+
+fn passes(c: &mut Criterion) {
+    bench_passes::<2>(c, "2d/n1e5", 100_000);
+    bench_passes::<3>(c, "3d/n1e4", 10_000);
+    if common::large() {
+        bench_passes::<2>(c, "2d/n1e6", 1_000_000);
+    }
+}
+
+criterion_group!(benches, passes);
+criterion_main!(benches);
