@@ -85,7 +85,7 @@ fn three_dimensional_slab_matches_the_series_like_the_plane_channel() {
 
 #[test]
 fn couette_error_table_snapshot() {
-    let runs: Vec<_> = ["adami", "adami-growing", "lammps"]
+    let runs: Vec<_> = ["adami", "adami-wendland-c2", "adami-growing", "lammps"]
         .iter()
         .flat_map(|scheme| [10, 20, 40].map(|n| channel_run(CASE, scheme, n, 2)))
         .collect();

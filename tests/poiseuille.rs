@@ -45,6 +45,19 @@ fn growing_smoothing_ratio_keeps_cutting_the_steady_error() {
 }
 
 #[test]
+fn wendland_c2_at_fixed_ratio_stalls_at_its_lattice_viscous_floor() {
+    // Lattice sums (independent of any solver) put the Morris operator of Wendland C2 at
+    // h = 1.3 Δx, η² = 1e-4 h², 2.6 % low; the steady Poiseuille error equals that offset.
+    let errors: Vec<f64> = [10, 20, 40]
+        .iter()
+        .map(|&n| velocity_error(&channel_run(CASE, "adami-wendland-c2", n, 2), 1.125))
+        .collect();
+    let floor = 0.026;
+    assert!((0.8 * floor..=1.5 * floor).contains(&errors[2]), "steady errors {errors:?} vs floor {floor}");
+    assert!(errors[1] / errors[2] < 1.5, "no stall: {errors:?}");
+}
+
+#[test]
 fn lammps_walls_error_is_first_order_from_wall_slip() {
     let resolutions = [10, 20, 40];
     let spacings: Vec<f64> = resolutions.iter().map(|n| 1e-3 / *n as f64).collect();
@@ -72,7 +85,7 @@ fn three_dimensional_slab_matches_the_series_like_the_plane_channel() {
 
 #[test]
 fn poiseuille_error_table_snapshot() {
-    let runs: Vec<_> = ["adami", "adami-growing", "lammps"]
+    let runs: Vec<_> = ["adami", "adami-wendland-c2", "adami-growing", "lammps"]
         .iter()
         .flat_map(|scheme| [10, 20, 40].map(|n| channel_run(CASE, scheme, n, 2)))
         .collect();

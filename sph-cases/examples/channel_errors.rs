@@ -11,6 +11,22 @@ fn main() {
     let scheme = match args.get(2).map(|s| s.as_str()) {
         Some("lammps") => Scheme::lammps(),
         Some("growing") => Scheme::adami_growing(),
+        Some("wendland") => Scheme {
+            name: "w".into(),
+            kernel: sph_core::kernel::KernelChoice::WendlandC2,
+            smoothing_ratio: sph_cases::scheme::SmoothingRatio::Fixed(1.3),
+            ..Scheme::adami()
+        },
+        Some("wendland-growing") => Scheme {
+            name: "wg".into(),
+            kernel: sph_core::kernel::KernelChoice::WendlandC2,
+            smoothing_ratio: sph_cases::scheme::SmoothingRatio::Growing {
+                base: 1.3,
+                reference_resolution: 10,
+                exponent: 1.0 / 3.0,
+            },
+            ..Scheme::adami()
+        },
         _ => Scheme::adami(),
     };
     let resolutions: Vec<usize> = args

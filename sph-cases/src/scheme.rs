@@ -90,18 +90,46 @@ impl Scheme {
         }
     }
 
-    /// The accurate scheme with h/Δx growing as (N/10)^(1/4) from 1.0 at N = 10.
-    pub fn adami_growing() -> Self {
+    /// The common choice that shows the fixed-ratio floor: Wendland C2 at h = 1.3 Δx with Adami
+    /// walls. Its viscous operator on a sliding lattice is 2.6 % low with η² = 1e-4 h² (lattice
+    /// sums, the issue "sph-cases"), so its error stalls there however fine the particles.
+    pub fn wendland_fixed() -> Self {
         Self {
-            name: "adami-quintic-growing".into(),
-            smoothing_ratio: SmoothingRatio::Growing {
-                base: 1.0,
-                reference_resolution: 10,
-                exponent: 0.25,
-            },
+            name: "adami-wendland-c2".into(),
+            kernel: KernelChoice::WendlandC2,
+            smoothing_ratio: SmoothingRatio::Fixed(1.3),
             ..Self::adami()
         }
     }
+
+    /// How to get under the floor: the same Wendland C2 with h/Δx growing as (N/10)^(1/3) from
+    /// 1.3 at N = 10 (1.64 at 20, 2.06 at 40), so the neighbour count grows with resolution.
+    pub fn adami_growing() -> Self {
+        Self {
+            name: "adami-wendland-c2-growing".into(),
+            smoothing_ratio: SmoothingRatio::Growing {
+                base: 1.3,
+                reference_resolution: 10,
+                exponent: 1.0 / 3.0,
+            },
+            ..Self::wendland_fixed()
+        }
+    }
+
+    /// The presets by name: `lammps`, `adami`, `adami-wendland-c2`, `adami-growing`.
+    pub fn preset(name: &str) -> Option<Self> {
+        match name {
+            "lammps" | "lammps-walls" => Some(Self::lammps()),
+            "adami" | "adami-quintic" => Some(Self::adami()),
+            "adami-wendland-c2" | "wendland-fixed" => Some(Self::wendland_fixed()),
+            "adami-growing" | "adami-wendland-c2-growing" => Some(Self::adami_growing()),
+            _ => None,
+        }
+    }
+
+    /// Names accepted by [`Scheme::preset`].
+    pub const PRESET_NAMES: [&'static str; 4] =
+        ["lammps", "adami", "adami-wendland-c2", "adami-growing"];
 
     /// Whether this scheme reproduces the LAMMPS set-up (fixed step 0.15 Δx²/ν as the deck).
     pub fn is_lammps(&self) -> bool {

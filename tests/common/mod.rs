@@ -20,12 +20,7 @@ pub fn lammps_block_times() -> Vec<f64> {
 
 /// The scheme preset by name.
 pub fn scheme(name: &str) -> Scheme {
-    match name {
-        "lammps" => Scheme::lammps(),
-        "adami" => Scheme::adami(),
-        "adami-growing" => Scheme::adami_growing(),
-        other => panic!("no scheme preset {other}"),
-    }
+    Scheme::preset(name).unwrap_or_else(|| panic!("no scheme preset {name}"))
 }
 
 /// The channel case by name, sampled at the Morris times (the LAMMPS scheme additionally at
