@@ -197,6 +197,7 @@ impl ChannelFlow {
         scheme: &Scheme,
     ) -> Result<CaseRun, ConfigError> {
         self.validate(resolution)?;
+        scheme.validate(resolution)?;
         let spacing = self.width / resolution as f64;
         let smoothing_length = scheme.smoothing_ratio.at(resolution) * spacing;
         with_kernel::<D, _>(

@@ -1,6 +1,7 @@
 //! `Scheme`: the numerical choices of a run — kernel, h/Δx, walls, integrator, density method,
 //! viscosity regularisation and time-step factor.
 
+use sph_core::ConfigError;
 use sph_core::boundary::WallTreatment;
 use sph_core::integrator::IntegratorChoice;
 use sph_core::kernel::KernelChoice;
@@ -131,6 +132,29 @@ impl Scheme {
     pub const PRESET_NAMES: [&'static str; 4] =
         ["lammps", "adami", "adami-wendland-c2", "adami-growing"];
 
+    /// Rejects choices that cannot run at `resolution`: h/Δx outside [0.5, 4], a negative
+    /// viscosity regularisation, a non-positive time-step scale.
+    pub fn validate(&self, resolution: usize) -> Result<(), ConfigError> {
+        let ratio = self.smoothing_ratio.at(resolution);
+        ConfigError::require_in_range(
+            "scheme.smoothing_ratio (h/Δx)",
+            ratio,
+            0.5,
+            4.0,
+            "use 1.0 for the quintic spline, 1.2–2.0 for Wendland kernels, 1.3 for Lucy",
+        )?;
+        ConfigError::require_non_negative(
+            "scheme.viscosity_regularisation (η²/h²)",
+            self.viscosity_regularisation,
+            "use 1e-4 (accurate) or 0.01 (Morris 1997); 0 reproduces LAMMPS",
+        )?;
+        ConfigError::require_positive(
+            "scheme.time_step_scale",
+            self.time_step_scale,
+            "use 1 for the default factors; smaller is safer",
+        )
+    }
+
     /// Whether this scheme reproduces the LAMMPS set-up (fixed step 0.15 Δx²/ν as the deck).
     pub fn is_lammps(&self) -> bool {
         self.integrator == IntegratorChoice::LammpsVerlet
@@ -151,5 +175,41 @@ impl Scheme {
             self.integrator.name(),
             self.viscosity_regularisation
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn smoothing_ratio_out_of_range_is_rejected_with_its_name_value_and_fix() {
+        let scheme = Scheme {
+            smoothing_ratio: SmoothingRatio::Fixed(7.0),
+            ..Scheme::adami()
+        };
+        let error = scheme.validate(20).unwrap_err();
+        let message = error.to_string();
+        assert!(message.contains("h/Δx"), "{message}");
+        assert!(message.contains('7'), "{message}");
+        assert!(message.contains("[0.5, 4]"), "{message}");
+        assert!(message.contains("fix:"), "{message}");
+    }
+
+    #[test]
+    fn every_preset_is_valid_at_the_study_resolutions() {
+        for name in Scheme::PRESET_NAMES {
+            let scheme = Scheme::preset(name).unwrap();
+            for resolution in [10, 20, 40, 80, 160] {
+                scheme.validate(resolution).unwrap();
+            }
+        }
+    }
+
+    #[test]
+    fn growing_ratio_raises_the_neighbour_count_with_resolution() {
+        let growing = Scheme::adami_growing().smoothing_ratio;
+        assert!((growing.at(10) - 1.3).abs() < 1e-12);
+        assert!(growing.at(20) > growing.at(10) && growing.at(40) > growing.at(20));
     }
 }

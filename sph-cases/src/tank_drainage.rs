@@ -138,6 +138,7 @@ impl TankDrainage {
     /// Runs the drainage in 2D with `resolution` particles across the tank width.
     pub fn run(&self, resolution: usize, scheme: &Scheme) -> Result<CaseRun, ConfigError> {
         self.validate(resolution)?;
+        scheme.validate(resolution)?;
         let spacing = self.tank_width / resolution as f64;
         let smoothing_length = scheme.smoothing_ratio.at(resolution) * spacing;
         with_kernel::<2, _>(
