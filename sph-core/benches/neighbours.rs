@@ -1,4 +1,6 @@
-//! Neighbour grid: rebuild, and a full query sweep (every particle's neighbours visited).
+//! Neighbour search: grid rebuild, a full query sweep of the grid (every particle's neighbours
+//! visited through the public `for_each_neighbor`), and a rebuild of the model's neighbour
+//! list (support + skin), which the pair passes reuse until a particle moved skin/2.
 
 mod common;
 
@@ -17,10 +19,13 @@ fn bench_grid<const D: usize>(c: &mut Criterion, label: &str, target: usize) {
     let positions: Vec<Vector<D>> = scene.particles.position.clone();
     let n = positions.len();
     let pairs = common::directed_pairs(&mut scene);
-    let grid = scene.model.grid_mut();
-    grid.rebuild(&positions);
     let mut group = c.benchmark_group(format!("neighbours/{label}"));
     group.throughput(Throughput::Elements(n as u64));
+    group.bench_function("list_rebuild", |b| {
+        b.iter(|| scene.model.rebuild_neighbour_list(black_box(&positions)))
+    });
+    let grid = scene.model.grid_mut();
+    grid.rebuild(&positions);
     group.bench_function("rebuild", |b| {
         b.iter(|| grid.rebuild(black_box(&positions)))
     });

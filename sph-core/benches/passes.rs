@@ -1,6 +1,8 @@
 //! The two pair passes of a kick-drift-kick step, in directed pair interactions per second:
-//! the density pass (`density_rates`: grid rebuild + continuity) and the force pass
-//! (`rates_at_same_positions`: EOS + pressure gradient + Morris viscosity + continuity).
+//! the density pass (`density_rates`: continuity) and the force pass (`rates_at_same_positions`:
+//! EOS + pressure gradient + Morris viscosity + continuity). Both run over the model's
+//! neighbour list, which stays valid here (the positions do not move); its rebuild is in the
+//! `neighbours` bench.
 
 mod common;
 

@@ -1,5 +1,12 @@
 //! `Model<D, K, T>`: a scene's physics — kernel `K`, pair terms `T`, equation of state, density
 //! method, wall treatment and body force — and the one function that evaluates its rates.
+//!
+//! The pair passes (density, walls, forces) run over the model's own neighbour list with a
+//! skin ([`neighbor_list`]), rebuilt only when some particle moved more than half the skin:
+//! a kick-drift-kick step evaluates its density and force passes at the same positions, and
+//! channel flows barely move between steps, so the search is paid rarely instead of per pass.
+
+mod neighbor_list;
 
 use rayon::prelude::*;
 
@@ -9,9 +16,10 @@ use crate::equation_of_state::EquationOfState;
 use crate::error::ConfigError;
 use crate::integrator::{RateModel, StateView};
 use crate::kernel::Kernel;
-use crate::neighbor_grid::{Domain, NeighborBuffer, NeighborGrid};
+use crate::neighbor_grid::{Domain, NeighborGrid};
 use crate::particles::ParticleKind;
 use crate::terms::{Pair, PairTerm, ParticleFields, ParticleRate};
+use neighbor_list::{HitBuffer, NeighborList};
 
 /// How density is obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
@@ -50,6 +58,7 @@ pub struct Model<const D: usize, K: Kernel<D>, T: PairTerm<D>> {
     /// Everything else.
     pub settings: ModelSettings<D>,
     grid: NeighborGrid<D>,
+    list: NeighborList<D>,
     fields: ParticleFields<D>,
     wall_scratch: Vec<adami::WallValues<D>>,
 }
@@ -90,11 +99,13 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
             "give c_v in J/(kg K); 1 when there is no energy equation",
         )?;
         let grid = NeighborGrid::new(domain, kernel.support_radius())?;
+        let list = NeighborList::new(domain, kernel.support_radius())?;
         Ok(Self {
             kernel,
             terms,
             settings,
             grid,
+            list,
             fields: ParticleFields::default(),
             wall_scratch: Vec::new(),
         })
@@ -105,7 +116,8 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
         &self.fields
     }
 
-    /// The neighbour grid (rebuilt at every evaluation).
+    /// The neighbour grid of support-sized reach, rebuilt by [`Model::mean_neighbour_count`]
+    /// and by the simulation's reordering (the pair passes use the model's neighbour list).
     pub fn grid(&self) -> &NeighborGrid<D> {
         &self.grid
     }
@@ -113,6 +125,35 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
     /// Mutable grid access, for reordering particles by cell.
     pub fn grid_mut(&mut self) -> &mut NeighborGrid<D> {
         &mut self.grid
+    }
+
+    /// Follows a reordering or removal of the particles ([`crate::Particles::gather`] with
+    /// the same `indices`): the neighbour list is remapped instead of rebuilt. Not calling it
+    /// is safe too (the list notices that particles moved and rebuilds).
+    pub fn gather(&mut self, indices: &[u32]) {
+        self.list.gather(indices);
+    }
+
+    /// How often the neighbour list was built so far (it is reused while no particle has
+    /// moved more than half its skin).
+    pub fn neighbour_list_builds(&self) -> u64 {
+        self.list.builds()
+    }
+
+    /// Rebuilds the neighbour list at `positions` now (benches; the passes rebuild it by
+    /// themselves when a particle moved more than half the skin).
+    pub fn rebuild_neighbour_list(&mut self, positions: &[Vector<D>]) {
+        self.list.rebuild(positions);
+    }
+
+    /// The neighbour list's skin: it holds the pairs within support + skin at its build, m.
+    pub fn neighbour_list_skin(&self) -> f64 {
+        self.list.skin()
+    }
+
+    /// Directed pairs the neighbour list holds (candidates within support + skin).
+    pub fn neighbour_list_len(&self) -> usize {
+        self.list.candidate_count()
     }
 
     /// The domain.
@@ -149,6 +190,7 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
         fields.density.resize(n, 0.0);
         fields.pressure.resize(n, 0.0);
         fields.pressure_over_density_squared.resize(n, 0.0);
+        fields.inverse_density.resize(n, 0.0);
         fields.sound_speed.resize(n, 0.0);
         fields.viscous_velocity.clear();
         fields.viscous_velocity.extend_from_slice(state.velocity);
@@ -157,29 +199,33 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
         match self.settings.density_method {
             DensityMethod::Continuity => fields.density.copy_from_slice(state.density),
             DensityMethod::Summation => {
-                let grid = &self.grid;
+                let list = &self.list;
                 let kernel = &self.kernel;
                 let positions = state.position;
                 let mass = &state.mass[..positions.len()];
+                let self_weight = kernel.value(0.0);
                 fields
                     .density
                     .par_iter_mut()
                     .enumerate()
                     .with_min_len(256)
-                    .for_each_init(PairBuffer::<D>::new, |buffer, (i, density)| {
-                        let mut sum = 0.0;
-                        grid.for_each_neighbor_buffered(
+                    .for_each_init(HitBuffer::default, |hits, (i, density)| {
+                        // Self first, then the neighbours in ascending index.
+                        let neighbours = list.with_neighbors(
                             i,
                             positions,
-                            buffer,
-                            |indices, _, squared| {
-                                for k in 0..indices.len() {
-                                    sum +=
-                                        mass[indices[k] as usize] * kernel.value(squared[k].sqrt());
-                                }
+                            hits,
+                            |squared| kernel.value(squared.sqrt()),
+                            |indices, _, _, weights| {
+                                let items = MassWeights {
+                                    indices,
+                                    weights,
+                                    mass,
+                                };
+                                lane_sum(indices.len(), 0.0, &items)
                             },
                         );
-                        *density = sum;
+                        *density = mass[i] * self_weight + neighbours;
                     });
             }
         }
@@ -191,17 +237,19 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
             .par_iter_mut()
             .zip(fields.pressure_over_density_squared.par_iter_mut())
             .zip(fields.sound_speed.par_iter_mut())
+            .zip(fields.inverse_density.par_iter_mut())
             .zip(fields.density.par_iter().zip(state.energy.par_iter()))
             .with_min_len(4096)
             .for_each(
                 |(
-                    ((pressure, pressure_over_density_squared), sound_speed),
+                    (((pressure, pressure_over_density_squared), sound_speed), inverse_density),
                     (&density, &energy),
                 )| {
                     let p = eos.pressure(density, energy);
                     *pressure = p;
                     *pressure_over_density_squared = p / (density * density);
                     *sound_speed = eos.sound_speed(density, energy);
+                    *inverse_density = 1.0 / density;
                 },
             );
         if self.terms.needs_temperature() {
@@ -214,14 +262,19 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
 
         // Wall values.
         if self.settings.wall_treatment == WallTreatment::Adami {
-            adami::extrapolate_wall_values(
-                &self.grid,
+            adami::extrapolate_wall_values_with(
+                &self.list,
                 &self.kernel,
                 state,
                 &self.settings,
                 fields,
                 &mut self.wall_scratch,
             );
+            for i in 0..n {
+                if state.kind[i] == ParticleKind::Wall {
+                    fields.inverse_density[i] = 1.0 / fields.density[i];
+                }
+            }
         }
     }
 }
@@ -229,48 +282,33 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
 impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
     /// One evaluation, in stage order: neighbour search → density → pressure → wall values →
     /// pair terms → body force.
-    fn evaluate(
-        &mut self,
-        state: StateView<'_, D>,
-        rates: &mut Vec<ParticleRate<D>>,
-        rebuild_neighbours: bool,
-    ) {
+    fn evaluate(&mut self, state: StateView<'_, D>, rates: &mut Vec<ParticleRate<D>>) {
         let n = state.position.len();
-        // 1. Neighbour search.
-        if rebuild_neighbours {
-            self.grid.rebuild(state.position);
-        }
+        // 1. Neighbour search: reuse the list unless a particle moved more than skin/2.
+        self.list.update(state.position);
         // 2–4. Density, pressure, wall values.
         self.compute_fields(&state);
         // 5. Pair terms (gather: each particle writes only its own rates).
         rates.resize(n, ParticleRate::default());
-        let grid = &self.grid;
+        let list = &self.list;
         let kernel = &self.kernel;
         let terms = &self.terms;
         let fields = &self.fields;
         let settings = &self.settings;
-        let smoothing_length = kernel.smoothing_length();
         let adami = settings.wall_treatment == WallTreatment::Adami;
         rates
             .par_iter_mut()
             .enumerate()
             .with_min_len(256)
-            .for_each_init(PairBuffer::<D>::new, |buffer, (i, rate)| {
-                let mut sum = ParticleRate::default();
+            .for_each_init(HitBuffer::default, |hits, (i, rate)| {
                 let is_fluid = state.kind[i] == ParticleKind::Fluid;
-                if is_fluid || !adami {
-                    let visit = |pair: &Pair<D>| terms.accumulate(pair, &mut sum);
-                    for_each_pair(
-                        grid,
-                        kernel,
-                        &state,
-                        fields,
-                        smoothing_length,
-                        i,
-                        buffer,
-                        visit,
-                    );
-                }
+                let mut sum = if is_fluid || !adami {
+                    sum_over_pairs::<D, K, T, ParticleRate<D>>(
+                        list, kernel, terms, &state, fields, i, hits,
+                    )
+                } else {
+                    ParticleRate::default()
+                };
                 // 6. Body force on the fluid; walls are never accelerated.
                 if is_fluid {
                     sum.acceleration += settings.body_force;
@@ -283,58 +321,196 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
     }
 }
 
-/// Neighbours buffered per particle in the pair passes (more are handed over in batches).
-const PAIR_BUFFER: usize = 256;
+/// Independent partial sums per particle in the pair loops: neighbour k adds to lane k mod
+/// `LANES`, and the lanes are added in a fixed tree at the end. This breaks the chain of
+/// dependent additions (several terms add to the same acceleration per pair) and lets the
+/// compiler run lanes side by side. The order depends only on the neighbours' ascending
+/// indices, so it is the same for any thread count and any neighbour-list history.
+const LANES: usize = 4;
 
-/// Per-task scratch of the pair passes.
-type PairBuffer<const D: usize> = NeighborBuffer<D, PAIR_BUFFER>;
+/// A partial sum of the pair loops.
+trait PartialSum: Copy {
+    /// The empty sum.
+    fn plus_identity() -> Self;
+    /// The sum of two partial sums.
+    fn plus(self, other: Self) -> Self;
+}
 
-/// Calls `visit` with the [`Pair`] of particle `i` and each neighbour `j ≠ i`.
+impl PartialSum for f64 {
+    #[inline(always)]
+    fn plus_identity() -> Self {
+        0.0
+    }
+    #[inline(always)]
+    fn plus(self, other: Self) -> Self {
+        self + other
+    }
+}
+
+impl<const D: usize> PartialSum for ParticleRate<D> {
+    #[inline(always)]
+    fn plus_identity() -> Self {
+        ParticleRate::default()
+    }
+    #[inline(always)]
+    fn plus(self, other: Self) -> Self {
+        ParticleRate {
+            acceleration: self.acceleration + other.acceleration,
+            density_rate: self.density_rate + other.density_rate,
+            energy_rate: self.energy_rate + other.energy_rate,
+        }
+    }
+}
+
+/// Item k of a lane sum (a trait, not a closure, so that it is inlined at every unrolled
+/// call site).
+trait LaneItem<R> {
+    /// Adds item k to `sum`.
+    fn add(&self, k: usize, sum: &mut R);
+}
+
+/// Σₖ over `count` items, item k added to lane k mod [`LANES`], the lanes then summed
+/// pairwise: ((l0 + l1) + (l2 + l3)).
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn for_each_pair<const D: usize, K: Kernel<D>, F: FnMut(&Pair<D>)>(
-    grid: &NeighborGrid<D>,
+fn lane_sum<R: PartialSum, A: LaneItem<R>>(count: usize, zero: R, items: &A) -> R {
+    let mut lanes = [zero; LANES];
+    let full = count - count % LANES;
+    let mut base = 0;
+    while base < full {
+        for (lane, sum) in lanes.iter_mut().enumerate() {
+            items.add(base + lane, sum);
+        }
+        base += LANES;
+    }
+    for (lane, sum) in lanes.iter_mut().enumerate().take(count - full) {
+        items.add(full + lane, sum);
+    }
+    let mut width = 1;
+    while width < LANES {
+        let mut k = 0;
+        while k < LANES {
+            lanes[k] = lanes[k].plus(lanes[k + width]);
+            k += 2 * width;
+        }
+        width *= 2;
+    }
+    lanes[0]
+}
+
+/// Summation density: item k is mⱼ W(rᵢⱼ) of neighbour k.
+struct MassWeights<'a> {
+    indices: &'a [u32],
+    weights: &'a [f64],
+    mass: &'a [f64],
+}
+
+impl LaneItem<f64> for MassWeights<'_> {
+    #[inline(always)]
+    fn add(&self, k: usize, sum: &mut f64) {
+        *sum += self.mass[self.indices[k] as usize] * self.weights[k];
+    }
+}
+
+/// What a pass adds per pair: all terms ([`ParticleRate`]) or the density terms (f64).
+trait PairSum<const D: usize, T: PairTerm<D>>: PartialSum {
+    /// Adds the pair's contribution.
+    fn accumulate(terms: &T, pair: &Pair<D>, sum: &mut Self);
+}
+
+impl<const D: usize, T: PairTerm<D>> PairSum<D, T> for ParticleRate<D> {
+    #[inline(always)]
+    fn accumulate(terms: &T, pair: &Pair<D>, sum: &mut Self) {
+        terms.accumulate(pair, sum);
+    }
+}
+
+impl<const D: usize, T: PairTerm<D>> PairSum<D, T> for f64 {
+    #[inline(always)]
+    fn accumulate(terms: &T, pair: &Pair<D>, sum: &mut Self) {
+        terms.accumulate_density(pair, sum);
+    }
+}
+
+/// The pairs of particle i with its neighbours, as a lane sum's items.
+struct Pairs<'a, const D: usize, T> {
+    terms: &'a T,
+    i: usize,
+    indices: &'a [u32],
+    offsets: &'a [Vector<D>],
+    squared: &'a [f64],
+    gradient_factors: &'a [f64],
+    velocity_i: Vector<D>,
+    velocity: &'a [Vector<D>],
+    mass: &'a [f64],
+    kind: &'a [ParticleKind],
+    smoothing_length: f64,
+    fields: &'a ParticleFields<D>,
+}
+
+impl<const D: usize, T: PairTerm<D>, R: PairSum<D, T>> LaneItem<R> for Pairs<'_, D, T> {
+    #[inline(always)]
+    fn add(&self, k: usize, sum: &mut R) {
+        let j = self.indices[k] as usize;
+        let pair = Pair {
+            i: self.i,
+            j,
+            offset: self.offsets[k],
+            distance_squared: self.squared[k],
+            gradient_factor: self.gradient_factors[k],
+            velocity_difference: self.velocity_i - self.velocity[j],
+            mass_j: self.mass[j],
+            j_is_fluid: self.kind[j] == ParticleKind::Fluid,
+            smoothing_length: self.smoothing_length,
+            fields: self.fields,
+        };
+        R::accumulate(self.terms, &pair, sum);
+    }
+}
+
+/// Σⱼ of the terms over the [`Pair`]s of particle `i` and each neighbour `j ≠ i` within the
+/// support, in lanes (see [`LANES`]): all terms for `R` = [`ParticleRate`], the density
+/// terms for `R` = f64.
+#[inline(always)]
+fn sum_over_pairs<const D: usize, K: Kernel<D>, T: PairTerm<D>, R: PairSum<D, T>>(
+    list: &NeighborList<D>,
     kernel: &K,
+    terms: &T,
     state: &StateView<'_, D>,
     fields: &ParticleFields<D>,
-    smoothing_length: f64,
     i: usize,
-    buffer: &mut PairBuffer<D>,
-    mut visit: F,
-) {
+    hits: &mut HitBuffer<D>,
+) -> R {
     // Slices of one length, so one bounds check on j covers every array.
     let n = state.position.len();
     let velocity = &state.velocity[..n];
-    let mass = &state.mass[..n];
-    let kind = &state.kind[..n];
-    let velocity_i = velocity[i];
-    grid.for_each_neighbor_buffered(i, state.position, buffer, |indices, offsets, squared| {
-        for k in 0..indices.len() {
-            let j = indices[k] as usize;
-            if j == i {
-                continue;
-            }
-            let distance_squared = squared[k];
-            let pair = Pair {
+    list.with_neighbors(
+        i,
+        state.position,
+        hits,
+        |squared| kernel.gradient_factor(squared.sqrt()),
+        |indices, offsets, squared, gradient_factors| {
+            let pairs = Pairs {
+                terms,
                 i,
-                j,
-                offset: offsets[k],
-                distance_squared,
-                gradient_factor: kernel.gradient_factor(distance_squared.sqrt()),
-                velocity_difference: velocity_i - velocity[j],
-                mass_j: mass[j],
-                j_is_fluid: kind[j] == ParticleKind::Fluid,
-                smoothing_length,
+                indices,
+                offsets,
+                squared,
+                gradient_factors,
+                velocity_i: velocity[i],
+                velocity,
+                mass: &state.mass[..n],
+                kind: &state.kind[..n],
+                smoothing_length: kernel.smoothing_length(),
                 fields,
             };
-            visit(&pair);
-        }
-    });
+            lane_sum(indices.len(), R::plus_identity(), &pairs)
+        },
+    )
 }
 
 impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> RateModel<D> for Model<D, K, T> {
     fn rates(&mut self, state: StateView<'_, D>, rates: &mut Vec<ParticleRate<D>>) {
-        self.evaluate(state, rates, true);
+        self.evaluate(state, rates);
     }
 
     fn rates_at_same_positions(
@@ -342,46 +518,35 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> RateModel<D> for Model<D, K, 
         state: StateView<'_, D>,
         rates: &mut Vec<ParticleRate<D>>,
     ) {
-        self.evaluate(state, rates, false);
+        self.evaluate(state, rates);
     }
 
     /// The density pass alone: neighbour search, then the density terms (continuity, δ-SPH).
     fn density_rates(&mut self, state: StateView<'_, D>, density_rates: &mut Vec<f64>) {
         let n = state.position.len();
-        self.grid.rebuild(state.position);
         density_rates.resize(n, 0.0);
         if self.settings.density_method == DensityMethod::Summation {
             density_rates.iter_mut().for_each(|rate| *rate = 0.0);
             return;
         }
+        self.list.update(state.position);
         self.fields.density.clear();
         self.fields.density.extend_from_slice(state.density);
-        let grid = &self.grid;
+        let list = &self.list;
         let kernel = &self.kernel;
         let terms = &self.terms;
         let fields = &self.fields;
-        let smoothing_length = kernel.smoothing_length();
         let adami = self.settings.wall_treatment == WallTreatment::Adami;
         density_rates
             .par_iter_mut()
             .enumerate()
             .with_min_len(256)
-            .for_each_init(PairBuffer::<D>::new, |buffer, (i, rate)| {
-                let mut sum = 0.0;
-                if state.kind[i] == ParticleKind::Fluid || !adami {
-                    let visit = |pair: &Pair<D>| terms.accumulate_density(pair, &mut sum);
-                    for_each_pair(
-                        grid,
-                        kernel,
-                        &state,
-                        fields,
-                        smoothing_length,
-                        i,
-                        buffer,
-                        visit,
-                    );
-                }
-                *rate = sum;
+            .for_each_init(HitBuffer::default, |hits, (i, rate)| {
+                *rate = if state.kind[i] == ParticleKind::Fluid || !adami {
+                    sum_over_pairs::<D, K, T, f64>(list, kernel, terms, &state, fields, i, hits)
+                } else {
+                    0.0
+                };
             });
     }
 
@@ -394,3 +559,6 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> RateModel<D> for Model<D, K, 
         }
     }
 }
+
+#[cfg(test)]
+mod tests;

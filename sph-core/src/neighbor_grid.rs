@@ -69,6 +69,9 @@ const MAX_ENTRIES: usize = 2 * MAX_REACH + 1;
 /// wrap along axis 0 (rounded up to a power of two).
 const MAX_RANGES: usize = 64;
 
+/// Neighbours buffered per batch by [`NeighborGrid::for_each_neighbor`].
+const QUERY_BUFFER: usize = 32;
+
 /// One neighbour cell coordinate along an axis, with the periodic image shift that reaches it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct AxisEntry {
@@ -318,14 +321,18 @@ impl<const D: usize> NeighborGrid<D> {
     /// Calls `visit(j, r_ij, r²)` for every particle `j` (including `i` itself) within the
     /// support radius of particle `i`, where `r_ij = x_i − x_j` by minimum image. The order is
     /// fixed by stencil row, cell and index, so sums over it are deterministic.
-    #[inline(always)]
+    ///
+    /// The candidates are tested without a branch each into a small buffer on the stack (a
+    /// few hundred bytes to initialise per call, handed over in batches), so a single query
+    /// costs little more than its candidates; the pair passes use the model's neighbour list.
+    #[inline]
     pub fn for_each_neighbor<F: FnMut(usize, Vector<D>, f64)>(
         &self,
         i: usize,
         positions: &[Vector<D>],
         mut visit: F,
     ) {
-        let mut buffer = NeighborBuffer::<D, 64>::new();
+        let mut buffer = NeighborBuffer::<D, QUERY_BUFFER>::new();
         self.for_each_neighbor_buffered(i, positions, &mut buffer, |indices, offsets, squared| {
             for k in 0..indices.len() {
                 visit(indices[k] as usize, offsets[k], squared[k]);
@@ -333,27 +340,21 @@ impl<const D: usize> NeighborGrid<D> {
         });
     }
 
-    /// The neighbours of `i` (as [`NeighborGrid::for_each_neighbor`] visits them, in the same
-    /// order) collected in `buffer` and handed to `visit(j, r_ij, r²)` as slices: once per
-    /// particle unless more than `CAPACITY` candidates arrive. The candidates are tested
-    /// without a branch each (a hit advances the write cursor), and the caller's pair loop
-    /// runs over one slice, so the only unpredictable branches are the loop exits per row.
+    /// Calls `range(start, end, image)` for every stencil row of particle `i` that the
+    /// support can reach: `sorted[start..end]` are the candidates of that row, each seen from
+    /// `image = x_i − shift` (the periodic shift of the row), in row order. No unpredictable
+    /// branch is taken, so the rows' latency chains (gap → sqrt → cell → cell_start) overlap.
     #[inline(always)]
-    pub(crate) fn for_each_neighbor_buffered<const CAPACITY: usize, F>(
+    fn for_each_candidate_range<F: FnMut(u32, u32, Vector<D>)>(
         &self,
         i: usize,
         positions: &[Vector<D>],
-        buffer: &mut NeighborBuffer<D, CAPACITY>,
-        mut visit: F,
-    ) where
-        F: FnMut(&[u32], &[Vector<D>], &[f64]),
-    {
-        const { assert!(CAPACITY.is_power_of_two()) };
+        mut range: F,
+    ) {
         let support_squared = self.support_radius * self.support_radius;
         // The trimming below is conservative by this margin; the r² test is exact.
         let margin = 1e-9 * self.support_radius;
         let position = positions[i];
-        let sorted = &self.sorted[..];
         let cell_start = &self.cell_start[..];
         let mut remaining = self.cell_of[i];
         let mut home = [0usize; D];
@@ -363,11 +364,6 @@ impl<const D: usize> NeighborGrid<D> {
             remaining %= stride;
         }
         home[0] = remaining as usize;
-        // Phase 1: the candidate ranges of every stencil row, with no unpredictable branch,
-        // so the rows' latency chains (gap → sqrt → cell → cell_start) overlap.
-        let mut ranges = [(0u32, 0u32); MAX_RANGES];
-        let mut images = [Vector::<D>::zeros(); MAX_RANGES];
-        let mut range_count = 0usize;
         // Odometer over the stencil rows: one entry per axis ≥ 1.
         let mut slot = [0usize; D];
         let runs = &self.axis_runs[home[0]];
@@ -402,10 +398,7 @@ impl<const D: usize> NeighborGrid<D> {
                 let end = cell_start[row_base + last + 1].max(start);
                 let mut shift = row_shift;
                 shift[0] = run.shift;
-                let slot = range_count & (MAX_RANGES - 1);
-                ranges[slot] = (start, end);
-                images[slot] = position - shift;
-                range_count += 1;
+                range(start, end, position - shift);
             }
             // Next row.
             let mut axis = 1;
@@ -421,6 +414,36 @@ impl<const D: usize> NeighborGrid<D> {
                 axis += 1;
             }
         }
+    }
+
+    /// The neighbours of `i` (as [`NeighborGrid::for_each_neighbor`] visits them, in the same
+    /// order) collected in `buffer` and handed to `visit(j, r_ij, r²)` as slices: once per
+    /// particle unless more than `CAPACITY` candidates arrive. The candidates are tested
+    /// without a branch each (a hit advances the write cursor), and the caller's pair loop
+    /// runs over one slice, so the only unpredictable branches are the loop exits per row.
+    #[inline(always)]
+    pub(crate) fn for_each_neighbor_buffered<const CAPACITY: usize, F>(
+        &self,
+        i: usize,
+        positions: &[Vector<D>],
+        buffer: &mut NeighborBuffer<D, CAPACITY>,
+        mut visit: F,
+    ) where
+        F: FnMut(&[u32], &[Vector<D>], &[f64]),
+    {
+        const { assert!(CAPACITY.is_power_of_two()) };
+        let support_squared = self.support_radius * self.support_radius;
+        let sorted = &self.sorted[..];
+        // Phase 1: the candidate ranges of every stencil row.
+        let mut ranges = [(0u32, 0u32); MAX_RANGES];
+        let mut images = [Vector::<D>::zeros(); MAX_RANGES];
+        let mut range_count = 0usize;
+        self.for_each_candidate_range(i, positions, |start, end, image| {
+            let slot = range_count & (MAX_RANGES - 1);
+            ranges[slot] = (start, end);
+            images[slot] = image;
+            range_count += 1;
+        });
         // Phase 2: test the candidates without a branch each (a hit advances the cursor).
         let mut count = 0usize;
         for r in 0..range_count.min(MAX_RANGES) {
@@ -457,6 +480,31 @@ impl<const D: usize> NeighborGrid<D> {
                 &buffer.distance_squared[..count],
             );
         }
+    }
+}
+
+/// Something that visits the neighbours of a particle: the grid, or the model's neighbour
+/// list. `visit(j, r_ij, r²)` sees every j within the support radius (i itself may be among
+/// them), in an order fixed by the structure, so sums over it are deterministic.
+pub(crate) trait NeighborVisitor<const D: usize>: Sync {
+    /// Calls `visit` for the neighbours of particle `i`.
+    fn visit_neighbors<F: FnMut(usize, Vector<D>, f64)>(
+        &self,
+        i: usize,
+        positions: &[Vector<D>],
+        visit: F,
+    );
+}
+
+impl<const D: usize> NeighborVisitor<D> for NeighborGrid<D> {
+    #[inline(always)]
+    fn visit_neighbors<F: FnMut(usize, Vector<D>, f64)>(
+        &self,
+        i: usize,
+        positions: &[Vector<D>],
+        visit: F,
+    ) {
+        self.for_each_neighbor(i, positions, visit);
     }
 }
 

@@ -212,14 +212,21 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>, I: TimeIntegrator<D>> Simulat
         Ok(())
     }
 
+    /// Sorts the particles by cell. An order that is already sorted is left alone (the gather
+    /// would change nothing), and the model remaps its neighbour list rather than rebuilding it.
     fn reorder_by_cell(&mut self) {
         let grid = self.model.grid_mut();
         grid.rebuild(&self.particles.position);
+        let order = grid.sorted_order();
+        if order.iter().enumerate().all(|(k, &i)| i as usize == k) {
+            return;
+        }
         self.order_scratch.clear();
-        self.order_scratch.extend_from_slice(grid.sorted_order());
+        self.order_scratch.extend_from_slice(order);
         self.particles
             .gather(&self.order_scratch, &mut self.gather_scratch);
         self.integrator.gather(&self.order_scratch);
+        self.model.gather(&self.order_scratch);
     }
 
     /// Summation density and Adami wall density live in the model's fields; copy them into
@@ -271,6 +278,7 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>, I: TimeIntegrator<D>> Simulat
             self.particles
                 .gather(&self.order_scratch, &mut self.gather_scratch);
             self.integrator.gather(&self.order_scratch);
+            self.model.gather(&self.order_scratch);
         }
     }
 

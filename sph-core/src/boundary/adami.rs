@@ -6,7 +6,7 @@ use crate::dimension::Vector;
 use crate::integrator::StateView;
 use crate::kernel::Kernel;
 use crate::model::ModelSettings;
-use crate::neighbor_grid::NeighborGrid;
+use crate::neighbor_grid::{NeighborGrid, NeighborVisitor};
 use crate::particles::ParticleKind;
 use crate::terms::ParticleFields;
 
@@ -25,6 +25,18 @@ pub struct WallValues<const D: usize> {
 /// p = 0 and its own velocity.
 pub fn extrapolate_wall_values<const D: usize, K: Kernel<D>>(
     grid: &NeighborGrid<D>,
+    kernel: &K,
+    state: &StateView<'_, D>,
+    settings: &ModelSettings<D>,
+    fields: &mut ParticleFields<D>,
+    scratch: &mut Vec<WallValues<D>>,
+) {
+    extrapolate_wall_values_with(grid, kernel, state, settings, fields, scratch);
+}
+
+/// [`extrapolate_wall_values`] over any neighbour structure (the model's neighbour list).
+pub(crate) fn extrapolate_wall_values_with<const D: usize, K: Kernel<D>, N: NeighborVisitor<D>>(
+    neighbors: &N,
     kernel: &K,
     state: &StateView<'_, D>,
     settings: &ModelSettings<D>,
@@ -54,7 +66,7 @@ pub fn extrapolate_wall_values<const D: usize, K: Kernel<D>>(
                 let mut pressure_sum = 0.0;
                 let mut hydrostatic_sum = 0.0;
                 let mut velocity_sum = Vector::<D>::zeros();
-                grid.for_each_neighbor(i, state.position, |j, offset, r2| {
+                neighbors.visit_neighbors(i, state.position, |j, offset, r2| {
                     if state.kind[j] != ParticleKind::Fluid {
                         return;
                     }

@@ -24,7 +24,7 @@ impl<const D: usize> PairTerm<D> for HeatConduction {
             * self.conductivity
             * (fields.temperature[pair.i] - fields.temperature[pair.j])
             * weight
-            / (fields.density[pair.i] * fields.density[pair.j]);
+            * (fields.inverse_density[pair.i] * fields.inverse_density[pair.j]);
     }
     fn diffusivity(&self, reference_density: f64) -> f64 {
         self.conductivity / (reference_density * self.heat_capacity)

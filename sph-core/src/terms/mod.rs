@@ -5,20 +5,26 @@
 //! not in its loop at all (monomorphised away, not skipped at run time).
 
 mod artificial_viscosity;
+mod background_pressure;
 mod continuity;
 mod density_diffusion;
 mod energy_equation;
 mod heat_conduction;
+mod hydrostatic_density_diffusion;
 mod morris_viscosity;
 mod pressure_gradient;
+mod regularised_heat_conduction;
 
 pub use artificial_viscosity::ArtificialViscosity;
+pub use background_pressure::BackgroundPressure;
 pub use continuity::Continuity;
 pub use density_diffusion::DensityDiffusion;
 pub use energy_equation::EnergyEquation;
 pub use heat_conduction::HeatConduction;
+pub use hydrostatic_density_diffusion::HydrostaticDensityDiffusion;
 pub use morris_viscosity::MorrisViscosity;
 pub use pressure_gradient::PressureGradient;
+pub use regularised_heat_conduction::RegularisedHeatConduction;
 
 use crate::dimension::Vector;
 
@@ -31,6 +37,9 @@ pub struct ParticleFields<const D: usize> {
     pub pressure: Vec<f64>,
     /// p/ρ², precomputed so the pair loop does not divide.
     pub pressure_over_density_squared: Vec<f64>,
+    /// 1/ρ, precomputed so the pair loop does not divide (filled by full rate evaluations;
+    /// the density-only pass of kick-drift-kick fills `density` alone).
+    pub inverse_density: Vec<f64>,
     /// Local sound speed, m/s.
     pub sound_speed: Vec<f64>,
     /// The velocity viscous terms see (Adami walls: 2 v_wall − ṽ; otherwise the velocity).

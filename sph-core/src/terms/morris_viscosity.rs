@@ -22,8 +22,11 @@ impl<const D: usize> PairTerm<D> for MorrisViscosity {
         let weight =
             pair.gradient_factor * pair.distance_squared / (pair.distance_squared + eta_squared);
         let velocity_difference = fields.viscous_velocity[pair.i] - fields.viscous_velocity[pair.j];
-        let coefficient = pair.mass_j * 2.0 * self.dynamic_viscosity * weight
-            / (fields.density[pair.i] * fields.density[pair.j]);
+        let coefficient = pair.mass_j
+            * 2.0
+            * self.dynamic_viscosity
+            * weight
+            * (fields.inverse_density[pair.i] * fields.inverse_density[pair.j]);
         rate.acceleration += velocity_difference * coefficient;
     }
     fn diffusivity(&self, reference_density: f64) -> f64 {

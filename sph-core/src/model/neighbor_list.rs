@@ -1,0 +1,580 @@
+//! `NeighborList<D>`: the model's Verlet list — each particle's candidates within the support
+//! plus a skin, in CSR form, kept across evaluations until some particle has moved more than
+//! half the skin since the build.
+//!
+//! The list only says which pairs *may* interact. Every pass recomputes rᵢⱼ from the current
+//! positions (minimum image) and keeps exactly the pairs with r < support, in ascending j, so
+//! the sums a pass makes depend on the current state alone: bitwise the same whenever, and
+//! whether, the list was rebuilt (a resumed run equals an uninterrupted one).
+//!
+//! Why the list stays valid: if neither particle of a pair moved more than skin/2 since the
+//! build, their distance changed by less than the skin, so a pair within the support now was
+//! within support + skin then. The check compares slot by slot (position k now against
+//! position k at the build), so it also holds after any reordering the model was not told
+//! about; a reordering it is told about ([`NeighborList::gather`]) is followed exactly.
+
+use rayon::prelude::*;
+
+use crate::dimension::Vector;
+use crate::error::ConfigError;
+use crate::neighbor_grid::{Domain, NeighborBuffer, NeighborGrid, NeighborVisitor};
+
+/// Skin as a fraction of the support radius (shortened when a periodic axis is short).
+const SKIN_FRACTION: f64 = 0.1;
+/// Particles per task when building or remapping the list.
+const CHUNK: usize = 1024;
+/// Candidates per batch of the grid query while building.
+const BUILD_BUFFER: usize = 256;
+
+/// A Verlet list with a skin over the particles of one model.
+#[derive(Debug, Clone)]
+pub(crate) struct NeighborList<const D: usize> {
+    /// Grid with cells for support + skin, used only to build the list.
+    grid: NeighborGrid<D>,
+    support_radius: f64,
+    skin: f64,
+    /// Period along each axis (0 when not periodic).
+    period: [f64; D],
+    /// Half the period (+∞ when not periodic): a separation beyond it folds by one period.
+    half_period: [f64; D],
+    /// Per axis: a particle closer than this to a periodic face may have neighbours across
+    /// it (the support radius; −∞ on a closed axis).
+    fold_reach: [f64; D],
+    lower: Vector<D>,
+    upper: Vector<D>,
+    /// `start[i]..start[i + 1]` indexes `candidates` for particle i.
+    start: Vec<u32>,
+    /// Candidates j ≠ i within support + skin at the build, ascending per particle.
+    candidates: Vec<u32>,
+    /// Positions at the build, slot by slot.
+    built_positions: Vec<Vector<D>>,
+    valid: bool,
+    builds: u64,
+    /// Per-task output of the last build or remap, concatenated into `candidates`.
+    chunk_candidates: Vec<Vec<u32>>,
+    chunk_counts: Vec<Vec<u32>>,
+    /// New index of each old particle during a remap (u32::MAX: removed).
+    new_index: Vec<u32>,
+    scratch_start: Vec<u32>,
+    scratch_candidates: Vec<u32>,
+    scratch_positions: Vec<Vector<D>>,
+}
+
+impl<const D: usize> NeighborList<D> {
+    /// A list for `domain` and `support_radius`: skin 0.2 × support, less when a periodic
+    /// axis is shorter than 2 × (support + skin) (zero skin: rebuilt whenever anything moved).
+    pub(crate) fn new(domain: Domain<D>, support_radius: f64) -> Result<Self, ConfigError> {
+        let mut skin = SKIN_FRACTION * support_radius;
+        let mut period = [0.0; D];
+        let mut half_period = [f64::INFINITY; D];
+        let mut fold_reach = [f64::NEG_INFINITY; D];
+        for axis in 0..D {
+            if domain.periodic[axis] {
+                // A little beyond the support, against rounding in the face distances.
+                fold_reach[axis] = support_radius * (1.0 + 1e-9);
+                let length = domain.length(axis);
+                period[axis] = length;
+                half_period[axis] = 0.5 * length;
+                // Each pair must be within support + skin in one image only.
+                skin = skin.min(0.5 * length - support_radius);
+            }
+        }
+        let skin = skin.max(0.0);
+        let grid = NeighborGrid::new(domain, support_radius + skin)?;
+        Ok(Self {
+            grid,
+            support_radius,
+            skin,
+            period,
+            half_period,
+            fold_reach,
+            lower: domain.lower,
+            upper: domain.upper,
+            start: vec![0],
+            candidates: Vec::new(),
+            built_positions: Vec::new(),
+            valid: false,
+            builds: 0,
+            chunk_candidates: Vec::new(),
+            chunk_counts: Vec::new(),
+            new_index: Vec::new(),
+            scratch_start: Vec::new(),
+            scratch_candidates: Vec::new(),
+            scratch_positions: Vec::new(),
+        })
+    }
+
+    /// The skin, m.
+    pub(crate) fn skin(&self) -> f64 {
+        self.skin
+    }
+
+    /// Builds so far.
+    pub(crate) fn builds(&self) -> u64 {
+        self.builds
+    }
+
+    /// Candidates stored (directed pairs within support + skin at the build).
+    pub(crate) fn candidate_count(&self) -> usize {
+        self.candidates.len()
+    }
+
+    /// Minimum-image fold of a separation of two wrapped positions (|d| < one period),
+    /// without a branch: d − L when d > L/2, d + L when d < −L/2 (never on a closed axis,
+    /// whose half period is +∞).
+    #[inline(always)]
+    fn fold(&self, mut separation: Vector<D>) -> Vector<D> {
+        for axis in 0..D {
+            let d = separation[axis];
+            let half = self.half_period[axis];
+            let period = self.period[axis];
+            let wrap = f64::from(u8::from(d > half)) - f64::from(u8::from(d < -half));
+            separation[axis] = d - wrap * period;
+        }
+        separation
+    }
+
+    /// Whether particle i at `position` may have a neighbour across a periodic face, so its
+    /// separations must be folded to the minimum image. Otherwise every separation within
+    /// the support is already the minimum image, and one beyond it stays beyond it unfolded.
+    #[inline(always)]
+    fn needs_fold(&self, position: &Vector<D>) -> bool {
+        let mut near = false;
+        for axis in 0..D {
+            let reach = self.fold_reach[axis];
+            near |= position[axis] - self.lower[axis] < reach
+                || self.upper[axis] - position[axis] < reach;
+        }
+        near
+    }
+
+    /// Makes the list valid for `positions`: rebuilds it unless it was built for as many
+    /// particles and none moved more than skin/2 since (minimum image, so a periodic wrap
+    /// counts as the short move it is).
+    pub(crate) fn update(&mut self, positions: &[Vector<D>]) {
+        if !self.is_current(positions) {
+            self.rebuild(positions);
+        }
+    }
+
+    /// Whether the list still covers every pair within the support at `positions`.
+    pub(crate) fn is_current(&self, positions: &[Vector<D>]) -> bool {
+        if !self.valid || positions.len() != self.built_positions.len() {
+            return false;
+        }
+        let limit = 0.25 * self.skin * self.skin;
+        !positions
+            .par_chunks(4096)
+            .zip(self.built_positions.par_chunks(4096))
+            .any(|(now, then)| {
+                // Counted without a branch (so it vectorises); NaN counts as moved too far.
+                let mut too_far = 0usize;
+                for (now, then) in now.iter().zip(then) {
+                    let squared = self.fold(now - then).norm_squared();
+                    let within = squared <= limit;
+                    too_far += usize::from(!within);
+                }
+                too_far > 0
+            })
+    }
+
+    /// Builds the list from the grid at `positions`.
+    pub(crate) fn rebuild(&mut self, positions: &[Vector<D>]) {
+        self.grid.rebuild(positions);
+        let grid = &self.grid;
+        assemble(
+            positions.len(),
+            &mut self.chunk_candidates,
+            &mut self.chunk_counts,
+            &mut self.start,
+            &mut self.candidates,
+            NeighborBuffer::<D, BUILD_BUFFER>::new,
+            |buffer, i, out| {
+                grid.for_each_neighbor_buffered(i, positions, buffer, |indices, _, _| {
+                    out.extend(indices.iter().copied().filter(|&j| j as usize != i));
+                });
+            },
+        );
+        self.built_positions.clear();
+        self.built_positions.extend_from_slice(positions);
+        self.valid = true;
+        self.builds += 1;
+    }
+
+    /// Follows [`crate::Particles::gather`]: the particle now at k was at `indices[k]`;
+    /// particles not listed were removed. The list stays exact (it is remapped, not rebuilt).
+    pub(crate) fn gather(&mut self, indices: &[u32]) {
+        let old_count = self.built_positions.len();
+        if !self.valid {
+            return;
+        }
+        self.new_index.clear();
+        self.new_index.resize(old_count, u32::MAX);
+        for (new, &old) in indices.iter().enumerate() {
+            let old = old as usize;
+            if old >= old_count || self.new_index[old] != u32::MAX {
+                // Not a gather of the particles the list was built for.
+                self.valid = false;
+                return;
+            }
+            self.new_index[old] = new as u32;
+        }
+        std::mem::swap(&mut self.start, &mut self.scratch_start);
+        std::mem::swap(&mut self.candidates, &mut self.scratch_candidates);
+        let old_start = &self.scratch_start;
+        let old_candidates = &self.scratch_candidates;
+        let new_index = &self.new_index;
+        assemble(
+            indices.len(),
+            &mut self.chunk_candidates,
+            &mut self.chunk_counts,
+            &mut self.start,
+            &mut self.candidates,
+            || (),
+            |_, i, out| {
+                let old = indices[i] as usize;
+                let range = old_start[old] as usize..old_start[old + 1] as usize;
+                out.extend(
+                    old_candidates[range]
+                        .iter()
+                        .map(|&j| new_index[j as usize])
+                        .filter(|&j| j != u32::MAX),
+                );
+            },
+        );
+        self.scratch_positions.clear();
+        self.scratch_positions
+            .extend(indices.iter().map(|&k| self.built_positions[k as usize]));
+        std::mem::swap(&mut self.built_positions, &mut self.scratch_positions);
+    }
+
+    /// Calls `visit(j, r_ij, r²)` for the neighbours j ≠ i of particle i within the support
+    /// at `positions`, in ascending j (`r_ij = x_i − x_j`, minimum image).
+    #[inline(always)]
+    pub(crate) fn for_each_neighbor<F: FnMut(usize, Vector<D>, f64)>(
+        &self,
+        i: usize,
+        positions: &[Vector<D>],
+        mut visit: F,
+    ) {
+        let support_squared = self.support_radius * self.support_radius;
+        let position = positions[i];
+        let candidates = &self.candidates[self.start[i] as usize..self.start[i + 1] as usize];
+        for &j in candidates {
+            let offset = self.fold(position - positions[j as usize]);
+            let distance_squared = offset.norm_squared();
+            if distance_squared < support_squared {
+                visit(j as usize, offset, distance_squared);
+            }
+        }
+    }
+
+    /// The neighbours of i as [`NeighborList::for_each_neighbor`] finds them, collected in
+    /// `hits` without a branch per candidate and handed to `visit(j, r_ij, r², map(r²))` as
+    /// slices. `map` (a kernel evaluation) runs as a separate elementwise loop over the hits,
+    /// which the compiler vectorises, sqrt included.
+    #[inline(always)]
+    pub(crate) fn with_neighbors<R>(
+        &self,
+        i: usize,
+        positions: &[Vector<D>],
+        hits: &mut HitBuffer<D>,
+        map: impl Fn(f64) -> f64,
+        visit: impl FnOnce(&[u32], &[Vector<D>], &[f64], &[f64]) -> R,
+    ) -> R {
+        let position = positions[i];
+        let candidates = &self.candidates[self.start[i] as usize..self.start[i + 1] as usize];
+        hits.reserve(candidates.len());
+        let count = if self.needs_fold(&position) {
+            self.compact::<true>(position, candidates, positions, hits)
+        } else {
+            self.compact::<false>(position, candidates, positions, hits)
+        };
+        let index = &hits.index[..count];
+        let offsets = &hits.offset[..count];
+        let squared = &hits.distance_squared[..count];
+        let mapped = &mut hits.mapped[..count];
+        for k in 0..count {
+            mapped[k] = map(squared[k]);
+        }
+        visit(index, offsets, squared, mapped)
+    }
+
+    /// Writes the candidates within the support to the front of `hits` without a branch per
+    /// candidate (a hit advances the cursor); returns how many. `FOLD`: fold to the minimum
+    /// image (see [`NeighborList::needs_fold`]).
+    #[inline(always)]
+    fn compact<const FOLD: bool>(
+        &self,
+        position: Vector<D>,
+        candidates: &[u32],
+        positions: &[Vector<D>],
+        hits: &mut HitBuffer<D>,
+    ) -> usize {
+        let support_squared = self.support_radius * self.support_radius;
+        let index = &mut hits.index[..candidates.len()];
+        let offsets = &mut hits.offset[..candidates.len()];
+        let squared = &mut hits.distance_squared[..candidates.len()];
+        let mut count = 0usize;
+        for &j in candidates {
+            let separation = position - positions[j as usize];
+            let offset = if FOLD {
+                self.fold(separation)
+            } else {
+                separation
+            };
+            let distance_squared = offset.norm_squared();
+            // `count` never passes the candidate's own position, so these stay in bounds.
+            index[count] = j;
+            offsets[count] = offset;
+            squared[count] = distance_squared;
+            count += (distance_squared < support_squared) as usize;
+        }
+        count
+    }
+}
+
+impl<const D: usize> NeighborVisitor<D> for NeighborList<D> {
+    #[inline(always)]
+    fn visit_neighbors<F: FnMut(usize, Vector<D>, f64)>(
+        &self,
+        i: usize,
+        positions: &[Vector<D>],
+        visit: F,
+    ) {
+        self.for_each_neighbor(i, positions, visit);
+    }
+}
+
+/// Scratch of one task in the pair passes: one particle's neighbours (index, r_ij, r²).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct HitBuffer<const D: usize> {
+    index: Vec<u32>,
+    offset: Vec<Vector<D>>,
+    distance_squared: Vec<f64>,
+    mapped: Vec<f64>,
+}
+
+impl<const D: usize> HitBuffer<D> {
+    fn reserve(&mut self, length: usize) {
+        if self.index.len() < length {
+            self.index.resize(length, 0);
+            self.offset.resize(length, Vector::<D>::zeros());
+            self.distance_squared.resize(length, 0.0);
+            self.mapped.resize(length, 0.0);
+        }
+    }
+}
+
+/// Builds CSR arrays (`start`, `candidates`) for `count` particles in parallel: `fill(scratch,
+/// i, out)` appends particle i's entries, which are then sorted ascending. Tasks of [`CHUNK`]
+/// particles write their own buffers, concatenated in order, so the result does not depend on
+/// the thread count.
+#[allow(clippy::too_many_arguments)]
+fn assemble<S, I, F>(
+    count: usize,
+    chunk_candidates: &mut Vec<Vec<u32>>,
+    chunk_counts: &mut Vec<Vec<u32>>,
+    start: &mut Vec<u32>,
+    candidates: &mut Vec<u32>,
+    init: I,
+    fill: F,
+) where
+    I: Fn() -> S + Sync + Send,
+    F: Fn(&mut S, usize, &mut Vec<u32>) + Sync + Send,
+{
+    let chunks = count.div_ceil(CHUNK);
+    chunk_candidates.resize_with(chunks, Vec::new);
+    chunk_counts.resize_with(chunks, Vec::new);
+    chunk_candidates[..chunks]
+        .par_iter_mut()
+        .zip(chunk_counts[..chunks].par_iter_mut())
+        .enumerate()
+        .for_each_init(&init, |scratch, (chunk, (out, counts))| {
+            out.clear();
+            counts.clear();
+            for i in chunk * CHUNK..((chunk + 1) * CHUNK).min(count) {
+                let begin = out.len();
+                fill(scratch, i, out);
+                out[begin..].sort_unstable();
+                counts.push((out.len() - begin) as u32);
+            }
+        });
+    start.clear();
+    start.reserve(count + 1);
+    start.push(0);
+    candidates.clear();
+    let mut total = 0u32;
+    for (out, counts) in chunk_candidates[..chunks]
+        .iter()
+        .zip(&chunk_counts[..chunks])
+    {
+        for &n in counts {
+            total += n;
+            start.push(total);
+        }
+        candidates.extend_from_slice(out);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn domain<const D: usize>(periodic: [bool; D]) -> Domain<D> {
+        let mut upper = Vector::<D>::from_element(0.7);
+        upper[0] = 1.1;
+        Domain {
+            lower: Vector::<D>::from_element(-0.3),
+            upper,
+            periodic,
+        }
+    }
+
+    fn random_positions<const D: usize>(
+        domain: &Domain<D>,
+        count: usize,
+        seed: u64,
+    ) -> Vec<Vector<D>> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        (0..count)
+            .map(|_| {
+                Vector::<D>::from_fn(|axis, _| {
+                    rng.random_range(domain.lower[axis]..domain.upper[axis])
+                })
+            })
+            .collect()
+    }
+
+    /// Every particle moved by less than `largest` in a random direction, then wrapped.
+    fn moved<const D: usize>(
+        domain: &Domain<D>,
+        positions: &[Vector<D>],
+        largest: f64,
+        seed: u64,
+    ) -> Vec<Vector<D>> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        positions
+            .iter()
+            .map(|position| {
+                let direction = Vector::<D>::from_fn(|_, _| rng.random_range(-1.0..1.0));
+                let step = direction.normalize() * rng.random_range(0.0..largest);
+                let mut moved = position + step;
+                domain.wrap(&mut moved);
+                moved
+            })
+            .collect()
+    }
+
+    fn brute_force<const D: usize>(
+        domain: &Domain<D>,
+        positions: &[Vector<D>],
+        i: usize,
+        support: f64,
+    ) -> Vec<usize> {
+        (0..positions.len())
+            .filter(|&j| j != i && domain.separation(&positions[i], &positions[j]).norm() < support)
+            .collect()
+    }
+
+    fn neighbours_of<const D: usize>(
+        list: &NeighborList<D>,
+        positions: &[Vector<D>],
+        i: usize,
+    ) -> Vec<usize> {
+        let mut found = Vec::new();
+        list.for_each_neighbor(i, positions, |j, _, _| found.push(j));
+        let mut hits = HitBuffer::default();
+        let buffered = list.with_neighbors(
+            i,
+            positions,
+            &mut hits,
+            |x| x,
+            |indices, _, _, _| indices.iter().map(|&j| j as usize).collect::<Vec<_>>(),
+        );
+        assert_eq!(found, buffered);
+        found
+    }
+
+    fn check_reuse<const D: usize>(periodic: [bool; D], seed: u64) {
+        let domain = domain(periodic);
+        let support = 0.13;
+        let mut list = NeighborList::new(domain, support).unwrap();
+        assert!(list.skin() > 0.0);
+        let built = random_positions(&domain, 700, seed);
+        list.update(&built);
+        assert_eq!(list.builds(), 1);
+        // Within half the skin the list is kept and still finds every pair, in ascending j.
+        let now = moved(&domain, &built, 0.49 * list.skin(), seed + 100);
+        list.update(&now);
+        assert_eq!(list.builds(), 1, "kept after moves below skin/2");
+        for i in 0..now.len() {
+            let found = neighbours_of(&list, &now, i);
+            assert_eq!(
+                found,
+                brute_force(&domain, &now, i, support),
+                "particle {i}"
+            );
+            for pair in found.windows(2) {
+                assert!(pair[0] < pair[1]);
+            }
+        }
+        // Beyond it, rebuilt.
+        let far = moved(&domain, &built, 3.0 * list.skin(), seed + 200);
+        list.update(&far);
+        assert_eq!(list.builds(), 2);
+        for i in 0..far.len() {
+            assert_eq!(
+                neighbours_of(&list, &far, i),
+                brute_force(&domain, &far, i, support)
+            );
+        }
+        // A different particle count: rebuilt.
+        list.update(&far[..600]);
+        assert_eq!(list.builds(), 3);
+    }
+
+    #[test]
+    fn neighbour_list_kept_within_half_the_skin_finds_exactly_the_brute_force_pairs() {
+        check_reuse::<2>([false, false], 1);
+        check_reuse::<2>([true, false], 2);
+        check_reuse::<2>([true, true], 3);
+        check_reuse::<3>([false, false, false], 4);
+        check_reuse::<3>([true, false, true], 5);
+    }
+
+    #[test]
+    fn remapped_neighbour_list_equals_one_built_for_the_reordered_particles() {
+        let domain = domain([true, false]);
+        let positions = random_positions(&domain, 500, 7);
+        let mut list = NeighborList::new(domain, 0.13).unwrap();
+        list.update(&positions);
+        // Reverse the order and drop every seventh particle.
+        let indices: Vec<u32> = (0..positions.len() as u32)
+            .rev()
+            .filter(|k| k % 7 != 3)
+            .collect();
+        list.gather(&indices);
+        let gathered: Vec<Vector<2>> = indices.iter().map(|&k| positions[k as usize]).collect();
+        assert!(list.is_current(&gathered));
+        let mut fresh = NeighborList::new(domain, 0.13).unwrap();
+        fresh.update(&gathered);
+        assert_eq!(list.start, fresh.start);
+        assert_eq!(list.candidates, fresh.candidates);
+        assert_eq!(list.builds(), 1);
+    }
+
+    #[test]
+    fn short_periodic_axis_shortens_the_skin() {
+        // 2.2 supports: the skin may not exceed 0.1 support.
+        let domain = Domain {
+            lower: Vector::<2>::zeros(),
+            upper: Vector::<2>::new(0.22, 1.0),
+            periodic: [true, false],
+        };
+        let list = NeighborList::new(domain, 0.1).unwrap();
+        assert!((list.skin() - 0.01).abs() < 1e-12, "{}", list.skin());
+    }
+}
