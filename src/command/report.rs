@@ -1,0 +1,312 @@
+//! `sph report [--quick | --full] [--out reports/]`: runs every case's study and writes
+//! `report.md` with its SVGs and CSVs; `--collect DIR` builds the same report from run
+//! folders made elsewhere (`sph study --plan` under Slurm or GNU parallel).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::Result;
+use clap::Args;
+use sph_cases::registry::catalogue;
+
+use crate::atomic_write::write_atomic;
+use crate::machine_info::MachineInfo;
+use crate::overrides::Override;
+use crate::run_folder::{RunResult, find_run_folders};
+use crate::study::case_section::{file_label, write_case_section};
+use crate::study::lammps_cross_check::cross_check_table;
+use crate::study::study_plan::StudyPlan;
+
+/// Arguments of `sph report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// A tiny configuration (seconds): channels at 10 and 20, a short tank run.
+    #[arg(long, conflicts_with = "full")]
+    pub quick: bool,
+    /// Finer resolutions: channels to 160, tank to 84 (hours).
+    #[arg(long)]
+    pub full: bool,
+    /// Report folder.
+    #[arg(long, default_value = "reports")]
+    pub out: PathBuf,
+    /// Build the report from the run folders under DIR instead of running.
+    #[arg(long, value_name = "DIR")]
+    pub collect: Option<PathBuf>,
+    /// Runs at once on local threads (results do not depend on it; wall times do).
+    #[arg(long, default_value_t = 1)]
+    pub jobs: usize,
+    /// No progress lines.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Which size of report.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReportSize {
+    /// Seconds, for tests.
+    Quick,
+    /// The default: ≤ 10 minutes on 2 cores.
+    Default,
+    /// Finer resolutions.
+    Full,
+}
+
+impl ReportSize {
+    /// Name for the report's header.
+    pub fn name(self) -> &'static str {
+        match self {
+            ReportSize::Quick => "quick",
+            ReportSize::Default => "default",
+            ReportSize::Full => "full",
+        }
+    }
+}
+
+/// The study of one case in a report: resolutions, schemes and overrides.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseStudyConfig {
+    /// Registry name.
+    pub case: String,
+    /// Resolutions.
+    pub resolutions: Vec<usize>,
+    /// Scheme presets.
+    pub schemes: Vec<String>,
+    /// Overrides for every run.
+    pub overrides: Vec<Override>,
+}
+
+fn config(
+    case: &str,
+    resolutions: &[usize],
+    schemes: &[&str],
+    overrides: &[(&str, &str)],
+) -> CaseStudyConfig {
+    CaseStudyConfig {
+        case: case.to_string(),
+        resolutions: resolutions.to_vec(),
+        schemes: schemes.iter().map(|name| name.to_string()).collect(),
+        overrides: overrides
+            .iter()
+            .map(|(key, value)| Override {
+                key: key.to_string(),
+                value: value.to_string(),
+            })
+            .collect(),
+    }
+}
+
+/// The studies of a report of `size`: every case of the catalogue (cases added later run at
+/// their default resolution with the adami scheme, except in the quick report).
+pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
+    let all = ["lammps", "adami", "adami-wendland-c2", "adami-growing"];
+    let fixed = ["lammps", "adami"];
+    let mut studies = Vec::new();
+    for info in catalogue() {
+        let study = match (info.name, size) {
+            ("couette" | "poiseuille", ReportSize::Quick) => {
+                config(info.name, &[10, 20], &fixed, &[])
+            }
+            ("couette" | "poiseuille", ReportSize::Default) => {
+                config(info.name, &[10, 20, 40], &all, &[])
+            }
+            ("couette" | "poiseuille", ReportSize::Full) => {
+                config(info.name, &[10, 20, 40, 80, 160], &all, &[])
+            }
+            ("couette-3d" | "poiseuille-3d", ReportSize::Quick) => continue,
+            ("couette-3d" | "poiseuille-3d", ReportSize::Default) => {
+                config(info.name, &[10], &fixed, &[])
+            }
+            ("couette-3d" | "poiseuille-3d", ReportSize::Full) => {
+                config(info.name, &[10, 20], &all, &[])
+            }
+            ("tank-drainage", ReportSize::Quick) => {
+                config(info.name, &[21], &["adami"], &[("case.end_time", "0.05")])
+            }
+            ("tank-drainage", ReportSize::Default) => config(info.name, &[21, 42], &fixed, &[]),
+            ("tank-drainage", ReportSize::Full) => config(info.name, &[21, 42, 84], &fixed, &[]),
+            (_, ReportSize::Quick) => continue,
+            (name, _) => config(name, &[info.default_resolution], &["adami"], &[]),
+        };
+        studies.push(study);
+    }
+    studies
+}
+
+/// Runs (or collects) and writes the report.
+pub fn execute(args: ReportArgs) -> Result<ExitCode> {
+    let started = Instant::now();
+    let size = if args.quick {
+        ReportSize::Quick
+    } else if args.full {
+        ReportSize::Full
+    } else {
+        ReportSize::Default
+    };
+    let (groups, how) = match &args.collect {
+        Some(folder) => (
+            collect(folder)?,
+            format!("collected from `{}`", folder.display()),
+        ),
+        None => (
+            run_studies(size, &args)?,
+            format!(
+                "`sph report{}`",
+                match size {
+                    ReportSize::Quick => " --quick",
+                    ReportSize::Default => "",
+                    ReportSize::Full => " --full",
+                }
+            ),
+        ),
+    };
+    let how = if args.collect.is_some() {
+        how
+    } else {
+        format!("{how} (the {} configuration)", size.name())
+    };
+    let path = write_report(&groups, &args.out, &how, started.elapsed().as_secs_f64())?;
+    println!(
+        "wrote {} in {:.0} s",
+        path.display(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Runs every study of the configuration; the runs of each case go to `out/<case>/runs/`.
+fn run_studies(size: ReportSize, args: &ReportArgs) -> Result<Vec<CaseGroup>> {
+    let configuration = report_configuration(size);
+    let plans = configuration
+        .iter()
+        .map(|study| {
+            StudyPlan::new(
+                &study.case,
+                study.resolutions.clone(),
+                &study.schemes,
+                &[],
+                study.overrides.clone(),
+                &args.out.join(&study.case),
+            )
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    for plan in &plans {
+        for spec in plan.runs() {
+            spec.check()?;
+        }
+    }
+    let mut groups = Vec::new();
+    for plan in &plans {
+        let results = plan.execute(args.jobs, args.quiet)?;
+        let case = results
+            .first()
+            .map_or(plan.target.clone(), |run| run.summary.case.clone());
+        groups.push(CaseGroup {
+            case,
+            folder: plan.target.clone(),
+            runs: results,
+        });
+    }
+    Ok(groups)
+}
+
+/// The runs of one case and the report subfolder their files go to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseGroup {
+    /// Case name as the runs report it.
+    pub case: String,
+    /// Subfolder of the report for its SVGs and CSVs.
+    pub folder: String,
+    /// Its runs.
+    pub runs: Vec<RunResult>,
+}
+
+/// Reads every run folder under `folder`, grouped by case (in order of first appearance).
+pub fn collect(folder: &std::path::Path) -> Result<Vec<CaseGroup>> {
+    let mut groups: Vec<CaseGroup> = Vec::new();
+    for run_folder in find_run_folders(folder)? {
+        let run = RunResult::read(&run_folder)?;
+        match groups
+            .iter_mut()
+            .find(|group| group.case == run.summary.case)
+        {
+            Some(group) => group.runs.push(run),
+            None => groups.push(CaseGroup {
+                case: run.summary.case.clone(),
+                folder: file_label(&run.summary.case),
+                runs: vec![run],
+            }),
+        }
+    }
+    anyhow::ensure!(
+        !groups.is_empty(),
+        "no run folders (with summary.json) under {}",
+        folder.display()
+    );
+    Ok(groups)
+}
+
+/// Writes `out/report.md` and each case's files under `out/<case>/`.
+pub fn write_report(
+    groups: &[CaseGroup],
+    out: &std::path::Path,
+    how: &str,
+    seconds: f64,
+) -> Result<PathBuf> {
+    let machine = MachineInfo::current();
+    let total_runs: usize = groups.iter().map(|group| group.runs.len()).sum();
+    let run_seconds: f64 = groups
+        .iter()
+        .flat_map(|group| group.runs.iter().map(|run| run.summary.wall_seconds))
+        .sum();
+    let mut text = String::from("# SPH validation report\n\n");
+    text.push_str(&format!(
+        "Generated by {how}: {total_runs} runs, {run_seconds:.0} s in time loops, {seconds:.0} s \
+         in all.\n\n"
+    ));
+    text.push_str(&machine.to_markdown());
+    text.push_str(
+        "\nEach case lists its parameters and pre-run summaries, the profiles against the \
+         analytic reference, the error at every sample time, the convergence of the headline \
+         error along each refinement path (fixed h/Δx, and h/Δx growing with resolution) with \
+         observed orders, Richardson estimate and GCI, and speed against error (Pareto front; \
+         failed runs are listed, not dropped). Numbers are at 3 significant digits; the CSV \
+         files beside each section hold full precision.\n\n",
+    );
+    text.push_str("## Contents\n\n");
+    for group in groups {
+        text.push_str(&format!(
+            "- [{}](#{})\n",
+            group.case,
+            group.case.to_lowercase()
+        ));
+    }
+    text.push_str("- [LAMMPS cross-check](#lammps-cross-check)\n\n");
+    for group in groups {
+        let section = write_case_section(
+            &group.case,
+            &group.runs,
+            &out.join(&group.folder),
+            &format!("{}/", group.folder),
+            "##",
+        )?;
+        text.push_str(&section);
+    }
+    text.push_str("## LAMMPS cross-check\n\n");
+    text.push_str(
+        "LAMMPS SPH (`sph/taitwater/morris`, Lucy kernel, 4 fixed wall layers, N = 40) profiles \
+         from `sph-verify/tests/fixtures/lammps/`, scored with sph-verify against the Morris et \
+         al. (1997) series, beside our run of the LAMMPS scheme on the same Δx bins.\n\n",
+    );
+    let all_runs: Vec<RunResult> = groups
+        .iter()
+        .flat_map(|group| group.runs.iter().cloned())
+        .collect();
+    let table = cross_check_table(&all_runs);
+    write_atomic(&out.join("lammps-cross-check.csv"), table.to_csv())?;
+    text.push_str(&crate::study::case_section::demote(&table.to_markdown()));
+    text.push('\n');
+    let path = out.join("report.md");
+    write_atomic(&path, text)?;
+    Ok(path)
+}

@@ -1,0 +1,147 @@
+//! `sph run <case | scene.toml>`: one run, written to `DIR/summary.json` and
+//! `DIR/profiles.csv`.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use clap::Args;
+
+use crate::overrides::Override;
+use crate::run_folder::RunResult;
+use crate::run_spec::RunSpec;
+use crate::run_summary::RunOutcome;
+
+/// Arguments of `sph run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// A built-in case (`sph list`) or a scene file ending in `.toml`.
+    pub target: String,
+    /// Particles across the characteristic length (channel width, tank width).
+    #[arg(long)]
+    pub resolution: Option<usize>,
+    /// Scheme preset: lammps | adami | adami-wendland-c2 | adami-growing.
+    #[arg(long, default_value = "adami")]
+    pub scheme: String,
+    /// Override a parameter: scheme.<field>=… or case.<field>=… (scene files: any key).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Output folder (default: runs/<case>-<scheme>-n<resolution>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// No progress output.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Particle snapshots (.vtp and LAMMPS dump) at these times, s, comma-separated (scene
+    /// files).
+    #[arg(long, value_delimiter = ',')]
+    pub snapshots: Vec<f64>,
+    /// Write DIR/checkpoint.json about every T of simulated time (scene files).
+    #[arg(long, value_name = "T")]
+    pub checkpoint_every: Option<f64>,
+    /// Stop as Ctrl-C does once the simulated time reaches T (checkpoint, then exit 130).
+    #[arg(long, value_name = "T")]
+    pub stop_after: Option<f64>,
+}
+
+/// Runs and writes the folder; exit 1 when the run failed (its summary is still written).
+pub fn execute(args: RunArgs) -> Result<ExitCode> {
+    let overrides = args
+        .sets
+        .iter()
+        .map(|text| Override::parse(text))
+        .collect::<Result<Vec<_>, _>>()?;
+    let out = args.out.clone().unwrap_or_else(|| {
+        let resolution = args
+            .resolution
+            .map(|n| format!("-n{n}"))
+            .unwrap_or_default();
+        let stem = std::path::Path::new(&args.target)
+            .file_stem()
+            .map(|stem| stem.to_string_lossy().into_owned())
+            .unwrap_or_else(|| args.target.clone());
+        PathBuf::from("runs").join(format!("{stem}-{}{resolution}", args.scheme))
+    });
+    let spec = RunSpec {
+        target: args.target.clone(),
+        resolution: args.resolution,
+        scheme_key: args.scheme.clone(),
+        overrides,
+        out,
+    };
+    if !args.quiet {
+        let scheme = if crate::run_spec::is_scene_path(&spec.target) {
+            String::new()
+        } else {
+            format!(" with scheme {}", spec.scheme_key)
+        };
+        let resolution = spec
+            .resolution
+            .map(|n| format!(" at N = {n}"))
+            .unwrap_or_default();
+        eprintln!("running {}{scheme}{resolution} …", spec.target);
+    }
+    for (key, value) in [
+        ("--checkpoint-every", args.checkpoint_every),
+        ("--stop-after", args.stop_after),
+    ] {
+        if let Some(value) = value
+            && !(value.is_finite() && value > 0.0)
+        {
+            return Err(crate::usage_error::UsageError::new(
+                key,
+                value,
+                "a time in s > 0",
+                "give simulated seconds, e.g. 0.1",
+            )
+            .into());
+        }
+    }
+    let controls = crate::scene::RunControls {
+        snapshots: args.snapshots.clone(),
+        checkpoint_every: args.checkpoint_every,
+        stop_after: args.stop_after,
+        quiet: args.quiet,
+    };
+    let result = spec.execute_with(&controls)?;
+    result.write(&spec.out)?;
+    print_result(&result, &spec);
+    Ok(exit_code(&result))
+}
+
+/// The exit code of a written run: 0 completed, 1 failed, 130 interrupted.
+pub fn exit_code(result: &RunResult) -> ExitCode {
+    match result.summary.outcome {
+        RunOutcome::Completed => ExitCode::SUCCESS,
+        RunOutcome::Interrupted { .. } => ExitCode::from(130),
+        RunOutcome::Failed { .. } => ExitCode::from(crate::EXIT_RUN_FAILED),
+    }
+}
+
+/// Prints the pre-run summary, the outcome and the checks.
+pub fn print_result(result: &RunResult, spec: &RunSpec) {
+    let summary = &result.summary;
+    println!("{}", summary.pre_run_summary);
+    println!("scheme: {}", summary.scheme_description);
+    println!(
+        "{} steps to t = {:.6} s in {:.3} s wall ({:.3e} particle-steps/s)",
+        summary.steps,
+        summary.simulated_time,
+        summary.wall_seconds,
+        summary.particle_steps_per_second
+    );
+    match summary.outcome.failure() {
+        None => println!("outcome: completed"),
+        Some(reason) => println!("outcome: {reason}"),
+    }
+    for check in &summary.checks {
+        println!(
+            "  {} at t = {}: relative L2 {:.3e}, relative L∞ {:.3e}",
+            check.name, check.time, check.relative_l2, check.relative_linf
+        );
+    }
+    for (name, value) in &summary.scalars {
+        println!("  {name} = {value:.6}");
+    }
+    println!("wrote {}", spec.out.display());
+}

@@ -1,0 +1,121 @@
+//! `sph study <case | scene.toml>`: every scheme at every resolution, then convergence tables
+//! (per refinement path), speed against error and plots in the study folder; `--plan` prints
+//! one self-contained `sph run` command per run instead.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use clap::Args;
+
+use crate::atomic_write::write_atomic;
+use crate::overrides::Override;
+use crate::run_spec::shell_quote;
+use crate::scheme_preset::parse_refinement;
+use crate::study::case_section::write_case_section;
+use crate::study::study_plan::{StudyPlan, parse_resolutions};
+
+/// Arguments of `sph study`.
+#[derive(Debug, Args)]
+pub struct StudyArgs {
+    /// A built-in case (`sph list`) or a scene file.
+    pub target: String,
+    /// Resolutions, comma-separated.
+    #[arg(long, default_value = "10,20,40")]
+    pub resolutions: String,
+    /// Refinement paths, comma-separated: fixed-ratio, growing-ratio (default: each scheme's
+    /// own).
+    #[arg(long)]
+    pub refinement: Option<String>,
+    /// Scheme presets, comma-separated.
+    #[arg(long, default_value = "lammps,adami,adami-wendland-c2,adami-growing")]
+    pub schemes: String,
+    /// Override a parameter in every run (as `sph run --set`).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Study folder.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print one `sph run` command per run (for Slurm arrays / GNU parallel) and exit.
+    #[arg(long)]
+    pub plan: bool,
+    /// Runs at once on local threads (results do not depend on it; wall times do).
+    #[arg(long, default_value_t = 1)]
+    pub jobs: usize,
+    /// No progress lines.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Builds the plan from the arguments.
+pub fn plan_from(args: &StudyArgs) -> Result<StudyPlan> {
+    let resolutions = parse_resolutions(&args.resolutions)?;
+    let refinements = match &args.refinement {
+        Some(text) => text
+            .split(',')
+            .map(|part| parse_refinement(part.trim()))
+            .collect::<Result<Vec<_>, _>>()?,
+        None => Vec::new(),
+    };
+    let presets: Vec<String> = args
+        .schemes
+        .split(',')
+        .map(|part| part.trim().to_string())
+        .collect();
+    let overrides = args
+        .sets
+        .iter()
+        .map(|text| Override::parse(text))
+        .collect::<Result<Vec<_>, _>>()?;
+    let stem = std::path::Path::new(&args.target)
+        .file_stem()
+        .map(|stem| stem.to_string_lossy().into_owned())
+        .unwrap_or_else(|| args.target.clone());
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("studies").join(stem));
+    Ok(StudyPlan::new(
+        &args.target,
+        resolutions,
+        &presets,
+        &refinements,
+        overrides,
+        &out,
+    )?)
+}
+
+/// Runs the study, or prints its plan.
+pub fn execute(args: StudyArgs) -> Result<ExitCode> {
+    let plan = plan_from(&args)?;
+    if args.plan {
+        for spec in plan.runs() {
+            spec.check()?;
+        }
+        for spec in plan.runs() {
+            println!("{}", spec.command_line());
+        }
+        eprintln!(
+            "then: sph report --collect {} --out {}",
+            shell_quote(&plan.out.display().to_string()),
+            shell_quote(&plan.out.join("report").display().to_string())
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let results = plan.execute(args.jobs, args.quiet)?;
+    let case = results
+        .first()
+        .map(|run| run.summary.case.clone())
+        .unwrap_or_else(|| args.target.clone());
+    let mut text = format!(
+        "# Study of {case}\n\nResolutions {:?}; runs in `runs/`. Rebuild with `sph report \
+         --collect {}`.\n\n",
+        plan.resolutions,
+        plan.out.display()
+    );
+    text.push_str(&write_case_section(&case, &results, &plan.out, "", "##")?);
+    let path = plan.out.join("study.md");
+    write_atomic(&path, text)?;
+    println!("wrote {}", path.display());
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,272 @@
+//! `RunSummary`: what `summary.json` holds for one run — enough to rebuild every table of a
+//! study from the run folders alone (`sph report --collect`).
+
+use serde::{Deserialize, Serialize};
+use sph_cases::{CaseRun, Outcome, Scheme};
+use sph_core::StepError;
+use sph_core::time_step::TimeStepLimit;
+
+use crate::scheme_preset::{refinement_key, refinement_of};
+
+/// The format tag written into every summary.json.
+pub const SUMMARY_FORMAT: &str = "sph-run-summary/1";
+
+/// Particle counts at the start.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ParticleCounts {
+    /// Fluid particles.
+    pub fluid: usize,
+    /// Wall particles.
+    pub wall: usize,
+}
+
+/// The first time step and the limit that set it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TimeStepInfo {
+    /// First step, s.
+    pub first: f64,
+    /// Which limit set it.
+    pub limit: TimeStepLimit,
+}
+
+/// How the run ended.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "status", rename_all = "kebab-case")]
+pub enum RunOutcome {
+    /// Reached its end time.
+    Completed,
+    /// Stopped by a step failure (step, time, particle, field, failure, detail).
+    Failed {
+        /// The failure.
+        #[serde(flatten)]
+        error: StepError,
+        /// The failure as one sentence.
+        message: String,
+    },
+    /// Stopped by the user (Ctrl-C) at `time`; what was measured up to then is kept.
+    Interrupted {
+        /// Simulated time reached, s.
+        time: f64,
+        /// Steps taken.
+        step: u64,
+    },
+}
+
+impl RunOutcome {
+    /// The outcome of a case run.
+    pub fn from_outcome(outcome: &Outcome) -> Self {
+        match outcome {
+            Outcome::Completed => RunOutcome::Completed,
+            Outcome::Failed(error) => RunOutcome::Failed {
+                message: error.to_string(),
+                error: error.clone(),
+            },
+        }
+    }
+
+    /// Why the run did not complete, or `None` when it did.
+    pub fn failure(&self) -> Option<String> {
+        match self {
+            RunOutcome::Completed => None,
+            RunOutcome::Failed { message, .. } => Some(message.clone()),
+            RunOutcome::Interrupted { time, step } => {
+                Some(format!("interrupted at step {step} (t = {time:.6e} s)"))
+            }
+        }
+    }
+}
+
+/// One check's errors at one time.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CheckSummary {
+    /// Check name, e.g. `velocity_x`.
+    pub name: String,
+    /// Time, s.
+    pub time: f64,
+    /// Relative L2 error ‖e‖₂/‖ref‖₂.
+    pub relative_l2: f64,
+    /// Relative L∞ error.
+    pub relative_linf: f64,
+    /// RMS error (absolute).
+    pub l2: f64,
+    /// Largest absolute error.
+    pub linf: f64,
+}
+
+/// Everything summary.json holds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// Always [`SUMMARY_FORMAT`].
+    pub format: String,
+    /// What was run: a built-in case name (`couette`) or a scene file path.
+    pub source: String,
+    /// Case name as the case reports it (`couette-2d`).
+    pub case: String,
+    /// Spatial dimension.
+    pub dimension: usize,
+    /// The case's parameters (null when the case does not expose them).
+    pub parameters: serde_json::Value,
+    /// The scheme's command-line preset name, or `custom`.
+    pub scheme_key: String,
+    /// The scheme.
+    pub scheme: Scheme,
+    /// The scheme in one line.
+    pub scheme_description: String,
+    /// Refinement path of the scheme: `fixed-ratio` or `growing-ratio`.
+    pub refinement: String,
+    /// Particles across the characteristic length.
+    pub resolution: usize,
+    /// Particle spacing Δx, m.
+    pub spacing: f64,
+    /// Smoothing length h, m.
+    pub smoothing_length: f64,
+    /// Particles at the start.
+    pub particles: ParticleCounts,
+    /// Mean neighbours per fluid particle.
+    pub neighbours_per_particle: f64,
+    /// Reynolds number.
+    pub reynolds: f64,
+    /// Mach number.
+    pub mach: f64,
+    /// Froude number, when gravity acts.
+    pub froude: Option<f64>,
+    /// Viscous diffusion time L²/ν, s.
+    pub diffusion_time: Option<f64>,
+    /// First step and its limiter.
+    pub time_step: TimeStepInfo,
+    /// The pre-run summary as printed.
+    pub pre_run_summary: String,
+    /// Remarks on the set-up.
+    pub remarks: Vec<String>,
+    /// Steps taken.
+    pub steps: u64,
+    /// Simulated time reached, s.
+    pub simulated_time: f64,
+    /// Wall-clock seconds of the time loop.
+    pub wall_seconds: f64,
+    /// Particle-steps per wall second.
+    pub particle_steps_per_second: f64,
+    /// How it ended.
+    pub outcome: RunOutcome,
+    /// Each check's errors.
+    pub checks: Vec<CheckSummary>,
+    /// Named scalar results (e.g. `discharge_coefficient`).
+    pub scalars: Vec<(String, f64)>,
+    /// A command that reproduces the run.
+    pub command: String,
+    /// Version of the tool that wrote it.
+    pub tool_version: String,
+}
+
+impl RunSummary {
+    /// The summary of `run`.
+    pub fn from_case_run(
+        run: &CaseRun,
+        source: &str,
+        scheme_key: &str,
+        parameters: serde_json::Value,
+        command: String,
+    ) -> Self {
+        let summary = &run.summary;
+        Self {
+            format: SUMMARY_FORMAT.to_string(),
+            source: source.to_string(),
+            case: run.case.clone(),
+            dimension: run.dimension,
+            parameters,
+            scheme_key: scheme_key.to_string(),
+            scheme: run.scheme.clone(),
+            scheme_description: run.scheme.describe(run.resolution),
+            refinement: refinement_key(refinement_of(&run.scheme)).to_string(),
+            resolution: run.resolution,
+            spacing: run.spacing,
+            smoothing_length: run.smoothing_length,
+            particles: ParticleCounts {
+                fluid: summary.fluid_particles,
+                wall: summary.wall_particles,
+            },
+            neighbours_per_particle: summary.neighbours_per_particle,
+            reynolds: summary.reynolds,
+            mach: summary.mach,
+            froude: summary.froude,
+            diffusion_time: summary.diffusion_time,
+            time_step: TimeStepInfo {
+                first: summary.time_step,
+                limit: summary.time_step_limit,
+            },
+            pre_run_summary: summary.to_string(),
+            remarks: summary.remarks.clone(),
+            steps: run.steps,
+            simulated_time: run.simulated_time,
+            wall_seconds: run.wall_seconds,
+            particle_steps_per_second: run.particle_steps_per_second,
+            outcome: RunOutcome::from_outcome(&run.outcome),
+            checks: run
+                .checks
+                .iter()
+                .map(|check| CheckSummary {
+                    name: check.name.clone(),
+                    time: check.time,
+                    relative_l2: check.error.relative_l2,
+                    relative_linf: check.error.relative_linf,
+                    l2: check.error.l2,
+                    linf: check.error.linf,
+                })
+                .collect(),
+            scalars: run.scalars.clone(),
+            command,
+            tool_version: env!("CARGO_PKG_VERSION").to_string(),
+        }
+    }
+
+    /// The named scalar result.
+    pub fn scalar(&self, name: &str) -> Option<f64> {
+        self.scalars
+            .iter()
+            .find(|(key, _)| key == name)
+            .map(|(_, value)| *value)
+    }
+
+    /// Total particles at the start.
+    pub fn particle_count(&self) -> usize {
+        self.particles.fluid + self.particles.wall
+    }
+
+    /// The headline error a study compares: the relative L2 of the first check at its last
+    /// time (channels: the velocity profile at the last sample time), else the drainage fit's
+    /// RMS residual over the initial head. `None` for a run that did not complete.
+    pub fn headline_error(&self) -> Option<f64> {
+        if self.outcome != RunOutcome::Completed {
+            return None;
+        }
+        if let Some(first) = self.checks.first() {
+            return self
+                .checks
+                .iter()
+                .filter(|check| check.name == first.name)
+                .max_by(|a, b| a.time.total_cmp(&b.time))
+                .map(|check| check.relative_l2);
+        }
+        self.scalar("fit_rms_residual_over_initial_head")
+    }
+
+    /// What the headline error measures, in words.
+    pub fn headline_description(&self) -> String {
+        match self.checks.first() {
+            Some(first) => {
+                let last = self
+                    .checks
+                    .iter()
+                    .filter(|check| check.name == first.name)
+                    .map(|check| check.time)
+                    .fold(f64::NEG_INFINITY, f64::max);
+                format!(
+                    "relative L2 error of `{}` at t = {} s",
+                    first.name,
+                    sph_verify::table::format_significant(last)
+                )
+            }
+            None => "RMS residual of the Torricelli fit / initial head".to_string(),
+        }
+    }
+}

@@ -1,0 +1,170 @@
+//! Scene files (TOML): a new scene described without recompiling — domain and periodic axes,
+//! fluid and wall blocks, sinks, lattice, physics, scheme, checks and outputs. Only the terms a
+//! scene names are built ([`scene_build::SceneTerms`]). [`SceneRun`] reads, checks and runs
+//! one, with progress, snapshots, checkpoints, Ctrl-C and resume.
+
+pub mod length;
+pub mod observation;
+pub mod scene_build;
+pub mod scene_check;
+pub mod scene_driver;
+pub mod scene_file;
+
+use anyhow::Result;
+use sph_cases::Scheme;
+use sph_cases::kernel_dispatch::{KernelVisitor, with_kernel};
+use sph_core::kernel::Kernel;
+
+use crate::checkpoint::Checkpoint;
+use crate::overrides::{Override, apply_overrides};
+use crate::run_folder::RunResult;
+use crate::run_spec::RunSpec;
+use crate::usage_error::UsageError;
+use scene_file::{SceneFile, TimeStepSpec};
+
+/// Options of a scene run beyond the spec.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RunControls {
+    /// Extra snapshot times, s.
+    pub snapshots: Vec<f64>,
+    /// Write a checkpoint every this much simulated time, s.
+    pub checkpoint_every: Option<f64>,
+    /// Stop (as Ctrl-C does) once the simulated time reaches this, s.
+    pub stop_after: Option<f64>,
+    /// No progress output.
+    pub quiet: bool,
+}
+
+/// A scene file read, checked and ready to run.
+#[derive(Debug, Clone)]
+pub struct SceneRun {
+    /// The run it belongs to.
+    pub spec: RunSpec,
+    /// The scene file's text.
+    pub text: String,
+    /// The scene after overrides.
+    pub scene: SceneFile,
+    /// Particles across the characteristic length.
+    pub resolution: usize,
+    /// Δx, m.
+    pub spacing: f64,
+    /// h, m.
+    pub smoothing_length: f64,
+    /// The scheme as the case crate describes it.
+    pub scheme: Scheme,
+}
+
+/// What to do with a built scene.
+enum Action<'a> {
+    Check,
+    Run(&'a RunControls, Option<&'a Checkpoint>),
+}
+
+impl SceneRun {
+    /// Reads and checks the scene of `spec` (builds its particles, runs nothing).
+    pub fn prepare(spec: &RunSpec) -> Result<Self, UsageError> {
+        let text = std::fs::read_to_string(&spec.target).map_err(|error| {
+            UsageError::new(
+                "scene file",
+                &spec.target,
+                "a readable TOML file",
+                format!("check the path ({error})"),
+            )
+        })?;
+        Self::from_text(spec, text)
+    }
+
+    /// Parses, overrides and checks `text` as the scene of `spec`.
+    pub fn from_text(spec: &RunSpec, text: String) -> Result<Self, UsageError> {
+        let scene: SceneFile = toml::from_str(&text).map_err(|error| {
+            UsageError::message(format!(
+                "scene file {}: {}; fix: see scenes/*.toml and README (\"Scene files\") for the keys",
+                spec.target,
+                error.to_string().trim_end()
+            ))
+        })?;
+        let prefixed: Vec<Override> = spec
+            .overrides
+            .iter()
+            .map(|item| Override {
+                key: format!("scene.{}", item.key),
+                value: item.value.clone(),
+            })
+            .collect();
+        let scene = apply_overrides(&scene, "scene", &prefixed)
+            .map_err(|error| UsageError::message(error.message.replace("`scene.", "`")))?;
+        let resolution = spec.resolution.unwrap_or(scene.resolution);
+        scene_check::check_file(&scene, resolution)?;
+        let spacing = scene.characteristic_length / resolution as f64;
+        let smoothing_ratio = scene.scheme.smoothing_ratio.ratio();
+        let smoothing_length = smoothing_ratio.at(resolution) * spacing;
+        let time_step_scale = match scene.scheme.time_step {
+            TimeStepSpec::Adaptive { scale, .. } => scale,
+            _ => 1.0,
+        };
+        let scheme = Scheme {
+            name: scene.scheme.name.clone(),
+            kernel: scene.scheme.kernel,
+            smoothing_ratio,
+            wall_treatment: scene.scheme.wall_treatment,
+            integrator: scene.scheme.integrator,
+            density_method: scene.scheme.density_method,
+            viscosity_regularisation: scene.scheme.viscosity_regularisation,
+            time_step_scale,
+        };
+        let run = Self {
+            spec: spec.clone(),
+            text,
+            scene,
+            resolution,
+            spacing,
+            smoothing_length,
+            scheme,
+        };
+        match run.dispatch(Action::Check) {
+            Ok(_) => Ok(run),
+            Err(error) => match error.downcast::<UsageError>() {
+                Ok(usage) => Err(usage),
+                Err(other) => Err(UsageError::message(other.to_string())),
+            },
+        }
+    }
+
+    /// Runs it to the end (or until stopped), writing snapshots and checkpoints on the way.
+    pub fn run(&self, controls: &RunControls) -> Result<RunResult> {
+        self.dispatch(Action::Run(controls, None))?
+            .ok_or_else(|| anyhow::anyhow!("the scene produced no result"))
+    }
+
+    /// Continues from `checkpoint`.
+    pub fn resume(&self, controls: &RunControls, checkpoint: &Checkpoint) -> Result<RunResult> {
+        self.dispatch(Action::Run(controls, Some(checkpoint)))?
+            .ok_or_else(|| anyhow::anyhow!("the scene produced no result"))
+    }
+
+    fn dispatch(&self, action: Action<'_>) -> Result<Option<RunResult>> {
+        let kernel = self.scene.scheme.kernel;
+        match self.scene.dimension {
+            3 => with_kernel::<3, _>(kernel, self.smoothing_length, Visitor { run: self, action }),
+            _ => with_kernel::<2, _>(kernel, self.smoothing_length, Visitor { run: self, action }),
+        }
+    }
+}
+
+struct Visitor<'a> {
+    run: &'a SceneRun,
+    action: Action<'a>,
+}
+
+impl<const D: usize> KernelVisitor<D> for Visitor<'_> {
+    type Output = Result<Option<RunResult>>;
+    fn visit<K: Kernel<D> + 'static>(self, kernel: K) -> Self::Output {
+        let built = scene_build::build_scene::<D, K>(&self.run.scene, self.run.spacing, kernel)?;
+        match self.action {
+            Action::Check => Ok(None),
+            Action::Run(controls, checkpoint) => {
+                scene_driver::drive(self.run, built, controls, checkpoint).map(Some)
+            }
+        }
+    }
+}

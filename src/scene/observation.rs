@@ -1,0 +1,294 @@
+//! What a scene records while it runs: a velocity profile across an axis against an analytic
+//! series (channels), or the drainage head against Torricelli with a fitted discharge
+//! coefficient (tank) — the same rows and checks the built-in cases produce.
+
+use sph_cases::ProfileRow;
+use sph_core::{ParticleKind, Particles};
+use sph_verify::ProfileReference;
+use sph_verify::analytic::{CouetteStartup, PoiseuilleStartup, Torricelli};
+use sph_verify::binning::bin_profile;
+use sph_verify::norms::ErrorNorms;
+
+use super::length::{Length, LengthScale};
+use super::scene_file::{DrainageOutput, ProfileOutput, ReferenceSpec};
+use crate::run_summary::CheckSummary;
+
+const AXIS_NAMES: [&str; 3] = ["x", "y", "z"];
+
+/// The reference a scene names.
+pub fn reference(spec: &ReferenceSpec) -> Box<dyn ProfileReference + Send + Sync> {
+    match *spec {
+        ReferenceSpec::CouetteStartup {
+            width,
+            lid_speed,
+            kinematic_viscosity,
+        } => Box::new(CouetteStartup {
+            width,
+            lid_speed,
+            kinematic_viscosity,
+        }),
+        ReferenceSpec::PoiseuilleStartup {
+            width,
+            body_force,
+            kinematic_viscosity,
+        } => Box::new(PoiseuilleStartup {
+            width,
+            body_force,
+            kinematic_viscosity,
+        }),
+    }
+}
+
+/// Records a velocity profile at its times.
+pub struct ProfileObserver {
+    spec: ProfileOutput,
+    reference: Option<Box<dyn ProfileReference + Send + Sync>>,
+    bins: Option<(f64, f64, usize)>,
+}
+
+impl ProfileObserver {
+    /// The observer of `spec` at `scale`; bins are Δx wide.
+    pub fn new(spec: &ProfileOutput, scale: LengthScale) -> Self {
+        let bins = spec.bins.as_ref().map(|[lower, upper]: &[Length; 2]| {
+            let (lower, upper) = (lower.at(scale), upper.at(scale));
+            (
+                lower,
+                upper,
+                ((upper - lower) / scale.spacing).round().max(1.0) as usize,
+            )
+        });
+        Self {
+            spec: spec.clone(),
+            reference: spec.reference.as_ref().map(reference),
+            bins,
+        }
+    }
+
+    /// Whether `time` is one of its sample times.
+    pub fn samples_at(&self, time: f64) -> bool {
+        self.spec.times.contains(&time)
+    }
+
+    /// Records the profile at `time`: per fluid particle velocity and density rows, the
+    /// check against the reference, and the binned profile.
+    pub fn record<const D: usize>(
+        &self,
+        particles: &Particles<D>,
+        time: f64,
+        reference_density: f64,
+        rows: &mut Vec<ProfileRow>,
+        checks: &mut Vec<CheckSummary>,
+    ) {
+        let name = format!("velocity_{}", AXIS_NAMES[self.spec.component.min(2)]);
+        let mut coordinates = Vec::new();
+        let mut values = Vec::new();
+        let mut references = Vec::new();
+        for i in 0..particles.len() {
+            if particles.kind[i] != ParticleKind::Fluid {
+                continue;
+            }
+            let coordinate = particles.position[i][self.spec.axis];
+            let value = particles.velocity[i][self.spec.component];
+            let exact = self.reference.as_ref().map(|r| r.value(coordinate, time));
+            coordinates.push(coordinate);
+            values.push(value);
+            if let Some(exact) = exact {
+                references.push(exact);
+            }
+            rows.push(ProfileRow {
+                observable: name.clone(),
+                time,
+                coordinate: Some(coordinate),
+                value,
+                reference: exact,
+            });
+            rows.push(ProfileRow {
+                observable: "density".into(),
+                time,
+                coordinate: Some(coordinate),
+                value: particles.density[i],
+                reference: Some(reference_density),
+            });
+        }
+        if self.reference.is_some()
+            && let Ok(norms) = ErrorNorms::compute(&values, &references)
+        {
+            checks.push(CheckSummary {
+                name: name.clone(),
+                time,
+                relative_l2: norms.relative_l2,
+                relative_linf: norms.relative_linf,
+                l2: norms.l2,
+                linf: norms.linf,
+            });
+        }
+        if let Some((lower, upper, count)) = self.bins {
+            for bin in bin_profile(&coordinates, &values, lower, upper, count) {
+                if bin.count > 0 {
+                    rows.push(ProfileRow {
+                        observable: format!("{name}_binned"),
+                        time,
+                        coordinate: Some(bin.centre),
+                        value: bin.mean,
+                        reference: self.reference.as_ref().map(|r| r.value(bin.centre, time)),
+                    });
+                }
+            }
+        }
+    }
+}
+
+/// Records a tank's head at every sample interval.
+#[derive(Debug, Clone)]
+pub struct DrainageObserver {
+    /// The output spec.
+    pub spec: DrainageOutput,
+    /// Particle spacing, m.
+    pub spacing: f64,
+    /// Sample times, s.
+    pub times: Vec<f64>,
+    /// Heads recorded so far, m.
+    pub heads: Vec<f64>,
+    /// Whether fluid left + fluid removed equalled the start at every step so far.
+    pub conserved: bool,
+    /// Fluid particles at the start.
+    pub initial_fluid: usize,
+}
+
+impl DrainageObserver {
+    /// The observer of `spec`, recording up to `end_time`.
+    pub fn new(spec: &DrainageOutput, spacing: f64, end_time: f64, initial_fluid: usize) -> Self {
+        let samples = (end_time / spec.sample_interval).round() as usize;
+        Self {
+            spec: spec.clone(),
+            spacing,
+            times: (1..=samples)
+                .map(|k| k as f64 * spec.sample_interval)
+                .collect(),
+            heads: Vec::new(),
+            conserved: true,
+            initial_fluid,
+        }
+    }
+
+    fn in_tank<const D: usize>(&self, particles: &Particles<D>) -> usize {
+        (0..particles.len())
+            .filter(|&k| {
+                particles.kind[k] == ParticleKind::Fluid
+                    && particles.position[k][0] < self.spec.tank_width
+            })
+            .count()
+    }
+
+    /// Whether `time` is a sample time.
+    pub fn samples_at(&self, time: f64) -> bool {
+        self.times.contains(&time)
+    }
+
+    /// After every step: the particle count is conserved.
+    pub fn after_step<const D: usize>(&mut self, particles: &Particles<D>, removed: usize) {
+        self.conserved &= particles.fluid_count() + removed == self.initial_fluid;
+    }
+
+    /// Records the head (volume height minus half the hole) at a sample time.
+    pub fn record<const D: usize>(&mut self, particles: &Particles<D>) {
+        let width = self.spec.tank_width;
+        let volume_height = self.in_tank(particles) as f64 * self.spacing * self.spacing / width;
+        self.heads.push(volume_height - 0.5 * self.spec.hole_height);
+    }
+
+    fn torricelli(&self, discharge_coefficient: f64) -> Torricelli {
+        Torricelli {
+            initial_head: self.spec.water_height - 0.5 * self.spec.hole_height,
+            area_ratio: self.spec.hole_height / self.spec.tank_width,
+            gravity: self.spec.gravity,
+            discharge_coefficient,
+        }
+    }
+
+    /// The fit, the head rows against the closed form, Dopri5 and RK4, and the scalars.
+    pub fn finish<const D: usize>(
+        &self,
+        particles: &Particles<D>,
+        removed: usize,
+        rows: &mut Vec<ProfileRow>,
+        scalars: &mut Vec<(String, f64)>,
+    ) {
+        let recorded_times = &self.times[..self.heads.len()];
+        scalars.push((
+            "particle_count_conserved".to_string(),
+            if self.conserved { 1.0 } else { 0.0 },
+        ));
+        scalars.push(("removed_particles".to_string(), removed as f64));
+        let initial_head = self.spec.water_height - 0.5 * self.spec.hole_height;
+        let fit = self.torricelli(1.0).fit_discharge_coefficient(
+            recorded_times,
+            &self.heads,
+            2.0 * self.spec.hole_height,
+        );
+        if let Ok(fit) = fit {
+            scalars.push(("discharge_coefficient".into(), fit.discharge_coefficient));
+            scalars.push((
+                "fit_rms_residual_over_initial_head".into(),
+                fit.rms_residual / initial_head,
+            ));
+            scalars.push((
+                "fit_max_residual_over_initial_head".into(),
+                fit.max_residual / initial_head,
+            ));
+            let torricelli = self.torricelli(fit.discharge_coefficient);
+            let dopri5 = torricelli.dopri5(recorded_times).unwrap_or_default();
+            let rk4 = torricelli
+                .rk4(recorded_times, self.spec.sample_interval / 10.0)
+                .unwrap_or_default();
+            for (k, (&time, &head)) in recorded_times.iter().zip(&self.heads).enumerate() {
+                let exact = torricelli.closed_form(time);
+                rows.push(ProfileRow {
+                    observable: "head".into(),
+                    time,
+                    coordinate: None,
+                    value: head,
+                    reference: Some(exact),
+                });
+                if let (Some(d), Some(r)) = (dopri5.get(k), rk4.get(k)) {
+                    rows.push(ProfileRow {
+                        observable: "head_dopri5".into(),
+                        time,
+                        coordinate: None,
+                        value: *d,
+                        reference: Some(exact),
+                    });
+                    rows.push(ProfileRow {
+                        observable: "head_rk4".into(),
+                        time,
+                        coordinate: None,
+                        value: *r,
+                        reference: Some(exact),
+                    });
+                }
+            }
+        }
+        let width = self.spec.tank_width;
+        let spacing = self.spacing;
+        let pool_surface = self.in_tank(particles) as f64 * spacing * spacing / width;
+        let stuck = (0..particles.len())
+            .filter(|&k| {
+                particles.kind[k] == ParticleKind::Fluid
+                    && particles.position[k][0] < width
+                    && particles.position[k][1] > pool_surface + 2.0 * spacing
+            })
+            .count();
+        scalars.push(("stuck_particles".into(), stuck as f64));
+        // Fluid sunk into the floor or the left wall by more than half a spacing.
+        let penetrated = (0..particles.len())
+            .filter(|&k| {
+                let position = &particles.position[k];
+                particles.kind[k] == ParticleKind::Fluid
+                    && position[0] < width - spacing
+                    && (position[1] < -0.5 * spacing || position[0] < -0.5 * spacing)
+            })
+            .count();
+        scalars.push(("penetrated_particles".into(), penetrated as f64));
+        scalars.push(("remaining_in_tank".into(), self.in_tank(particles) as f64));
+    }
+}

@@ -1,0 +1,489 @@
+//! Building a scene at a resolution: particles from the blocks, the domain, the model with
+//! only the terms the scene names (`Option` terms), the time-step control and the checks —
+//! with the checks that need particles (empty fluid, fluid in a wall, wall thinner than the
+//! kernel support, a fixed step above the stability limit).
+
+use sph_cases::PreRunSummary;
+use sph_core::equation_of_state::{EquationOfState, Linear, Tait};
+use sph_core::kernel::Kernel;
+use sph_core::lattice::{cubic_lattice, hexagonal_lattice};
+use sph_core::model::{DensityMethod, Model, ModelSettings};
+use sph_core::neighbor_grid::Domain;
+use sph_core::simulation::Simulation;
+use sph_core::terms::{
+    ArtificialViscosity, Continuity, DensityDiffusion, MorrisViscosity, PairTerm, PressureGradient,
+};
+use sph_core::time_step::{
+    TimeStepControl, TimeStepFactors, TimeStepInputs, TimeStepLimit, adaptive_step,
+};
+use sph_core::{ParticleKind, Particles, Vector};
+
+use super::length::{Length, LengthScale};
+use super::scene_file::{
+    EquationOfStateKind, LatticeKind, ReferenceSpec, Region, SceneFile, TimeStepSpec,
+};
+use crate::usage_error::UsageError;
+
+/// The pair terms a scene can name; the ones it does not name are `None` and add nothing.
+pub type SceneTerms = (
+    Option<Continuity>,
+    PressureGradient,
+    Option<MorrisViscosity>,
+    Option<ArtificialViscosity>,
+    Option<DensityDiffusion>,
+);
+
+/// A scene built and ready to advance.
+pub struct BuiltScene<const D: usize, K: Kernel<D>> {
+    /// The simulation at t = 0.
+    pub simulation: Simulation<D, K, SceneTerms>,
+    /// The pre-run summary.
+    pub summary: PreRunSummary,
+    /// Fluid particles at the start.
+    pub initial_fluid: usize,
+    /// The domain.
+    pub domain: Domain<D>,
+}
+
+/// A corner from lengths, at `spacing`.
+pub fn corner<const D: usize>(values: &[Length], scale: LengthScale) -> Vector<D> {
+    let mut vector = Vector::<D>::zeros();
+    for axis in 0..D {
+        vector[axis] = values.get(axis).map_or(0.0, |length| length.at(scale));
+    }
+    vector
+}
+
+fn plain<const D: usize>(values: &[f64]) -> Vector<D> {
+    let mut vector = Vector::<D>::zeros();
+    for axis in 0..D.min(values.len()) {
+        vector[axis] = values[axis];
+    }
+    vector
+}
+
+fn region_box<const D: usize>(region: &Region, scale: LengthScale) -> (Vector<D>, Vector<D>) {
+    (corner(&region.lower, scale), corner(&region.upper, scale))
+}
+
+fn inside<const D: usize>(position: &Vector<D>, lower: &Vector<D>, upper: &Vector<D>) -> bool {
+    (0..D).all(|axis| position[axis] >= lower[axis] && position[axis] < upper[axis])
+}
+
+/// The equation of state the scene names.
+pub fn equation_of_state(scene: &SceneFile) -> EquationOfState {
+    let spec = &scene.physics.equation_of_state;
+    let tait = Tait {
+        reference_density: scene.physics.density,
+        sound_speed: spec.sound_speed,
+    };
+    match spec.kind {
+        EquationOfStateKind::Tait => EquationOfState::Tait(tait),
+        EquationOfStateKind::TaitNonNegative => EquationOfState::TaitNonNegative(tait),
+        EquationOfStateKind::Linear => EquationOfState::Linear(Linear {
+            reference_density: scene.physics.density,
+            sound_speed: spec.sound_speed,
+        }),
+    }
+}
+
+/// The terms the scene names.
+pub fn scene_terms(scene: &SceneFile) -> SceneTerms {
+    let scheme = &scene.scheme;
+    (
+        (scheme.density_method == DensityMethod::Continuity).then_some(Continuity),
+        PressureGradient,
+        scene
+            .physics
+            .kinematic_viscosity
+            .map(|viscosity| MorrisViscosity {
+                dynamic_viscosity: scene.physics.density * viscosity,
+                regularisation: scheme.viscosity_regularisation,
+            }),
+        scheme.artificial_viscosity.map(|spec| ArtificialViscosity {
+            alpha: spec.alpha,
+            epsilon: spec.epsilon,
+        }),
+        scheme.density_diffusion.map(|spec| DensityDiffusion {
+            delta: spec.delta,
+            sound_speed: scene.physics.equation_of_state.sound_speed,
+        }),
+    )
+}
+
+/// Builds `scene` at `spacing` with `kernel`.
+pub fn build_scene<const D: usize, K: Kernel<D>>(
+    scene: &SceneFile,
+    spacing: f64,
+    kernel: K,
+) -> Result<BuiltScene<D, K>, UsageError> {
+    // Domain: periodic lengths rounded to whole spacings.
+    let scale = LengthScale::new(spacing, kernel.support_radius());
+    let lower = corner::<D>(&scene.domain.lower, scale);
+    let mut upper = corner::<D>(&scene.domain.upper, scale);
+    let mut periodic = [false; D];
+    for axis in 0..D {
+        periodic[axis] = scene.domain.periodic[axis];
+        if !(lower[axis].is_finite() && upper[axis].is_finite() && upper[axis] > lower[axis]) {
+            return Err(UsageError::new(
+                format!("domain.upper[{axis}]"),
+                format!("{} (lower {})", upper[axis], lower[axis]),
+                "finite bounds with upper > lower",
+                "give the box's corners in m (or m ± multiples of dx)",
+            ));
+        }
+        if periodic[axis] {
+            // Whole spacings, and at least 2 supports + Δx so minimum images are unique.
+            let support_cells = (kernel.support_radius() / spacing - 1e-9).ceil();
+            let cells = ((upper[axis] - lower[axis]) / spacing)
+                .round()
+                .max(2.0 * support_cells + 1.0);
+            upper[axis] = lower[axis] + cells * spacing;
+        }
+    }
+    let domain = Domain {
+        lower,
+        upper,
+        periodic,
+    };
+    let clamp = |(mut block_lower, mut block_upper): (Vector<D>, Vector<D>)| {
+        for axis in 0..D {
+            block_lower[axis] = block_lower[axis].max(lower[axis]);
+            block_upper[axis] = block_upper[axis].min(upper[axis]);
+        }
+        (block_lower, block_upper)
+    };
+    let fill = |block_lower: Vector<D>, block_upper: Vector<D>| -> Vec<Vector<D>> {
+        match scene.lattice {
+            LatticeKind::Square => cubic_lattice(block_lower, block_upper, spacing),
+            LatticeKind::Hexagonal => {
+                let low = Vector::<2>::new(block_lower[0], block_lower[1]);
+                let high = Vector::<2>::new(block_upper[0], block_upper[1]);
+                hexagonal_lattice(low, high, spacing)
+                    .into_iter()
+                    .map(|point| {
+                        let mut vector = Vector::<D>::zeros();
+                        vector[0] = point[0];
+                        vector[1] = point[1];
+                        vector
+                    })
+                    .collect()
+            }
+        }
+    };
+
+    let density = scene.physics.density;
+    let mass = density * spacing.powi(D as i32);
+    let body_force = plain::<D>(&scene.physics.body_force);
+    let eos = equation_of_state(scene);
+    let mut particles = Particles::<D>::new();
+    let mut block_of = Vec::new();
+    for (index, block) in scene.fluid.iter().enumerate() {
+        let (block_lower, block_upper) =
+            clamp((corner(&block.lower, scale), corner(&block.upper, scale)));
+        let velocity = plain::<D>(&block.velocity);
+        let points = fill(block_lower, block_upper);
+        if points.is_empty() {
+            return Err(UsageError::new(
+                format!("fluid[{index}]"),
+                format!(
+                    "lower {:?} upper {:?} (inside the domain)",
+                    block_lower.as_slice(),
+                    block_upper.as_slice()
+                ),
+                format!("a box at least one spacing Δx = {spacing:.4e} m wide on every axis"),
+                "enlarge the block or raise the resolution: it holds no particle",
+            ));
+        }
+        for position in points {
+            let particle_density = if block.hydrostatic {
+                // p = ρ0 g (surface − y) along the vertical axis (1), free surface at the top.
+                let gravity = -body_force[1];
+                eos.density_from_pressure(density * gravity * (block_upper[1] - position[1]), 0.0)
+            } else {
+                density
+            };
+            particles.push(
+                position,
+                velocity,
+                particle_density,
+                mass,
+                ParticleKind::Fluid,
+            );
+            block_of.push(index);
+        }
+    }
+    let fluid_count = particles.len();
+    for (index, block) in scene.wall.iter().enumerate() {
+        let (block_lower, block_upper) =
+            clamp((corner(&block.lower, scale), corner(&block.upper, scale)));
+        let velocity = plain::<D>(&block.velocity);
+        let cutouts: Vec<(Vector<D>, Vector<D>)> = block
+            .cutouts
+            .iter()
+            .map(|cutout| region_box(cutout, scale))
+            .collect();
+        for position in fill(block_lower, block_upper) {
+            if cutouts
+                .iter()
+                .any(|(low, high)| inside(&position, low, high))
+            {
+                continue;
+            }
+            particles.push(position, velocity, density, mass, ParticleKind::Wall);
+            block_of.push(index);
+        }
+    }
+    check_overlap(scene, &particles, &block_of, fluid_count, spacing)?;
+    check_wall_thickness(scene, scale, kernel.support_radius())?;
+
+    let settings = ModelSettings {
+        equation_of_state: eos,
+        density_method: scene.scheme.density_method,
+        wall_treatment: scene.scheme.wall_treatment,
+        body_force,
+        wall_acceleration: Vector::<D>::zeros(),
+        heat_capacity: 1.0,
+    };
+    let terms = scene_terms(scene);
+    let diffusivity = PairTerm::<D>::diffusivity(&terms, density);
+    let mut model = Model::new(kernel, terms, settings, domain)?;
+    let neighbours = model.mean_neighbour_count(&particles.position, &particles.kind);
+    let time_step = match scene.scheme.time_step {
+        TimeStepSpec::Adaptive {
+            acoustic,
+            viscous,
+            force,
+            scale,
+        } => TimeStepControl::Adaptive(
+            TimeStepFactors {
+                acoustic,
+                viscous,
+                force,
+            }
+            .scaled(scale),
+        ),
+        TimeStepSpec::Fixed { dt } => TimeStepControl::Fixed(dt),
+        TimeStepSpec::ViscousFraction { fraction, interval } => {
+            let viscosity = scene.physics.kinematic_viscosity.unwrap_or(1.0);
+            let per_output = (interval / (fraction * spacing * spacing / viscosity))
+                .round()
+                .max(1.0);
+            TimeStepControl::Fixed(interval / per_output)
+        }
+    };
+    // A fixed step above the default adaptive limit at the start is rejected.
+    let sound_speed = scene.physics.equation_of_state.sound_speed;
+    let max_speed = particles
+        .velocity
+        .iter()
+        .map(|velocity| velocity.norm())
+        .fold(0.0, f64::max);
+    let (limit_step, limit) = adaptive_step(
+        TimeStepInputs {
+            smoothing_length: kernel.smoothing_length(),
+            sound_speed,
+            max_speed,
+            diffusivity,
+            max_acceleration: body_force.norm(),
+        },
+        TimeStepFactors::default(),
+    );
+    if let TimeStepControl::Fixed(dt) = time_step
+        && dt > limit_step * (1.0 + 1e-9)
+    {
+        return Err(UsageError::new(
+            "scheme.time_step",
+            format!("dt = {dt:.4e} s"),
+            format!("dt ≤ {limit_step:.4e} s (the {limit:?} stability limit at this resolution)"),
+            "lower dt (or the fraction), or use kind = \"adaptive\"",
+        ));
+    }
+    let initial_fluid = particles.fluid_count();
+    let wall_particles = particles.wall_count();
+    let mut simulation = Simulation::new(
+        particles,
+        model,
+        scene.scheme.integrator.build::<D>(),
+        time_step,
+    );
+    simulation.checks.density_ratio_band = match scene.checks.density_ratio_band.as_slice() {
+        [low, high] => Some((*low, *high)),
+        _ => None,
+    };
+    simulation.checks.containment = scene
+        .checks
+        .containment
+        .as_ref()
+        .map(|region| region_box::<D>(region, scale));
+    simulation.sinks = scene
+        .sink
+        .iter()
+        .map(|region| {
+            let (lower, upper) = region_box::<D>(region, scale);
+            sph_core::boundary::Sink { lower, upper }
+        })
+        .collect();
+    let (first_step, first_limit) = simulation.proposed_step();
+    let summary = pre_run_summary(
+        scene,
+        initial_fluid,
+        wall_particles,
+        neighbours,
+        first_step,
+        first_limit,
+    );
+    Ok(BuiltScene {
+        simulation,
+        summary,
+        initial_fluid,
+        domain,
+    })
+}
+
+/// Fluid on a wall site: a fluid particle within half a spacing of a wall particle.
+fn check_overlap<const D: usize>(
+    scene: &SceneFile,
+    particles: &Particles<D>,
+    block_of: &[usize],
+    fluid_count: usize,
+    spacing: f64,
+) -> Result<(), UsageError> {
+    let tolerance = (0.5 * spacing).powi(2);
+    for wall in fluid_count..particles.len() {
+        for fluid in 0..fluid_count {
+            let offset = particles.position[wall] - particles.position[fluid];
+            if offset.norm_squared() < tolerance {
+                let fluid_block = block_of[fluid];
+                let wall_block = block_of[wall];
+                return Err(UsageError::new(
+                    format!("fluid[{fluid_block}]"),
+                    format!("a particle at {:?}", particles.position[fluid].as_slice()),
+                    format!(
+                        "fluid outside every wall block (it overlaps wall[{wall_block}] `{}`)",
+                        scene.wall[wall_block].name
+                    ),
+                    "move the fluid block's bounds to the wall's face, or cut the fluid out of the wall",
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Each wall block must be at least one kernel support thick: a box wall on its thinnest
+/// bounded axis, a wall with cutouts on each side of its first cutout (the enclosed space).
+fn check_wall_thickness(
+    scene: &SceneFile,
+    scale: LengthScale,
+    support: f64,
+) -> Result<(), UsageError> {
+    let spacing = scale.spacing;
+    let dimension = scene.dimension;
+    for (index, block) in scene.wall.iter().enumerate() {
+        let lower: Vec<f64> = block.lower.iter().map(|length| length.at(scale)).collect();
+        let upper: Vec<f64> = block.upper.iter().map(|length| length.at(scale)).collect();
+        let mut thickness = f64::INFINITY;
+        match block.cutouts.first() {
+            None => {
+                for axis in 0..dimension {
+                    if !scene.domain.periodic[axis] {
+                        thickness = thickness.min(upper[axis] - lower[axis]);
+                    }
+                }
+            }
+            Some(interior) => {
+                for axis in 0..dimension {
+                    let inner_lower = interior.lower[axis].at(scale);
+                    let inner_upper = interior.upper[axis].at(scale);
+                    if inner_lower > lower[axis] {
+                        thickness = thickness.min(inner_lower - lower[axis]);
+                    }
+                    if inner_upper < upper[axis] {
+                        thickness = thickness.min(upper[axis] - inner_upper);
+                    }
+                }
+            }
+        }
+        if thickness < support * (1.0 - 1e-9) {
+            let layers = (support / spacing - 1e-9).ceil();
+            return Err(UsageError::new(
+                format!("wall[{index}]"),
+                format!("`{}` {thickness:.4e} m thick", block.name),
+                format!(
+                    "at least the kernel support {support:.4e} m ({layers} layers of Δx = {spacing:.4e} m)"
+                ),
+                format!(
+                    "make the wall \"{layers} dx\" thick, or \"1 support\" to follow the kernel"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn pre_run_summary(
+    scene: &SceneFile,
+    fluid_particles: usize,
+    wall_particles: usize,
+    neighbours: f64,
+    time_step: f64,
+    time_step_limit: TimeStepLimit,
+) -> PreRunSummary {
+    let sound_speed = scene.physics.equation_of_state.sound_speed;
+    let viscosity = scene.physics.kinematic_viscosity.unwrap_or(f64::NAN);
+    let (reynolds, mach, froude, diffusion_time, mut remarks) =
+        match (&scene.output.profile, &scene.output.drainage) {
+            (Some(profile), _) if profile.reference.is_some() => {
+                let (speed, width) = match profile.reference.as_ref() {
+                    Some(ReferenceSpec::CouetteStartup {
+                        width, lid_speed, ..
+                    }) => (*lid_speed, *width),
+                    Some(ReferenceSpec::PoiseuilleStartup {
+                        width,
+                        body_force,
+                        kinematic_viscosity,
+                    }) => (
+                        body_force * width * width / (8.0 * kinematic_viscosity),
+                        *width,
+                    ),
+                    None => (0.0, scene.characteristic_length),
+                };
+                (
+                    speed * width / viscosity,
+                    speed / sound_speed,
+                    None,
+                    Some(width * width / viscosity),
+                    Vec::new(),
+                )
+            }
+            (_, Some(drainage)) => {
+                let head = drainage.water_height - 0.5 * drainage.hole_height;
+                let jet = (2.0 * drainage.gravity * head).sqrt();
+                (
+                    jet * drainage.hole_height / viscosity,
+                    jet / sound_speed,
+                    Some(jet / (drainage.gravity * drainage.water_height).sqrt()),
+                    None,
+                    vec!["Reynolds number of the jet √(2 g y0)·hole/ν".to_string()],
+                )
+            }
+            _ => (f64::NAN, f64::NAN, None, None, Vec::new()),
+        };
+    let mut terms = Vec::new();
+    PairTerm::<2>::names(&scene_terms(scene), &mut terms);
+    remarks.push(format!("scene terms: {}", terms.join(", ")));
+    PreRunSummary {
+        case: scene.name.clone(),
+        reynolds,
+        mach,
+        froude,
+        diffusion_time,
+        fluid_particles,
+        wall_particles,
+        neighbours_per_particle: neighbours,
+        time_step,
+        time_step_limit,
+        remarks,
+    }
+}

@@ -1,0 +1,287 @@
+//! Checks of a scene file before it runs; each error names the key (as a dotted path with
+//! indices, e.g. `fluid[0].upper`), its value, what is accepted and the fix.
+
+use super::length::Length;
+use super::scene_file::{LatticeKind, SceneFile, SmoothingRatioSpec, TimeStepSpec};
+use crate::usage_error::UsageError;
+
+fn positive(key: &str, value: f64, fix: &str) -> Result<(), UsageError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(UsageError::new(key, value, "a finite number > 0", fix))
+    }
+}
+
+fn components<T>(
+    key: &str,
+    values: &[T],
+    dimension: usize,
+    allow_empty: bool,
+) -> Result<(), UsageError> {
+    if values.len() == dimension || (allow_empty && values.is_empty()) {
+        Ok(())
+    } else {
+        Err(UsageError::new(
+            key,
+            format!("{} components", values.len()),
+            format!("{dimension} components (the scene's dimension)"),
+            format!(
+                "give one value per axis, e.g. [{}]",
+                vec!["0.0"; dimension].join(", ")
+            ),
+        ))
+    }
+}
+
+fn region(
+    key: &str,
+    lower: &[Length],
+    upper: &[Length],
+    dimension: usize,
+) -> Result<(), UsageError> {
+    components(&format!("{key}.lower"), lower, dimension, false)?;
+    components(&format!("{key}.upper"), upper, dimension, false)
+}
+
+/// Checks what can be checked without building particles.
+pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError> {
+    let dimension = scene.dimension;
+    if dimension != 2 && dimension != 3 {
+        return Err(UsageError::new(
+            "dimension",
+            dimension,
+            "2 or 3",
+            "set dimension = 2 or dimension = 3",
+        ));
+    }
+    positive(
+        "characteristic_length",
+        scene.characteristic_length,
+        "give the length the resolution divides, in m (channel width, tank width)",
+    )?;
+    if resolution == 0 {
+        return Err(UsageError::new(
+            "resolution",
+            resolution,
+            "an integer ≥ 1",
+            "give particles across the characteristic length",
+        ));
+    }
+    positive("end_time", scene.end_time, "give the end time in s")?;
+    region(
+        "domain",
+        &scene.domain.lower,
+        &scene.domain.upper,
+        dimension,
+    )?;
+    components("domain.periodic", &scene.domain.periodic, dimension, false)?;
+    if scene.lattice == LatticeKind::Hexagonal && dimension != 2 {
+        return Err(UsageError::new(
+            "lattice",
+            "\"hexagonal\"",
+            "\"square\" in 3D (hexagonal is 2D only)",
+            "use lattice = \"square\"",
+        ));
+    }
+    if scene.fluid.is_empty() {
+        return Err(UsageError::new(
+            "fluid",
+            "[]",
+            "at least one [[fluid]] block",
+            "add a [[fluid]] table with lower and upper corners",
+        ));
+    }
+    for (index, block) in scene.fluid.iter().enumerate() {
+        let key = format!("fluid[{index}]");
+        region(&key, &block.lower, &block.upper, dimension)?;
+        components(&format!("{key}.velocity"), &block.velocity, dimension, true)?;
+    }
+    for (index, block) in scene.wall.iter().enumerate() {
+        let key = format!("wall[{index}]");
+        region(&key, &block.lower, &block.upper, dimension)?;
+        components(&format!("{key}.velocity"), &block.velocity, dimension, true)?;
+        for (cut, cutout) in block.cutouts.iter().enumerate() {
+            region(
+                &format!("{key}.cutouts[{cut}]"),
+                &cutout.lower,
+                &cutout.upper,
+                dimension,
+            )?;
+        }
+    }
+    for (index, sink) in scene.sink.iter().enumerate() {
+        region(
+            &format!("sink[{index}]"),
+            &sink.lower,
+            &sink.upper,
+            dimension,
+        )?;
+    }
+    let physics = &scene.physics;
+    positive(
+        "physics.density",
+        physics.density,
+        "give ρ0 in kg/m³ (water: 1000)",
+    )?;
+    if let Some(viscosity) = physics.kinematic_viscosity {
+        positive(
+            "physics.kinematic_viscosity",
+            viscosity,
+            "give ν in m²/s (water: 1e-6), or omit it for an inviscid scene",
+        )?;
+    }
+    components("physics.body_force", &physics.body_force, dimension, true)?;
+    positive(
+        "physics.equation_of_state.sound_speed",
+        physics.equation_of_state.sound_speed,
+        "give c0 in m/s, at least 10 × the largest flow speed",
+    )?;
+    let scheme = &scene.scheme;
+    match scheme.smoothing_ratio {
+        SmoothingRatioSpec::Fixed(ratio) => positive(
+            "scheme.smoothing_ratio",
+            ratio,
+            "give h/Δx (1.0 for the quintic spline, 1.3 for LAMMPS's Lucy)",
+        )?,
+        SmoothingRatioSpec::Ratio(ratio) => positive(
+            "scheme.smoothing_ratio",
+            ratio.at(resolution),
+            "give a positive base and reference_resolution",
+        )?,
+    }
+    if !(scheme.viscosity_regularisation.is_finite() && scheme.viscosity_regularisation >= 0.0) {
+        return Err(UsageError::new(
+            "scheme.viscosity_regularisation",
+            scheme.viscosity_regularisation,
+            "a finite number ≥ 0",
+            "0 as LAMMPS, 0.01 as Morris (1997)",
+        ));
+    }
+    if let Some(viscosity) = scheme.artificial_viscosity {
+        positive(
+            "scheme.artificial_viscosity.alpha",
+            viscosity.alpha,
+            "α is usually 0.01–1",
+        )?;
+    }
+    if let Some(diffusion) = scheme.density_diffusion {
+        positive(
+            "scheme.density_diffusion.delta",
+            diffusion.delta,
+            "δ = 0.1 is usual",
+        )?;
+    }
+    match scheme.time_step {
+        TimeStepSpec::Adaptive {
+            acoustic,
+            viscous,
+            force,
+            scale,
+        } => {
+            positive(
+                "scheme.time_step.acoustic",
+                acoustic,
+                "0.25 (Morris et al. 1997)",
+            )?;
+            positive(
+                "scheme.time_step.viscous",
+                viscous,
+                "0.125 (Morris et al. 1997)",
+            )?;
+            positive("scheme.time_step.force", force, "0.25 (Morris et al. 1997)")?;
+            positive("scheme.time_step.scale", scale, "1 for the default factors")?;
+        }
+        TimeStepSpec::Fixed { dt } => positive("scheme.time_step.dt", dt, "give the step in s")?,
+        TimeStepSpec::ViscousFraction { fraction, interval } => {
+            positive(
+                "scheme.time_step.fraction",
+                fraction,
+                "0.15 as the LAMMPS deck",
+            )?;
+            positive(
+                "scheme.time_step.interval",
+                interval,
+                "0.0225 s as the LAMMPS deck",
+            )?;
+            if physics.kinematic_viscosity.is_none() {
+                return Err(UsageError::new(
+                    "scheme.time_step.kind",
+                    "\"viscous-fraction\"",
+                    "a scene with physics.kinematic_viscosity",
+                    "give ν or use kind = \"fixed\"",
+                ));
+            }
+        }
+    }
+    let band = &scene.checks.density_ratio_band;
+    if !(band.is_empty() || (band.len() == 2 && band[0] < 1.0 && band[1] > 1.0)) {
+        return Err(UsageError::new(
+            "checks.density_ratio_band",
+            format!("{band:?}"),
+            "[] (no check) or [low, high] with low < 1 < high",
+            "e.g. [0.5, 1.5]",
+        ));
+    }
+    if let Some(containment) = &scene.checks.containment {
+        region(
+            "checks.containment",
+            &containment.lower,
+            &containment.upper,
+            dimension,
+        )?;
+    }
+    if let Some(profile) = &scene.output.profile {
+        if profile.axis >= dimension || profile.component >= dimension {
+            return Err(UsageError::new(
+                "output.profile.axis",
+                format!("axis {} component {}", profile.axis, profile.component),
+                format!("axes 0..{}", dimension - 1),
+                "axis 1 (y) across a channel, component 0 (x velocity)",
+            ));
+        }
+        times("output.profile.times", &profile.times, scene.end_time)?;
+    }
+    if let Some(drainage) = &scene.output.drainage {
+        positive(
+            "output.drainage.tank_width",
+            drainage.tank_width,
+            "inner tank width in m",
+        )?;
+        positive(
+            "output.drainage.hole_height",
+            drainage.hole_height,
+            "hole height in m",
+        )?;
+        positive(
+            "output.drainage.water_height",
+            drainage.water_height,
+            "initial water height in m",
+        )?;
+        positive("output.drainage.gravity", drainage.gravity, "9.81 m/s²")?;
+        positive(
+            "output.drainage.sample_interval",
+            drainage.sample_interval,
+            "the interval between recorded heads in s",
+        )?;
+    }
+    times("output.snapshots", &scene.output.snapshots, scene.end_time)?;
+    Ok(())
+}
+
+fn times(key: &str, values: &[f64], end_time: f64) -> Result<(), UsageError> {
+    let increasing = values.windows(2).all(|pair| pair[1] > pair[0]);
+    let in_range = values
+        .iter()
+        .all(|&time| time.is_finite() && time > 0.0 && time <= end_time * (1.0 + 1e-12));
+    if increasing && in_range {
+        Ok(())
+    } else {
+        Err(UsageError::new(
+            key,
+            format!("{values:?}"),
+            format!("increasing times in (0, end_time = {end_time}] s"),
+            "list the times in seconds in increasing order, none after end_time",
+        ))
+    }
+}

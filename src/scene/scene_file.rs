@@ -1,0 +1,397 @@
+//! The scene file format (TOML, every table `deny_unknown_fields`): domain, lattice, fluid and
+//! wall blocks, sinks, physics, scheme, checks and outputs. Lengths are [`Length`]s, so a
+//! scene holds at every resolution.
+
+use serde::{Deserialize, Serialize};
+use sph_cases::scheme::SmoothingRatio;
+use sph_core::boundary::WallTreatment;
+use sph_core::integrator::IntegratorChoice;
+use sph_core::kernel::KernelChoice;
+use sph_core::model::DensityMethod;
+
+use super::length::Length;
+
+/// A whole scene file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    /// Scene name (used as the case name).
+    pub name: String,
+    /// One line on what it is.
+    #[serde(default)]
+    pub description: String,
+    /// Spatial dimension: 2 or 3.
+    pub dimension: usize,
+    /// Characteristic length L, m: the spacing is Δx = L / resolution.
+    pub characteristic_length: f64,
+    /// Particles across L when `--resolution` is not given.
+    pub resolution: usize,
+    /// End time, s.
+    pub end_time: f64,
+    /// The computational box and its periodic axes.
+    pub domain: DomainSpec,
+    /// Initial lattice: `square` (square/cubic) or `hexagonal` (2D).
+    #[serde(default)]
+    pub lattice: LatticeKind,
+    /// Fluid blocks, filled in order.
+    pub fluid: Vec<FluidBlock>,
+    /// Wall blocks, filled after the fluid, in order.
+    #[serde(default)]
+    pub wall: Vec<WallBlock>,
+    /// Outlets that remove fluid.
+    #[serde(default)]
+    pub sink: Vec<Region>,
+    /// Material and forces.
+    pub physics: Physics,
+    /// Numerical choices.
+    pub scheme: SchemeSpec,
+    /// Failure checks made after every step.
+    #[serde(default)]
+    pub checks: ChecksSpec,
+    /// What to record.
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+/// The computational box.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DomainSpec {
+    /// Lower corner.
+    pub lower: Vec<Length>,
+    /// Upper corner.
+    pub upper: Vec<Length>,
+    /// Periodic axes (a periodic length is rounded to a whole number of spacings).
+    pub periodic: Vec<bool>,
+}
+
+/// Initial particle arrangement.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LatticeKind {
+    /// Square (2D) or cubic (3D).
+    #[default]
+    Square,
+    /// Hexagonal rows (2D only), same area per particle.
+    Hexagonal,
+}
+
+/// An axis-aligned box.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Region {
+    /// Lower corner.
+    pub lower: Vec<Length>,
+    /// Upper corner.
+    pub upper: Vec<Length>,
+}
+
+/// A block of fluid.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluidBlock {
+    /// Name for messages.
+    #[serde(default)]
+    pub name: String,
+    /// Lower corner.
+    pub lower: Vec<Length>,
+    /// Upper corner.
+    pub upper: Vec<Length>,
+    /// Initial velocity, m/s (default at rest).
+    #[serde(default)]
+    pub velocity: Vec<f64>,
+    /// Start in hydrostatic balance under the body force, free surface at the block's top.
+    #[serde(default)]
+    pub hydrostatic: bool,
+}
+
+/// A block of wall particles.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallBlock {
+    /// Name for messages.
+    #[serde(default)]
+    pub name: String,
+    /// Lower corner.
+    pub lower: Vec<Length>,
+    /// Upper corner.
+    pub upper: Vec<Length>,
+    /// Prescribed velocity, m/s (a moving lid).
+    #[serde(default)]
+    pub velocity: Vec<f64>,
+    /// Boxes left empty: the first is the space the wall encloses (its thickness is measured
+    /// from it), later ones are holes.
+    #[serde(default)]
+    pub cutouts: Vec<Region>,
+}
+
+/// Material and forces.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Physics {
+    /// Reference density ρ0, kg/m³.
+    pub density: f64,
+    /// Kinematic viscosity ν, m²/s (omit for no viscosity term).
+    pub kinematic_viscosity: Option<f64>,
+    /// Body force per unit mass (gravity, a driving force), m/s².
+    #[serde(default)]
+    pub body_force: Vec<f64>,
+    /// Equation of state.
+    pub equation_of_state: EquationOfStateSpec,
+}
+
+/// Equation of state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EquationOfStateSpec {
+    /// `tait`, `tait-non-negative` or `linear`.
+    pub kind: EquationOfStateKind,
+    /// Sound speed c0, m/s.
+    pub sound_speed: f64,
+}
+
+/// Which equation of state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EquationOfStateKind {
+    /// p = B((ρ/ρ0)^7 − 1).
+    Tait,
+    /// Tait with negative pressure clipped to 0 (free surfaces).
+    TaitNonNegative,
+    /// p = c0²(ρ − ρ0).
+    Linear,
+}
+
+/// Numerical choices.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SchemeSpec {
+    /// Label for tables.
+    #[serde(default = "default_scheme_name")]
+    pub name: String,
+    /// Smoothing kernel.
+    pub kernel: KernelChoice,
+    /// h/Δx: a number, or `{ growing = { base, reference_resolution, exponent } }`.
+    pub smoothing_ratio: SmoothingRatioSpec,
+    /// Summation or continuity density.
+    pub density_method: DensityMethod,
+    /// Wall treatment.
+    pub wall_treatment: WallTreatment,
+    /// Time integrator.
+    pub integrator: IntegratorChoice,
+    /// Morris viscosity regularisation η²/h².
+    #[serde(default)]
+    pub viscosity_regularisation: f64,
+    /// Monaghan artificial viscosity (omit for none).
+    pub artificial_viscosity: Option<ArtificialViscositySpec>,
+    /// δ-SPH density diffusion (omit for none).
+    pub density_diffusion: Option<DensityDiffusionSpec>,
+    /// Time step.
+    #[serde(default)]
+    pub time_step: TimeStepSpec,
+}
+
+fn default_scheme_name() -> String {
+    "scene".to_string()
+}
+
+/// h/Δx: a plain number (fixed), or the [`SmoothingRatio`] form.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum SmoothingRatioSpec {
+    /// Fixed h/Δx.
+    Fixed(f64),
+    /// Either form of [`SmoothingRatio`].
+    Ratio(SmoothingRatio),
+}
+
+impl SmoothingRatioSpec {
+    /// As the case crate's type.
+    pub fn ratio(self) -> SmoothingRatio {
+        match self {
+            SmoothingRatioSpec::Fixed(value) => SmoothingRatio::Fixed(value),
+            SmoothingRatioSpec::Ratio(ratio) => ratio,
+        }
+    }
+}
+
+/// Monaghan artificial viscosity.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArtificialViscositySpec {
+    /// α.
+    pub alpha: f64,
+    /// ε.
+    #[serde(default = "default_epsilon")]
+    pub epsilon: f64,
+}
+
+fn default_epsilon() -> f64 {
+    0.01
+}
+
+/// δ-SPH density diffusion.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DensityDiffusionSpec {
+    /// δ.
+    pub delta: f64,
+}
+
+/// How the step is chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "kebab-case")]
+pub enum TimeStepSpec {
+    /// dt = min of the acoustic, viscous and force limits, with factors (Morris et al. 1997
+    /// defaults 0.25, 0.125, 0.25) times `scale`.
+    Adaptive {
+        /// C_cfl.
+        #[serde(default = "default_acoustic")]
+        acoustic: f64,
+        /// C_visc.
+        #[serde(default = "default_viscous")]
+        viscous: f64,
+        /// C_f.
+        #[serde(default = "default_force")]
+        force: f64,
+        /// Multiplies all three.
+        #[serde(default = "default_scale")]
+        scale: f64,
+    },
+    /// A fixed step, s.
+    Fixed {
+        /// The step, s.
+        dt: f64,
+    },
+    /// The LAMMPS deck's rule: dt = `interval` / round(`interval` / (`fraction` Δx²/ν)), so
+    /// `interval` is a whole number of steps.
+    ViscousFraction {
+        /// Fraction of Δx²/ν (0.15 in the deck).
+        fraction: f64,
+        /// Output interval the step divides, s (0.0225 in the deck).
+        interval: f64,
+    },
+}
+
+fn default_acoustic() -> f64 {
+    0.25
+}
+fn default_viscous() -> f64 {
+    0.125
+}
+fn default_force() -> f64 {
+    0.25
+}
+fn default_scale() -> f64 {
+    1.0
+}
+
+impl Default for TimeStepSpec {
+    fn default() -> Self {
+        TimeStepSpec::Adaptive {
+            acoustic: default_acoustic(),
+            viscous: default_viscous(),
+            force: default_force(),
+            scale: default_scale(),
+        }
+    }
+}
+
+/// Failure checks.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChecksSpec {
+    /// Allowed ρ/ρ0 band for the fluid (omit for the default 0.5–1.5; `[]` for none).
+    #[serde(default = "default_band")]
+    pub density_ratio_band: Vec<f64>,
+    /// Box the fluid must stay inside (a particle leaving it went through a wall).
+    pub containment: Option<Region>,
+}
+
+fn default_band() -> Vec<f64> {
+    vec![0.5, 1.5]
+}
+
+impl Default for ChecksSpec {
+    fn default() -> Self {
+        Self {
+            density_ratio_band: default_band(),
+            containment: None,
+        }
+    }
+}
+
+/// What to record.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// A velocity profile across an axis at given times, against an analytic reference.
+    pub profile: Option<ProfileOutput>,
+    /// The drainage head of a tank against Torricelli.
+    pub drainage: Option<DrainageOutput>,
+    /// Times of particle snapshots (`.vtp` and LAMMPS dump), s.
+    #[serde(default)]
+    pub snapshots: Vec<f64>,
+}
+
+/// A velocity profile across `axis`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProfileOutput {
+    /// Sample times, s (increasing).
+    pub times: Vec<f64>,
+    /// The axis across which the profile runs (1 = y).
+    #[serde(default = "default_axis")]
+    pub axis: usize,
+    /// The velocity component (0 = x).
+    #[serde(default)]
+    pub component: usize,
+    /// Bins of width Δx between these coordinates (LAMMPS `chunk/atom bin/1d`).
+    pub bins: Option<[Length; 2]>,
+    /// The reference profile.
+    pub reference: Option<ReferenceSpec>,
+}
+
+fn default_axis() -> usize {
+    1
+}
+
+/// An analytic reference profile.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "kebab-case")]
+pub enum ReferenceSpec {
+    /// Couette start-up series (Morris et al. 1997).
+    CouetteStartup {
+        /// Channel width, m.
+        width: f64,
+        /// Lid speed, m/s.
+        lid_speed: f64,
+        /// ν, m²/s.
+        kinematic_viscosity: f64,
+    },
+    /// Poiseuille start-up series (Morris et al. 1997).
+    PoiseuilleStartup {
+        /// Channel width, m.
+        width: f64,
+        /// Body force per unit mass, m/s².
+        body_force: f64,
+        /// ν, m²/s.
+        kinematic_viscosity: f64,
+    },
+}
+
+/// A tank's head against Torricelli's law with a fitted discharge coefficient.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DrainageOutput {
+    /// Inner tank width, m (fluid with x below it counts as in the tank).
+    pub tank_width: f64,
+    /// Hole height, m.
+    pub hole_height: f64,
+    /// Initial water height, m.
+    pub water_height: f64,
+    /// Gravity, m/s².
+    pub gravity: f64,
+    /// Interval between recorded heads, s.
+    pub sample_interval: f64,
+}

@@ -1,0 +1,270 @@
+//! One case's part of a study or report: parameters, pre-run summaries, profiles against the
+//! reference, convergence per refinement path, speed against error and (tank) the discharge
+//! coefficient — markdown text plus its SVG and CSV files.
+
+use std::path::Path;
+
+use anyhow::Result;
+use sph_verify::table::{Cell, Table};
+
+use super::convergence_tables::{by_scheme, errors_by_time_table, summary_table};
+use super::plots::{channel_profile_svg, convergence_svg, drainage_svg, work_precision_svg};
+use super::work_precision_tables::{
+    failed_runs_markdown, records, time_to_reach_table, work_precision_table,
+};
+use crate::atomic_write::write_atomic;
+use crate::run_folder::RunResult;
+
+/// Writes the case's SVG and CSV files into `folder` and returns its markdown; links in the
+/// markdown are `link_prefix` + file name (so a report one level up can point into it).
+pub fn write_case_section(
+    case: &str,
+    runs: &[RunResult],
+    folder: &Path,
+    link_prefix: &str,
+    heading: &str,
+) -> Result<String> {
+    let mut text = format!("{heading} {case}\n\n");
+    if runs.is_empty() {
+        text.push_str("No runs.\n\n");
+        return Ok(text);
+    }
+    let sub = format!("{heading}#");
+    let groups = by_scheme(runs);
+    let file = |name: &str| folder.join(name);
+    let link = |name: &str| format!("{link_prefix}{name}");
+
+    // Parameters and schemes.
+    text.push_str(&format!("{sub} Set-up\n\n"));
+    if let Some(parameters) = parameters_table(&runs[0].summary.parameters) {
+        text.push_str(&demote(&parameters.to_markdown()));
+        text.push('\n');
+    }
+    let mut schemes = Table::new("Schemes", &["scheme", "refinement", "description"]);
+    for group in &groups {
+        let summary = &group.runs[0].summary;
+        schemes.push_row(vec![
+            Cell::Text(group.scheme.clone()),
+            Cell::Text(summary.refinement.clone()),
+            Cell::Text(summary.scheme_description.clone()),
+        ]);
+    }
+    text.push_str(&demote(&schemes.to_markdown()));
+    text.push('\n');
+    text.push_str(&format!(
+        "Headline error: {}.\n\n",
+        runs[0].summary.headline_description()
+    ));
+    text.push_str("Pre-run summaries:\n\n```text\n");
+    for run in runs {
+        text.push_str(&format!(
+            "[{} N = {}] {}\n",
+            run.summary.scheme.name, run.summary.resolution, run.summary.pre_run_summary
+        ));
+    }
+    text.push_str("```\n\n");
+
+    // Profiles against the reference, at the finest run of each scheme that produced them.
+    text.push_str(&format!("{sub} Profiles against the reference\n\n"));
+    let mut any_profile = false;
+    for group in &groups {
+        let Some(run) = group.runs.iter().rev().find(|run| !run.profiles.is_empty()) else {
+            continue;
+        };
+        let label = file_label(&group.scheme);
+        let title = format!("{case}: {} N = {}", group.scheme, run.summary.resolution);
+        let (name, svg) = if let Some(svg) = drainage_svg(run, &format!("{title}, head")) {
+            (format!("drainage-{label}.svg"), svg)
+        } else if let Some(svg) = channel_profile_svg(run, &title) {
+            (format!("profiles-{label}.svg"), svg)
+        } else {
+            continue;
+        };
+        write_atomic(&file(&name), svg)?;
+        text.push_str(&format!("![{title}]({})\n\n", link(&name)));
+        any_profile = true;
+    }
+    if !any_profile {
+        text.push_str("No profiles were recorded.\n\n");
+    }
+    if let Some(table) = errors_by_time_table(runs, "Error at each sample time") {
+        write_atomic(&file("errors-by-time.csv"), table.to_csv())?;
+        text.push_str(&demote(&table.to_markdown()));
+        text.push('\n');
+    }
+    if let Some(table) = discharge_table(runs) {
+        write_atomic(&file("discharge.csv"), table.to_csv())?;
+        text.push_str(&demote(&table.to_markdown()));
+        text.push('\n');
+    }
+
+    // Convergence per refinement path.
+    text.push_str(&format!("{sub} Convergence\n\n"));
+    let mut combined = Table::new(
+        "Convergence",
+        &[
+            "scheme",
+            "refinement",
+            "resolution",
+            "spacing",
+            "h/dx",
+            "smoothing_length",
+            "error",
+            "observed_order",
+            "status",
+        ],
+    );
+    for group in &groups {
+        let table = group.table();
+        let refinement = group.runs[0].summary.refinement.clone();
+        for row in &table.rows {
+            let mut combined_row = vec![
+                Cell::Text(group.scheme.clone()),
+                Cell::Text(refinement.clone()),
+            ];
+            combined_row.extend(row.iter().cloned());
+            combined.push_row(combined_row);
+        }
+        text.push_str(&demote(&table.to_markdown()));
+        text.push('\n');
+    }
+    write_atomic(&file("convergence.csv"), combined.to_csv())?;
+    let summary = summary_table(&groups, "Observed order, Richardson estimate and GCI");
+    write_atomic(&file("convergence-summary.csv"), summary.to_csv())?;
+    text.push_str(&demote(&summary.to_markdown()));
+    text.push_str(
+        "\nRichardson error: the error extrapolated to zero spacing (≈ 0 for a consistent \
+         scheme; a clear non-zero value is an error floor). GCI: Roache's grid convergence \
+         index of the finest run.\n\n",
+    );
+    if let Some(svg) = convergence_svg(&groups, &format!("{case}: error against Δx")) {
+        write_atomic(&file("convergence.svg"), svg)?;
+        text.push_str(&format!(
+            "![{case} convergence]({})\n\n",
+            link("convergence.svg")
+        ));
+    }
+
+    // Speed against error.
+    text.push_str(&format!("{sub} Speed against error\n\n"));
+    let records = records(runs);
+    let table = work_precision_table(&records, &format!("Work precision ({case})"));
+    write_atomic(&file("work-precision.csv"), table.to_csv())?;
+    text.push_str(&demote(&table.to_markdown()));
+    text.push('\n');
+    let reach = time_to_reach_table(&records, "Wall time to reach 1 % and 0.1 % error");
+    text.push_str(&demote(&reach.to_markdown()));
+    text.push('\n');
+    if let Some(svg) = work_precision_svg(&records, &format!("{case}: error against wall time")) {
+        write_atomic(&file("work-precision.svg"), svg)?;
+        text.push_str(&format!(
+            "![{case} work precision]({})\n\n",
+            link("work-precision.svg")
+        ));
+    }
+    let failed = failed_runs_markdown(runs);
+    if failed.is_empty() {
+        text.push_str("Every run completed.\n\n");
+    } else {
+        text.push_str("Failed runs (kept in the tables, marked on the plot):\n\n");
+        text.push_str(&failed);
+        text.push('\n');
+    }
+    Ok(text)
+}
+
+/// A table's markdown with its `### title` turned into a level-4 heading, so tables sit
+/// under the section headings.
+pub fn demote(markdown: &str) -> String {
+    match markdown.strip_prefix("### ") {
+        Some(rest) => format!("#### {rest}"),
+        None => markdown.to_string(),
+    }
+}
+
+/// A file-name-safe version of a scheme name.
+pub fn file_label(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// The parameters object as a two-column table (nested keys dotted).
+fn parameters_table(parameters: &serde_json::Value) -> Option<Table> {
+    let serde_json::Value::Object(_) = parameters else {
+        return None;
+    };
+    let mut keys = Vec::new();
+    crate::overrides::leaf_keys(parameters, "", &mut keys);
+    let mut table = Table::new("Parameters (SI units)", &["parameter", "value"]);
+    for key in keys {
+        let value = key
+            .split('.')
+            .try_fold(parameters, |node, segment| node.get(segment));
+        let cell = match value {
+            Some(serde_json::Value::Number(number)) => {
+                number.as_f64().map_or(Cell::Missing, Cell::Float)
+            }
+            Some(serde_json::Value::String(text)) => Cell::Text(text.clone()),
+            Some(serde_json::Value::Bool(flag)) => Cell::Flag(*flag),
+            Some(serde_json::Value::Array(items)) => Cell::Text(
+                items
+                    .iter()
+                    .map(|item| item.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            ),
+            _ => Cell::Missing,
+        };
+        table.push_row(vec![Cell::Text(key), cell]);
+    }
+    Some(table)
+}
+
+/// Discharge coefficient and fit residuals per run (tank drainage), `None` without any.
+fn discharge_table(runs: &[RunResult]) -> Option<Table> {
+    if !runs
+        .iter()
+        .any(|run| run.summary.scalar("discharge_coefficient").is_some())
+    {
+        return None;
+    }
+    let mut table = Table::new(
+        "Discharge coefficient (Torricelli fit)",
+        &[
+            "scheme",
+            "resolution",
+            "Cd",
+            "RMS residual / head",
+            "max residual / head",
+            "stuck particles",
+            "reached t [s]",
+            "status",
+        ],
+    );
+    for run in runs {
+        let summary = &run.summary;
+        table.push_row(vec![
+            Cell::Text(summary.scheme.name.clone()),
+            Cell::from(summary.resolution),
+            Cell::optional_float(summary.scalar("discharge_coefficient")),
+            Cell::optional_float(summary.scalar("fit_rms_residual_over_initial_head")),
+            Cell::optional_float(summary.scalar("fit_max_residual_over_initial_head")),
+            Cell::optional_float(summary.scalar("stuck_particles")),
+            Cell::Float(summary.simulated_time),
+            Cell::Text(
+                summary
+                    .outcome
+                    .failure()
+                    .map_or("ok".to_string(), |reason| format!("failed: {reason}")),
+            ),
+        ]);
+    }
+    Some(table)
+}

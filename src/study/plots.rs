@@ -1,0 +1,119 @@
+//! The SVGs of a study: profiles against the reference, convergence (log–log), work
+//! precision, and drainage height against time.
+
+use sph_verify::plot::{
+    LabelledSeries, convergence_plot, drainage_plot, profile_plot, work_precision_plot,
+};
+use sph_verify::work_precision::RunRecord;
+
+use super::convergence_tables::SchemeRuns;
+use crate::run_folder::RunResult;
+
+/// Velocity profiles of `run` against the reference at each sample time: the binned profile
+/// where the run has one, else the per-particle values.
+pub fn channel_profile_svg(run: &RunResult, title: &str) -> Option<String> {
+    let observable = if run
+        .profiles
+        .iter()
+        .any(|row| row.observable == "velocity_x_binned")
+    {
+        "velocity_x_binned"
+    } else {
+        "velocity_x"
+    };
+    let mut times: Vec<f64> = Vec::new();
+    for row in run
+        .profiles
+        .iter()
+        .filter(|row| row.observable == observable)
+    {
+        if !times.contains(&row.time) {
+            times.push(row.time);
+        }
+    }
+    if times.is_empty() {
+        return None;
+    }
+    let mut sph: Vec<LabelledSeries> = Vec::new();
+    let mut reference: Vec<LabelledSeries> = Vec::new();
+    for time in times {
+        let mut points: Vec<(f64, f64, Option<f64>)> = run
+            .profiles
+            .iter()
+            .filter(|row| row.observable == observable && row.time == time)
+            .filter_map(|row| Some((row.coordinate?, row.value, row.reference)))
+            .collect();
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        sph.push((
+            format!("SPH t = {time} s"),
+            points.iter().map(|&(y, u, _)| (y, u)).collect(),
+        ));
+        reference.push((
+            format!("analytic t = {time} s"),
+            points
+                .iter()
+                .filter_map(|&(y, _, exact)| Some((y, exact?)))
+                .collect(),
+        ));
+    }
+    profile_plot(title, &sph, &reference, "y [m]", "velocity x [m/s]").ok()
+}
+
+/// Drainage head against time: SPH, Torricelli closed form, Dopri5 and RK4.
+pub fn drainage_svg(run: &RunResult, title: &str) -> Option<String> {
+    let series = |observable: &str| -> Vec<(f64, f64)> {
+        run.profiles
+            .iter()
+            .filter(|row| row.observable == observable)
+            .map(|row| (row.time, row.value))
+            .collect()
+    };
+    let sph = series("head");
+    if sph.is_empty() {
+        return None;
+    }
+    let closed_form: Vec<(f64, f64)> = run
+        .profiles
+        .iter()
+        .filter(|row| row.observable == "head")
+        .filter_map(|row| Some((row.time, row.reference?)))
+        .collect();
+    drainage_plot(
+        title,
+        &sph,
+        &closed_form,
+        &series("head_dopri5"),
+        &series("head_rk4"),
+    )
+    .ok()
+}
+
+/// Headline error against Δx for every scheme.
+pub fn convergence_svg(groups: &[SchemeRuns<'_>], title: &str) -> Option<String> {
+    let series: Vec<LabelledSeries> = groups
+        .iter()
+        .filter_map(|group| {
+            let study = group.study()?;
+            let points: Vec<(f64, f64)> = study
+                .sorted_rows()
+                .iter()
+                .map(|row| (row.spacing, row.error))
+                .collect();
+            (!points.is_empty()).then(|| {
+                (
+                    format!("{} ({})", group.scheme, study.refinement.name()),
+                    points,
+                )
+            })
+        })
+        .collect();
+    if series.is_empty() {
+        return None;
+    }
+    convergence_plot(title, &series).ok()
+}
+
+/// Error against wall time, Pareto front, failed runs marked.
+pub fn work_precision_svg(records: &[RunRecord], title: &str) -> Option<String> {
+    work_precision_plot(title, records).ok()
+}

@@ -1,0 +1,179 @@
+//! `sph list` and `sph run`: the catalogue, the run folder's files and fields, and bad input
+//! refused with exit code 2 and nothing written.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn sph(arguments: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(arguments)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("sph runs")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+#[test]
+fn list_shows_every_catalogue_case() {
+    let output = sph(&["list"]);
+    assert!(output.status.success());
+    let stdout = text(&output.stdout);
+    for case in sph_cases::registry::catalogue() {
+        assert!(
+            stdout.contains(case.name),
+            "{} missing from:\n{stdout}",
+            case.name
+        );
+    }
+}
+
+#[test]
+fn run_writes_a_summary_with_every_documented_field_and_the_profiles() {
+    let folder = tempfile::tempdir().expect("temp dir");
+    let out = folder.path().join("couette");
+    let output = sph(&[
+        "run",
+        "couette",
+        "--resolution",
+        "10",
+        "--scheme",
+        "lammps",
+        "--out",
+        out.to_str().expect("utf-8 path"),
+        "--quiet",
+    ]);
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("summary.json")).expect("summary.json"),
+    )
+    .expect("valid JSON");
+    for key in [
+        "case",
+        "dimension",
+        "parameters",
+        "resolution",
+        "spacing",
+        "smoothing_length",
+        "particles",
+        "steps",
+        "simulated_time",
+        "wall_seconds",
+        "particle_steps_per_second",
+        "time_step",
+        "outcome",
+        "checks",
+        "command",
+    ] {
+        assert!(summary.get(key).is_some(), "summary.json lacks `{key}`");
+    }
+    assert_eq!(summary["case"], "couette-2d");
+    assert_eq!(summary["resolution"], 10);
+    assert_eq!(summary["outcome"]["status"], "completed");
+    assert_eq!(summary["time_step"]["limit"], "fixed");
+    assert!(summary["particles"]["fluid"].as_u64().expect("count") > 0);
+    assert_eq!(summary["parameters"]["lid_speed"], 2.5e-5);
+    let checks = summary["checks"].as_array().expect("checks");
+    assert_eq!(checks.len(), 5, "one velocity check per sample time");
+    assert!(checks[4]["relative_l2"].as_f64().expect("error") > 0.0);
+    let profiles = std::fs::read_to_string(out.join("profiles.csv")).expect("profiles.csv");
+    assert!(profiles.starts_with("observable,time,coordinate,value,reference\n"));
+    assert!(profiles.contains("velocity_x_binned,"));
+    // No temporary files are left behind.
+    let leftovers: Vec<_> = std::fs::read_dir(&out)
+        .expect("folder")
+        .filter_map(|entry| entry.ok())
+        .filter(|entry| entry.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty());
+}
+
+#[test]
+fn set_overrides_reach_the_case_and_the_scheme() {
+    let folder = tempfile::tempdir().expect("temp dir");
+    let out = folder.path().join("run");
+    let output = sph(&[
+        "run",
+        "couette",
+        "--resolution",
+        "10",
+        "--set",
+        "case.lid_speed=5e-5",
+        "--set",
+        "scheme.kernel=wendland-c2",
+        "--set",
+        "scheme.smoothing_ratio=1.5",
+        "--out",
+        out.to_str().expect("utf-8 path"),
+        "--quiet",
+    ]);
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("JSON");
+    assert_eq!(summary["parameters"]["lid_speed"], 5e-5);
+    assert_eq!(summary["scheme"]["kernel"], "wendland-c2");
+    assert_eq!(summary["scheme"]["smoothing_ratio"]["fixed"], 1.5);
+}
+
+fn assert_refused(arguments: &[&str], names: &[&str]) {
+    let folder = tempfile::tempdir().expect("temp dir");
+    let out = folder.path().join("never");
+    let mut all: Vec<&str> = arguments.to_vec();
+    let out_text = out.to_str().expect("utf-8 path").to_string();
+    all.extend(["--out", &out_text, "--quiet"]);
+    let output = sph(&all);
+    assert_eq!(
+        output.status.code(),
+        Some(2),
+        "{arguments:?}: {}",
+        text(&output.stderr)
+    );
+    let stderr = text(&output.stderr);
+    for name in names {
+        assert!(
+            stderr.contains(name),
+            "{arguments:?}: `{name}` not in: {stderr}"
+        );
+    }
+    assert!(!out.exists(), "{arguments:?} wrote {}", out.display());
+    assert!(!Path::new(&out).join("summary.json").exists());
+}
+
+#[test]
+fn bad_input_exits_with_code_two_names_the_problem_and_writes_nothing() {
+    assert_refused(
+        &["run", "couette-4d"],
+        &["couette-4d", "couette", "sph list"],
+    );
+    assert_refused(
+        &["run", "couette", "--scheme", "pysph"],
+        &["--scheme", "pysph", "adami"],
+    );
+    assert_refused(
+        &["run", "couette", "--set", "scheme.kernl=lucy"],
+        &["scheme.kernl", "scheme.kernel"],
+    );
+    assert_refused(
+        &["run", "couette", "--set", "scheme.kernel=gauss"],
+        &["scheme.kernel", "gauss", "quintic-spline"],
+    );
+    assert_refused(
+        &["run", "couette", "--set", "case.lid_speed=-1"],
+        &["lid_speed", "-1", "> 0"],
+    );
+    assert_refused(
+        &["run", "couette", "--resolution", "2"],
+        &["resolution", "2"],
+    );
+    assert_refused(
+        &["run", "couette", "--set", "lid_speed"],
+        &["--set", "key=value"],
+    );
+    assert_refused(
+        &["run", "couette", "--set", "lid_speed=1"],
+        &["lid_speed", "scheme.", "case."],
+    );
+}

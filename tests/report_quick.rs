@@ -1,0 +1,156 @@
+//! `sph report --quick` on a tiny configuration writes the report with its sections, plots
+//! and tables; `sph study --plan` run command by command and `sph report --collect` rebuild
+//! the same tables.
+
+use std::path::Path;
+use std::process::Command;
+
+fn sph(arguments: &[&str]) -> (i32, String, String) {
+    let output = Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(arguments)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("sph runs");
+    (
+        output.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&output.stdout).into_owned(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+fn path(path: &Path) -> &str {
+    path.to_str().expect("utf-8 path")
+}
+
+#[test]
+fn quick_report_writes_every_section_plot_and_table() {
+    let folder = tempfile::tempdir().expect("temp dir");
+    let out = folder.path().join("reports");
+    let (code, _, stderr) = sph(&[
+        "report",
+        "--quick",
+        "--quiet",
+        "--jobs",
+        "2",
+        "--out",
+        path(&out),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let report = std::fs::read_to_string(out.join("report.md")).expect("report.md");
+    for heading in [
+        "# SPH validation report",
+        "## couette-2d",
+        "## poiseuille-2d",
+        "## tank-drainage",
+        "### Set-up",
+        "### Profiles against the reference",
+        "### Convergence",
+        "### Speed against error",
+        "## LAMMPS cross-check",
+        "Observed order, Richardson estimate and GCI",
+        "Wall time to reach 1 % and 0.1 % error",
+        "Discharge coefficient",
+        "- machine:",
+        "- commit:",
+        "- date:",
+    ] {
+        assert!(report.contains(heading), "report.md lacks `{heading}`");
+    }
+    for file in [
+        "couette/profiles-adami-quintic.svg",
+        "couette/convergence.svg",
+        "couette/work-precision.svg",
+        "couette/convergence.csv",
+        "couette/convergence-summary.csv",
+        "couette/work-precision.csv",
+        "couette/runs/adami-n10/summary.json",
+        "couette/runs/lammps-n20/profiles.csv",
+        "tank-drainage/drainage-adami-quintic.svg",
+        "tank-drainage/discharge.csv",
+        "lammps-cross-check.csv",
+    ] {
+        assert!(out.join(file).is_file(), "missing {file}");
+    }
+    // Every image the report links exists.
+    for link in report.split("](").skip(1) {
+        let target = link.split(')').next().expect("link");
+        if target.ends_with(".svg") {
+            assert!(out.join(target).is_file(), "broken link {target}");
+        }
+    }
+}
+
+#[test]
+fn a_planned_study_run_command_by_command_collects_into_the_same_tables() {
+    let folder = tempfile::tempdir().expect("temp dir");
+    let planned = folder.path().join("planned");
+    let (code, plan, stderr) = sph(&[
+        "study",
+        "couette",
+        "--resolutions",
+        "10,20",
+        "--schemes",
+        "adami",
+        "--refinement",
+        "fixed-ratio,growing-ratio",
+        "--plan",
+        "--out",
+        path(&planned),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let commands: Vec<&str> = plan.lines().collect();
+    assert_eq!(commands.len(), 4, "{plan}");
+    assert!(!planned.exists(), "--plan runs nothing");
+    for line in &commands {
+        let status = Command::new("sh")
+            .arg("-c")
+            .arg(line.replacen("sph", env!("CARGO_BIN_EXE_sph"), 1) + " --quiet")
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .status()
+            .expect("sh");
+        assert!(status.success(), "{line}");
+    }
+    let collected = folder.path().join("collected");
+    let (code, _, stderr) = sph(&[
+        "report",
+        "--collect",
+        path(&planned),
+        "--out",
+        path(&collected),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    // The same study in-process, on two threads.
+    let direct = folder.path().join("direct");
+    let (code, _, stderr) = sph(&[
+        "study",
+        "couette",
+        "--resolutions",
+        "10,20",
+        "--schemes",
+        "adami",
+        "--refinement",
+        "fixed-ratio,growing-ratio",
+        "--jobs",
+        "2",
+        "--quiet",
+        "--out",
+        path(&direct),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let errors = |file: &Path| -> Vec<String> {
+        // scheme, refinement, resolution, spacing, h/dx, h, error (not the wall times).
+        std::fs::read_to_string(file)
+            .expect("csv")
+            .lines()
+            .map(|line| line.split(',').take(7).collect::<Vec<_>>().join(","))
+            .collect::<std::collections::BTreeSet<_>>()
+            .into_iter()
+            .collect()
+    };
+    let from_plan = errors(&collected.join("couette-2d/convergence.csv"));
+    assert_eq!(from_plan, errors(&direct.join("convergence.csv")));
+    assert_eq!(from_plan.len(), 5, "header and four runs: {from_plan:?}");
+    assert!(from_plan.iter().any(|line| line.contains("growing-ratio")));
+    let study = std::fs::read_to_string(direct.join("study.md")).expect("study.md");
+    assert!(study.contains("h/Δx growing with resolution"), "{study}");
+}

@@ -1,0 +1,128 @@
+//! Long-run machinery on scene files: a run stopped (as by Ctrl-C) and resumed from its
+//! checkpoint ends bit for bit where an uninterrupted run ends, for kick-drift-kick and the
+//! LAMMPS integrator; snapshots are written in both formats.
+
+use std::path::Path;
+use std::process::Command;
+
+fn sph(arguments: &[&str]) -> (i32, String) {
+    let output = Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(arguments)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("sph runs");
+    (
+        output.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+fn path(path: &Path) -> &str {
+    path.to_str().expect("utf-8 path")
+}
+
+fn assert_resume_matches(scene: &str, resolution: &str, extra: &[&str], stop_after: &str) {
+    let folder = tempfile::tempdir().expect("temp dir");
+    let whole = folder.path().join("whole");
+    let parts = folder.path().join("parts");
+    let mut arguments = vec!["run", scene, "--resolution", resolution, "--quiet"];
+    arguments.extend(extra);
+    let mut uninterrupted = arguments.clone();
+    uninterrupted.extend(["--out", path(&whole)]);
+    let (code, stderr) = sph(&uninterrupted);
+    assert_eq!(code, 0, "{stderr}");
+    let mut stopped = arguments.clone();
+    stopped.extend([
+        "--checkpoint-every",
+        "0.05",
+        "--stop-after",
+        stop_after,
+        "--out",
+        path(&parts),
+    ]);
+    let (code, stderr) = sph(&stopped);
+    assert_eq!(code, 130, "stopped run exits 130: {stderr}");
+    let interrupted = std::fs::read_to_string(parts.join("summary.json")).expect("summary");
+    assert!(interrupted.contains("\"interrupted\""), "{interrupted}");
+    assert!(parts.join("checkpoint.json").exists());
+    let (code, stderr) = sph(&["resume", path(&parts), "--quiet"]);
+    assert_eq!(code, 0, "{stderr}");
+    let read = |folder: &Path, name: &str| std::fs::read_to_string(folder.join(name)).expect(name);
+    assert!(
+        read(&whole, "profiles.csv") == read(&parts, "profiles.csv"),
+        "{scene}: resumed profiles differ from the uninterrupted run"
+    );
+    let checks = |folder: &Path| {
+        serde_json::from_str::<serde_json::Value>(&read(folder, "summary.json")).expect("JSON")
+            ["checks"]
+            .clone()
+    };
+    assert_eq!(checks(&whole), checks(&parts));
+}
+
+#[test]
+fn a_resumed_kick_drift_kick_run_ends_where_an_uninterrupted_one_does() {
+    assert_resume_matches("scenes/couette.toml", "10", &[], "0.3");
+}
+
+#[test]
+fn a_resumed_lammps_integrator_run_ends_where_an_uninterrupted_one_does() {
+    assert_resume_matches("scenes/lammps-poiseuille-80.toml", "10", &[], "0.3");
+}
+
+#[test]
+fn a_resumed_tank_run_with_sinks_ends_where_an_uninterrupted_one_does() {
+    assert_resume_matches(
+        "scenes/tank-drainage.toml",
+        "21",
+        &["--set", "end_time=0.03"],
+        "0.012",
+    );
+}
+
+#[test]
+fn snapshots_are_written_as_vtk_polydata_and_lammps_dumps() {
+    let folder = tempfile::tempdir().expect("temp dir");
+    let out = folder.path().join("run");
+    let (code, stderr) = sph(&[
+        "run",
+        "scenes/couette.toml",
+        "--resolution",
+        "10",
+        "--snapshots",
+        "0.1,0.5",
+        "--set",
+        "end_time=0.5",
+        "--set",
+        "output.profile.times=[0.5]",
+        "--quiet",
+        "--out",
+        path(&out),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    for time in ["0.1", "0.5"] {
+        let vtp = std::fs::read_to_string(out.join(format!("snapshots/snapshot-t{time}.vtp")))
+            .expect("vtp");
+        assert!(vtp.contains("<VTKFile type=\"PolyData\""));
+        for name in ["Name=\"velocity\"", "Name=\"density\"", "Name=\"kind\""] {
+            assert!(vtp.contains(name), "{name}");
+        }
+        let dump = std::fs::read_to_string(out.join(format!("snapshots/snapshot-t{time}.dump")))
+            .expect("dump");
+        assert!(dump.starts_with("ITEM: TIMESTEP\n"));
+        assert!(dump.contains("ITEM: ATOMS id type x y z vx vy vz rho\n"));
+        let atoms = dump
+            .lines()
+            .skip_while(|line| !line.starts_with("ITEM: ATOMS"))
+            .count()
+            - 1;
+        assert_eq!(
+            dump.lines()
+                .nth(3)
+                .expect("count")
+                .parse::<usize>()
+                .expect("n"),
+            atoms
+        );
+    }
+}
