@@ -18,11 +18,20 @@ fn adami_walls_couette_is_within_half_a_percent_at_forty_and_one_percent_at_twen
     for time in sample_times().into_iter().filter(|t| *t >= 0.045) {
         let fine = velocity_error(&channel_run(CASE, "adami", 40, 2), time);
         let medium = velocity_error(&channel_run(CASE, "adami", 20, 2), time);
-        assert!(fine <= 0.005, "N=40 t={time}: relative L2 {fine:.3e} > 0.5 %");
-        assert!(medium <= 0.01, "N=20 t={time}: relative L2 {medium:.3e} > 1 %");
+        assert!(
+            fine <= 0.005,
+            "N=40 t={time}: relative L2 {fine:.3e} > 0.5 %"
+        );
+        assert!(
+            medium <= 0.01,
+            "N=20 t={time}: relative L2 {medium:.3e} > 1 %"
+        );
     }
     let earliest = velocity_error(&channel_run(CASE, "adami", 40, 2), 0.0225);
-    assert!(earliest <= 0.02, "N=40 t=0.0225: relative L2 {earliest:.3e} > 2 %");
+    assert!(
+        earliest <= 0.02,
+        "N=40 t=0.0225: relative L2 {earliest:.3e} > 2 %"
+    );
 }
 
 #[test]
@@ -30,7 +39,10 @@ fn adami_walls_are_ten_times_more_accurate_than_lammps_walls_at_forty() {
     for time in sample_times().into_iter().filter(|t| *t >= 0.045) {
         let adami = velocity_error(&channel_run(CASE, "adami", 40, 2), time);
         let lammps = velocity_error(&channel_run(CASE, "lammps", 40, 2), time);
-        assert!(10.0 * adami <= lammps, "t={time}: adami {adami:.3e} vs lammps walls {lammps:.3e}");
+        assert!(
+            10.0 * adami <= lammps,
+            "t={time}: adami {adami:.3e} vs lammps walls {lammps:.3e}"
+        );
     }
 }
 
@@ -38,18 +50,28 @@ fn adami_walls_are_ten_times_more_accurate_than_lammps_walls_at_forty() {
 fn adami_walls_couette_transient_converges_at_second_order_with_fixed_ratio() {
     let resolutions = [10, 20, 40];
     let spacings: Vec<f64> = resolutions.iter().map(|n| 1e-3 / *n as f64).collect();
-    let errors: Vec<f64> =
-        resolutions.iter().map(|&n| velocity_error(&channel_run(CASE, "adami", n, 2), TRANSIENT)).collect();
+    let errors: Vec<f64> = resolutions
+        .iter()
+        .map(|&n| velocity_error(&channel_run(CASE, "adami", n, 2), TRANSIENT))
+        .collect();
     let order = least_squares_order(&spacings, &errors).unwrap();
-    assert!(order >= 1.8, "errors at t={TRANSIENT} {errors:?}: order {order:.2}");
+    assert!(
+        order >= 1.8,
+        "errors at t={TRANSIENT} {errors:?}: order {order:.2}"
+    );
 }
 
 #[test]
 fn growing_smoothing_ratio_keeps_cutting_the_transient_error() {
-    let errors: Vec<f64> =
-        [10, 20, 40].iter().map(|&n| velocity_error(&channel_run(CASE, "adami-growing", n, 2), TRANSIENT)).collect();
+    let errors: Vec<f64> = [10, 20, 40]
+        .iter()
+        .map(|&n| velocity_error(&channel_run(CASE, "adami-growing", n, 2), TRANSIENT))
+        .collect();
     for pair in errors.windows(2) {
-        assert!(pair[1] * 1.5 <= pair[0], "errors at t={TRANSIENT} {errors:?} do not fall 1.5× per refinement");
+        assert!(
+            pair[1] * 1.5 <= pair[0],
+            "errors at t={TRANSIENT} {errors:?} do not fall 1.5× per refinement"
+        );
     }
 }
 
@@ -57,9 +79,15 @@ fn growing_smoothing_ratio_keeps_cutting_the_transient_error() {
 fn lammps_walls_error_is_first_order_from_wall_slip() {
     let resolutions = [10, 20, 40];
     let spacings: Vec<f64> = resolutions.iter().map(|n| 1e-3 / *n as f64).collect();
-    let errors: Vec<f64> = resolutions.iter().map(|&n| velocity_error(&channel_run(CASE, "lammps", n, 2), 1.125)).collect();
+    let errors: Vec<f64> = resolutions
+        .iter()
+        .map(|&n| velocity_error(&channel_run(CASE, "lammps", n, 2), 1.125))
+        .collect();
     let order = least_squares_order(&spacings, &errors).unwrap();
-    assert!((0.7..=1.3).contains(&order), "steady errors {errors:?}: order {order:.2}");
+    assert!(
+        (0.7..=1.3).contains(&order),
+        "steady errors {errors:?}: order {order:.2}"
+    );
     // The slip: the bin next to the lid lags the lid more than the linear profile says.
     let run = channel_run(CASE, "lammps", 40, 2);
     let top = run
@@ -69,18 +97,27 @@ fn lammps_walls_error_is_first_order_from_wall_slip() {
         .max_by(|a, b| a.coordinate.unwrap().total_cmp(&b.coordinate.unwrap()))
         .unwrap();
     let lag = (top.reference.unwrap() - top.value) / 2.5e-5;
-    assert!(lag > 0.005, "top bin lags the exact profile by {lag:.4} of the lid speed: no slip");
+    assert!(
+        lag > 0.005,
+        "top bin lags the exact profile by {lag:.4} of the lid speed: no slip"
+    );
 }
 
 #[test]
 fn three_dimensional_slab_matches_the_series_like_the_plane_channel() {
     for time in sample_times().into_iter().filter(|t| *t >= 0.045) {
         let error = velocity_error(&channel_run(CASE, "adami", 20, 3), time);
-        assert!(error <= 0.01, "3D N=20 t={time}: relative L2 {error:.3e} > 1 %");
+        assert!(
+            error <= 0.01,
+            "3D N=20 t={time}: relative L2 {error:.3e} > 1 %"
+        );
     }
     let coarse = velocity_error(&channel_run(CASE, "adami", 10, 3), TRANSIENT);
     let fine = velocity_error(&channel_run(CASE, "adami", 20, 3), TRANSIENT);
-    assert!(fine * 3.0 <= coarse, "3D does not converge at t={TRANSIENT}: {coarse:.3e} → {fine:.3e}");
+    assert!(
+        fine * 3.0 <= coarse,
+        "3D does not converge at t={TRANSIENT}: {coarse:.3e} → {fine:.3e}"
+    );
 }
 
 #[test]

@@ -7,6 +7,7 @@
 //! the reference, and each check's error norms.
 
 pub mod channel;
+pub mod hard;
 pub mod kernel_dispatch;
 pub mod registry;
 pub mod run;

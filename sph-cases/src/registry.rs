@@ -3,6 +3,10 @@
 use sph_core::ConfigError;
 
 use crate::channel::ChannelFlow;
+use crate::hard::{
+    DamBreak, HeatConductionSlab, LongPoiseuille, SodShockTubeCase, StillWater, TaylorGreenVortex,
+    TimeStepSweep,
+};
 use crate::run::CaseRun;
 use crate::scheme::Scheme;
 use crate::tank_drainage::TankDrainage;
@@ -62,6 +66,46 @@ pub fn catalogue() -> Vec<CaseInfo> {
             description: "2D tank draining through a hole strip (paper §3.3), vs Torricelli with fitted Cd",
             default_resolution: 21,
         },
+        CaseInfo {
+            name: "still-water",
+            description: "2D tank at rest for 20 √(H/g): spurious speed, hydrostatic pressure, both wall treatments",
+            default_resolution: 30,
+        },
+        CaseInfo {
+            name: "heat-conduction",
+            description: "temperature step diffusing in a periodic slab vs the erf solution",
+            default_resolution: 160,
+        },
+        CaseInfo {
+            name: "sod-shock-tube",
+            description: "Sod's shock tube in a quasi-1D strip (ideal gas, energy equation) vs the exact Riemann solution",
+            default_resolution: 400,
+        },
+        CaseInfo {
+            name: "taylor-green",
+            description: "periodic Taylor–Green vortex at Re = 100 to t = 2 L/U: energy decay rate and velocity error",
+            default_resolution: 50,
+        },
+        CaseInfo {
+            name: "taylor-green-plain",
+            description: "the Taylor–Green vortex with plain WCSPH (no density diffusion): what breaks",
+            default_resolution: 50,
+        },
+        CaseInfo {
+            name: "time-step-sweep",
+            description: "stability map: largest stable multiple of the default step per integrator (Poiseuille, dam break)",
+            default_resolution: 10,
+        },
+        CaseInfo {
+            name: "long-poiseuille",
+            description: "Poiseuille flow at Re = 100 for 5 diffusion times vs the steady parabola",
+            default_resolution: 20,
+        },
+        CaseInfo {
+            name: "dam-break",
+            description: "2D dam break (a × 2a column): surge front vs Martin & Moyce 1952 and Koshizuka & Oka 1996",
+            default_resolution: 20,
+        },
     ]
 }
 
@@ -73,6 +117,14 @@ pub fn run_case(name: &str, resolution: usize, scheme: &Scheme) -> Result<CaseRu
         "poiseuille" => ChannelFlow::poiseuille().run::<2>(resolution, scheme)?,
         "poiseuille-3d" => ChannelFlow::poiseuille().run::<3>(resolution, scheme)?,
         "tank-drainage" => TankDrainage::default().run(resolution, scheme)?,
+        "still-water" => StillWater::default().run(resolution, scheme)?,
+        "heat-conduction" => HeatConductionSlab::default().run(resolution, scheme)?,
+        "sod-shock-tube" => SodShockTubeCase::default().run(resolution, scheme)?,
+        "taylor-green" => TaylorGreenVortex::default().run(resolution, scheme)?,
+        "taylor-green-plain" => TaylorGreenVortex::plain().run(resolution, scheme)?,
+        "time-step-sweep" => TimeStepSweep::default().run(resolution, scheme)?,
+        "long-poiseuille" => LongPoiseuille::default().run(resolution, scheme)?,
+        "dam-break" => DamBreak::default().run(resolution, scheme)?,
         _ => {
             return Err(CaseError::Unknown {
                 name: name.to_string(),

@@ -16,7 +16,9 @@ pub fn execute() -> Result<ExitCode> {
         );
     }
     println!();
-    println!("Schemes: lammps, adami, adami-wendland-c2, adami-growing (adjust with --set scheme.<field>=…).");
+    println!(
+        "Schemes: lammps, adami, adami-wendland-c2, adami-growing (adjust with --set scheme.<field>=…)."
+    );
     println!("Scene files: `sph run scenes/couette.toml` (see README, \"The sph tool\").");
     Ok(ExitCode::SUCCESS)
 }

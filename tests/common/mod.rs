@@ -39,9 +39,17 @@ pub fn channel(case: &str, scheme_name: &str) -> ChannelFlow {
 
 /// Runs (once) and returns the channel case at `resolution` in `dimension` D.
 pub fn channel_run(case: &str, scheme_name: &str, resolution: usize, dimension: usize) -> CaseRun {
-    let key = (case.to_string(), scheme_name.to_string(), resolution, dimension);
+    let key = (
+        case.to_string(),
+        scheme_name.to_string(),
+        resolution,
+        dimension,
+    );
     let cell = {
-        let mut runs = RUNS.get_or_init(|| Mutex::new(HashMap::new())).lock().unwrap();
+        let mut runs = RUNS
+            .get_or_init(|| Mutex::new(HashMap::new()))
+            .lock()
+            .unwrap();
         runs.entry(key).or_default().clone()
     };
     cell.get_or_init(|| {
@@ -53,7 +61,11 @@ pub fn channel_run(case: &str, scheme_name: &str, resolution: usize, dimension: 
             other => panic!("dimension {other}"),
         }
         .expect("valid set-up");
-        assert!(run.outcome.is_completed(), "{case} {scheme_name} N={resolution}: {:?}", run.outcome);
+        assert!(
+            run.outcome.is_completed(),
+            "{case} {scheme_name} N={resolution}: {:?}",
+            run.outcome
+        );
         run
     })
     .clone()
@@ -74,12 +86,22 @@ pub fn sample_times() -> [f64; 5] {
 /// Error table (relative L2 of the velocity) over schemes × resolutions × sample times.
 pub fn error_table(title: &str, runs: &[CaseRun]) -> Table {
     let mut columns = vec!["scheme", "N"];
-    let labels: Vec<String> = sample_times().iter().map(|t| format!("t = {t} s")).collect();
+    let labels: Vec<String> = sample_times()
+        .iter()
+        .map(|t| format!("t = {t} s"))
+        .collect();
     columns.extend(labels.iter().map(String::as_str));
     let mut table = Table::new(title, &columns);
     for run in runs {
-        let mut row = vec![Cell::Text(run.scheme.name.clone()), Cell::Integer(run.resolution as i64)];
-        row.extend(sample_times().iter().map(|&t| Cell::Float(velocity_error(run, t))));
+        let mut row = vec![
+            Cell::Text(run.scheme.name.clone()),
+            Cell::Integer(run.resolution as i64),
+        ];
+        row.extend(
+            sample_times()
+                .iter()
+                .map(|&t| Cell::Float(velocity_error(run, t))),
+        );
         table.push_row(row);
     }
     table

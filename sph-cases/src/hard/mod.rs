@@ -1,0 +1,176 @@
+//! The hard stability cases (issue 7): scenes that stress the scheme, each with a measured
+//! bound, each runnable alone through the registry.
+//!
+//! - [`still_water::StillWater`]: a tank at rest for 20 √(H/g) (spurious speed, hydrostatic
+//!   pressure, kinetic energy; both wall treatments);
+//! - [`heat_conduction::HeatConductionSlab`]: a temperature step diffusing in a slab vs erf;
+//! - [`sod_shock_tube::SodShockTubeCase`]: Sod's tube in a quasi-1D strip vs the exact
+//!   Riemann solution;
+//! - [`taylor_green::TaylorGreenVortex`]: the periodic decaying vortex at Re = 100, plain
+//!   WCSPH against density diffusion and particle shifting;
+//! - [`time_step_sweep::TimeStepSweep`]: the stability limit of each integrator;
+//! - [`long_poiseuille::LongPoiseuille`]: Poiseuille flow at Re = 100 for many diffusion times;
+//! - [`dam_break::DamBreak`]: the collapse of a water column vs Martin & Moyce (1952) and
+//!   Koshizuka & Oka (1996).
+//!
+//! A run that blows up is a result: it ends as [`crate::Outcome::Failed`] with the step, time,
+//! particle and field, and its measures cover the time it reached.
+
+pub mod dam_break;
+pub mod heat_conduction;
+pub mod long_poiseuille;
+pub mod particle_shifting;
+pub mod sod_shock_tube;
+pub mod still_water;
+pub mod taylor_green;
+pub mod time_step_sweep;
+
+pub use dam_break::DamBreak;
+pub use heat_conduction::HeatConductionSlab;
+pub use long_poiseuille::LongPoiseuille;
+pub use sod_shock_tube::SodShockTubeCase;
+pub use still_water::StillWater;
+pub use taylor_green::TaylorGreenVortex;
+pub use time_step_sweep::TimeStepSweep;
+
+use sph_core::{ParticleKind, Particles};
+
+use crate::run::{CaseRun, CheckResult, LoopResult, ProfileRow};
+use crate::scheme::Scheme;
+use crate::summary::PreRunSummary;
+
+/// Kinetic energy of the fluid, Σ ½ m |v|², J (per unit depth in 2D).
+pub fn fluid_kinetic_energy<const D: usize>(particles: &Particles<D>) -> f64 {
+    (0..particles.len())
+        .filter(|&k| particles.kind[k] == ParticleKind::Fluid)
+        .map(|k| 0.5 * particles.mass[k] * particles.velocity[k].norm_squared())
+        .sum()
+}
+
+/// Largest fluid speed max |v|, m/s.
+pub fn fluid_max_speed<const D: usize>(particles: &Particles<D>) -> f64 {
+    (0..particles.len())
+        .filter(|&k| particles.kind[k] == ParticleKind::Fluid)
+        .map(|k| particles.velocity[k].norm())
+        .fold(0.0, f64::max)
+}
+
+/// The parts of a [`CaseRun`] a hard case measures; [`RunParts::into_case_run`] adds the
+/// bookkeeping every case shares.
+#[derive(Debug, Clone)]
+pub(crate) struct RunParts {
+    pub(crate) case: String,
+    pub(crate) dimension: usize,
+    pub(crate) resolution: usize,
+    pub(crate) spacing: f64,
+    pub(crate) smoothing_length: f64,
+    pub(crate) summary: PreRunSummary,
+    pub(crate) simulated_time: f64,
+    pub(crate) profiles: Vec<ProfileRow>,
+    pub(crate) checks: Vec<CheckResult>,
+    pub(crate) scalars: Vec<(String, f64)>,
+}
+
+impl RunParts {
+    /// The case run of `scheme` whose time loop gave `result`.
+    pub(crate) fn into_case_run(self, scheme: &Scheme, result: LoopResult) -> CaseRun {
+        let wall_seconds = result.wall_seconds;
+        CaseRun {
+            case: self.case,
+            dimension: self.dimension,
+            scheme: scheme.clone(),
+            resolution: self.resolution,
+            spacing: self.spacing,
+            smoothing_length: self.smoothing_length,
+            summary: self.summary,
+            steps: result.steps,
+            simulated_time: self.simulated_time,
+            wall_seconds,
+            particle_steps_per_second: if wall_seconds > 0.0 {
+                result.particle_steps / wall_seconds
+            } else {
+                0.0
+            },
+            outcome: result.outcome,
+            profiles: self.profiles,
+            checks: self.checks,
+            scalars: self.scalars,
+        }
+    }
+}
+
+/// Wall layers that cover the kernel support: ⌈support/Δx⌉, at least 3.
+pub(crate) fn wall_layers(support_radius: f64, spacing: f64) -> usize {
+    ((support_radius / spacing - 1e-9).ceil() as usize).max(3)
+}
+
+/// Adds the walls of an open-topped 2D tank with inner box [0, width] × [0, height]: `layers`
+/// rows of wall particles of `spacing` below the floor and outside both side walls, each with
+/// the density `density_at(position)` and mass `mass`.
+pub(crate) fn push_tank_walls(
+    particles: &mut Particles<2>,
+    width: f64,
+    height: f64,
+    spacing: f64,
+    layers: usize,
+    mass: f64,
+    density_at: impl Fn(sph_core::Vector<2>) -> f64,
+) {
+    let depth = layers as f64 * spacing;
+    for position in sph_core::lattice::cubic_lattice(
+        sph_core::Vector::<2>::new(-depth, -depth),
+        sph_core::Vector::<2>::new(width + depth, height),
+        spacing,
+    ) {
+        let outside = position[1] < 0.0 || position[0] < 0.0 || position[0] > width;
+        if outside {
+            particles.push(
+                position,
+                sph_core::Vector::<2>::zeros(),
+                density_at(position),
+                mass,
+                ParticleKind::Wall,
+            );
+        }
+    }
+}
+
+/// [`crate::run::run_through_samples`] with an extra check after every step: `guard` returns
+/// the [`sph_core::StepError`] of a state the solver's own checks accept but the case cannot
+/// (a negative internal energy, a speed far beyond the flow's), and the run ends there.
+pub(crate) fn run_through_samples_guarded<const D: usize, K, T, I>(
+    simulation: &mut sph_core::simulation::Simulation<D, K, T, I>,
+    sample_times: &[f64],
+    mut guard: impl FnMut(&sph_core::simulation::Simulation<D, K, T, I>) -> Option<sph_core::StepError>,
+    mut on_sample: impl FnMut(&sph_core::simulation::Simulation<D, K, T, I>, usize),
+) -> LoopResult
+where
+    K: sph_core::kernel::Kernel<D>,
+    T: sph_core::terms::PairTerm<D>,
+    I: sph_core::integrator::TimeIntegrator<D>,
+{
+    let start = std::time::Instant::now();
+    let first_step = simulation.steps();
+    let mut particle_steps = 0.0;
+    let mut outcome = crate::run::Outcome::Completed;
+    'samples: for (k, &time) in sample_times.iter().enumerate() {
+        while time - simulation.time() > 1e-12 * time.abs().max(1e-300) {
+            particle_steps += simulation.particles.len() as f64;
+            if let Err(error) = simulation.step_until(time) {
+                outcome = crate::run::Outcome::Failed(error);
+                break 'samples;
+            }
+            if let Some(error) = guard(simulation) {
+                outcome = crate::run::Outcome::Failed(error);
+                break 'samples;
+            }
+        }
+        on_sample(simulation, k);
+    }
+    LoopResult {
+        steps: simulation.steps() - first_step,
+        wall_seconds: start.elapsed().as_secs_f64(),
+        particle_steps,
+        outcome,
+    }
+}

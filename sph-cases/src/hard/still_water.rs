@@ -1,0 +1,493 @@
+//! Still water in a 2D tank (issue 7): a column at rest under gravity for 20 √(H/g). It must
+//! stay at rest (spurious speed ≤ 1e-2 √(gH) after the first √(H/g)), carry the hydrostatic
+//! pressure ρ0 g (H − y) (2 % relative L2 below the top three layers) and not gain kinetic
+//! energy, with either wall treatment.
+
+use sph_core::boundary::WallTreatment;
+use sph_core::equation_of_state::{EquationOfState, Tait};
+use sph_core::kernel::Kernel;
+use sph_core::lattice::{cubic_lattice, hexagonal_lattice};
+use sph_core::model::{DensityMethod, Model, ModelSettings};
+use sph_core::neighbor_grid::Domain;
+use sph_core::simulation::Simulation;
+use sph_core::terms::{
+    ArtificialViscosity, Continuity, DensityDiffusion, HydrostaticDensityDiffusion, PairTerm,
+    PressureGradient,
+};
+use sph_core::time_step::{TimeStepControl, TimeStepFactors};
+use sph_core::{ConfigError, ParticleKind, Particles, Vector};
+use sph_verify::analytic::Hydrostatic;
+use sph_verify::norms::ErrorNorms;
+
+use super::{RunParts, fluid_kinetic_energy, fluid_max_speed, push_tank_walls, wall_layers};
+use crate::kernel_dispatch::{KernelVisitor, with_kernel};
+use crate::run::{CaseRun, CheckResult, ProfileRow, run_through_samples};
+use crate::scheme::Scheme;
+use crate::summary::PreRunSummary;
+
+/// The still-water tank. `Default`: a 1 m column in a 2 m wide tank of water, c0 = 10 √(gH),
+/// artificial viscosity α = 0.2 and hydrostatic density diffusion δ = 0.1 (measured at N = 15:
+/// α = 0.02 without diffusion lets the lattice rearrange at t ≈ 3 √(H/g), spurious speed
+/// 1.3e-2 √(gH) and 2.8 % pressure error; plain δ-SPH at δ = 0.1 gives 7 % pressure error).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct StillWater {
+    /// Water column height H, m (the tank is 2H wide).
+    pub water_height: f64,
+    /// Gravitational acceleration g, m/s².
+    pub gravity: f64,
+    /// Reference density ρ0, kg/m³.
+    pub density: f64,
+    /// Tait sound speed c0 as a multiple of √(gH) (10: Mach ≈ 0.1 for the free-fall speed).
+    pub sound_speed_factor: f64,
+    /// End time in units of √(H/g).
+    pub end_time_units: f64,
+    /// Settling time excluded from the spurious-speed bound, in units of √(H/g).
+    pub settling_time_units: f64,
+    /// Monaghan artificial viscosity α (ε = 0.01).
+    pub artificial_viscosity: f64,
+    /// δ of the density diffusion (0: none; continuity density only).
+    pub density_diffusion: f64,
+    /// True: the hydrostatically consistent form of Fourtakas et al. (2019); false: plain
+    /// Molteni–Colagrossi, which drifts from the hydrostatic pressure (7 % at δ = 0.1).
+    pub hydrostatic_density_diffusion: bool,
+    /// Clip negative pressure to zero (Tait with a floor), as the tank-drainage case does.
+    pub clip_negative_pressure: bool,
+    /// Start the fluid on a hexagonal lattice (same area per particle) instead of a square one.
+    pub hexagonal_start: bool,
+    /// Rows below the free surface excluded from the pressure check.
+    pub excluded_surface_layers: usize,
+}
+
+impl Default for StillWater {
+    fn default() -> Self {
+        Self {
+            water_height: 1.0,
+            gravity: 9.81,
+            density: 1000.0,
+            sound_speed_factor: 10.0,
+            end_time_units: 20.0,
+            settling_time_units: 1.0,
+            artificial_viscosity: 0.2,
+            density_diffusion: 0.1,
+            hydrostatic_density_diffusion: true,
+            excluded_surface_layers: 3,
+            clip_negative_pressure: false,
+            hexagonal_start: false,
+        }
+    }
+}
+
+impl StillWater {
+    /// √(H/g), s.
+    pub fn time_unit(&self) -> f64 {
+        (self.water_height / self.gravity).sqrt()
+    }
+
+    /// √(gH), m/s.
+    pub fn speed_unit(&self) -> f64 {
+        (self.gravity * self.water_height).sqrt()
+    }
+
+    /// Rejects set-ups that cannot run.
+    pub fn validate(&self, resolution: usize) -> Result<(), ConfigError> {
+        for (name, value) in [
+            ("water_height", self.water_height),
+            ("gravity", self.gravity),
+            ("density", self.density),
+            ("sound_speed_factor", self.sound_speed_factor),
+            ("end_time_units", self.end_time_units),
+        ] {
+            ConfigError::require_positive(name, value, "give a positive value in SI units")?;
+        }
+        ConfigError::require_in_range(
+            "settling_time_units",
+            self.settling_time_units,
+            0.0,
+            self.end_time_units,
+            "settle for less than the whole run",
+        )?;
+        ConfigError::require_non_negative(
+            "artificial_viscosity",
+            self.artificial_viscosity,
+            "α ≥ 0",
+        )?;
+        ConfigError::require_non_negative("density_diffusion", self.density_diffusion, "δ ≥ 0")?;
+        if resolution < 2 * self.excluded_surface_layers + 2 {
+            return Err(ConfigError::new(
+                "resolution",
+                resolution,
+                format!("≥ {} rows", 2 * self.excluded_surface_layers + 2),
+                "raise the resolution (particles across H)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Runs the tank with the scheme's wall treatment (its outcome, profiles and checks) and
+    /// again with the other treatment; the scalars of both are reported, prefixed by the
+    /// treatment's name (`adami.max_spurious_speed`, `fixed-particles.…`).
+    pub fn run(&self, resolution: usize, scheme: &Scheme) -> Result<CaseRun, ConfigError> {
+        let mut primary = self.run_single(resolution, scheme)?;
+        let other_treatment = match scheme.wall_treatment {
+            WallTreatment::Adami => WallTreatment::FixedParticles,
+            WallTreatment::FixedParticles => WallTreatment::Adami,
+        };
+        let other = self.run_single(
+            resolution,
+            &Scheme {
+                wall_treatment: other_treatment,
+                ..scheme.clone()
+            },
+        )?;
+        let mut scalars = Vec::new();
+        for (run, treatment) in [(&primary, scheme.wall_treatment), (&other, other_treatment)] {
+            for (name, value) in &run.scalars {
+                scalars.push((format!("{}.{name}", treatment.name()), *value));
+            }
+        }
+        primary.scalars.extend(scalars);
+        Ok(primary)
+    }
+
+    /// Runs the tank once with `scheme` as it is; `resolution` particles across H.
+    pub fn run_single(&self, resolution: usize, scheme: &Scheme) -> Result<CaseRun, ConfigError> {
+        self.validate(resolution)?;
+        let spacing = self.water_height / resolution as f64;
+        let smoothing_length = scheme.smoothing_ratio.at(resolution) * spacing;
+        with_kernel::<2, _>(
+            scheme.kernel,
+            smoothing_length,
+            StillWaterRunner {
+                case: self,
+                resolution,
+                scheme,
+            },
+        )
+    }
+}
+
+struct StillWaterRunner<'a> {
+    case: &'a StillWater,
+    resolution: usize,
+    scheme: &'a Scheme,
+}
+
+impl KernelVisitor<2> for StillWaterRunner<'_> {
+    type Output = Result<CaseRun, ConfigError>;
+    fn visit<K: Kernel<2> + 'static>(self, kernel: K) -> Self::Output {
+        let viscosity = ArtificialViscosity {
+            alpha: self.case.artificial_viscosity,
+            epsilon: 0.01,
+        };
+        let sound_speed = self.case.sound_speed_factor * self.case.speed_unit();
+        let diffusing = self.case.density_diffusion > 0.0;
+        let plain =
+            (diffusing && !self.case.hydrostatic_density_diffusion).then_some(DensityDiffusion {
+                delta: self.case.density_diffusion,
+                sound_speed,
+            });
+        let hydrostatic = (diffusing && self.case.hydrostatic_density_diffusion).then_some(
+            HydrostaticDensityDiffusion {
+                delta: self.case.density_diffusion,
+                sound_speed,
+                gravity: Vector::<2>::new(0.0, -self.case.gravity),
+            },
+        );
+        match self.scheme.density_method {
+            DensityMethod::Continuity => self.run_with(
+                (Continuity, PressureGradient, viscosity, plain, hydrostatic),
+                kernel,
+            ),
+            DensityMethod::Summation => self.run_with((PressureGradient, viscosity), kernel),
+        }
+    }
+}
+
+impl StillWaterRunner<'_> {
+    fn run_with<K: Kernel<2>, T: PairTerm<2>>(
+        self,
+        terms: T,
+        kernel: K,
+    ) -> Result<CaseRun, ConfigError> {
+        let case = self.case;
+        let scheme = self.scheme;
+        let height = case.water_height;
+        let width = 2.0 * height;
+        let spacing = height / self.resolution as f64;
+        let layers = wall_layers(kernel.support_radius(), spacing);
+        let wall_depth = layers as f64 * spacing;
+        let wall_height = 1.25 * height;
+        let sound_speed = case.sound_speed_factor * case.speed_unit();
+        let tait = Tait {
+            reference_density: case.density,
+            sound_speed,
+        };
+        let hydrostatic = Hydrostatic {
+            density: case.density,
+            gravity: case.gravity,
+            surface_height: height,
+        };
+        // Hydrostatic start with each particle's volume m/ρ equal to its lattice cell Δx²:
+        // with m = ρ0 Δx² instead, the compressed lower rows claim less volume than their
+        // spacing gives them.
+        let volume = spacing * spacing;
+        let mut particles = Particles::<2>::new();
+        let fluid_positions = if case.hexagonal_start {
+            hexagonal_lattice(
+                Vector::<2>::zeros(),
+                Vector::<2>::new(width, height),
+                spacing,
+            )
+        } else {
+            cubic_lattice(
+                Vector::<2>::zeros(),
+                Vector::<2>::new(width, height),
+                spacing,
+            )
+        };
+        for position in fluid_positions {
+            let density = tait.density_from_pressure(hydrostatic.pressure(position[1]));
+            particles.push(
+                position,
+                Vector::<2>::zeros(),
+                density,
+                density * volume,
+                ParticleKind::Fluid,
+            );
+        }
+        // Fixed wall particles keep their own density: start them hydrostatic too.
+        let wall_start = particles.len();
+        let wall_density = |position: Vector<2>| {
+            tait.density_from_pressure(hydrostatic.pressure(position[1].max(0.0)))
+        };
+        push_tank_walls(
+            &mut particles,
+            width,
+            wall_height,
+            spacing,
+            layers,
+            1.0,
+            wall_density,
+        );
+        for k in wall_start..particles.len() {
+            particles.mass[k] = particles.density[k] * volume;
+        }
+        let domain = Domain {
+            lower: Vector::<2>::from_element(-wall_depth),
+            upper: Vector::<2>::new(
+                width + wall_depth,
+                wall_height + 2.0 * kernel.support_radius(),
+            ),
+            periodic: [false, false],
+        };
+        let settings = ModelSettings {
+            equation_of_state: if case.clip_negative_pressure {
+                EquationOfState::TaitNonNegative(tait)
+            } else {
+                EquationOfState::Tait(tait)
+            },
+            density_method: scheme.density_method,
+            wall_treatment: scheme.wall_treatment,
+            body_force: Vector::<2>::new(0.0, -case.gravity),
+            wall_acceleration: Vector::<2>::zeros(),
+            heat_capacity: 1.0,
+        };
+        let mut model = Model::new(kernel, terms, settings, domain)?;
+        let neighbours = model.mean_neighbour_count(&particles.position, &particles.kind);
+        let fluid_particles = particles.fluid_count();
+        let wall_particles = particles.wall_count();
+        let mut simulation = Simulation::new(
+            particles,
+            model,
+            scheme.integrator.build::<2>(),
+            TimeStepControl::Adaptive(TimeStepFactors::default().scaled(scheme.time_step_scale)),
+        );
+        // Through a wall: past the first row of wall particles.
+        simulation.checks.containment = Some((
+            Vector::<2>::from_element(-0.5 * spacing),
+            Vector::<2>::new(width + 0.5 * spacing, f64::INFINITY),
+        ));
+        let (time_step, time_step_limit) = simulation.proposed_step();
+        let summary = PreRunSummary {
+            case: "still-water".into(),
+            reynolds: 0.0,
+            mach: case.speed_unit() / sound_speed,
+            froude: Some(0.0),
+            diffusion_time: None,
+            fluid_particles,
+            wall_particles,
+            neighbours_per_particle: neighbours,
+            time_step,
+            time_step_limit,
+            remarks: vec![format!(
+                "at rest for {} √(H/g) = {:.3} s; Mach of √(gH) = {:.3}",
+                case.end_time_units,
+                case.end_time_units * case.time_unit(),
+                case.speed_unit() / sound_speed
+            )],
+        };
+
+        let time_unit = case.time_unit();
+        let settling_time = case.settling_time_units * time_unit;
+        let half_time = 0.5 * case.end_time_units * time_unit;
+        let samples = case.end_time_units.round().max(1.0) as usize;
+        let times: Vec<f64> = (1..=samples)
+            .map(|k| k as f64 * case.end_time_units * time_unit / samples as f64)
+            .collect();
+        let mut max_speed_after_settling: f64 = 0.0;
+        let mut max_energy_first_half: f64 = 0.0;
+        let mut max_energy_second_half: f64 = 0.0;
+        let mut max_energy: f64 = 0.0;
+        let mut profiles = Vec::new();
+        let mut checks = Vec::new();
+        let mut worst_pressure_error: f64 = 0.0;
+        let surface_cut = height - case.excluded_surface_layers as f64 * spacing;
+        let result = run_through_samples(
+            &mut simulation,
+            &times,
+            |simulation| {
+                let time = simulation.time();
+                let energy = fluid_kinetic_energy(&simulation.particles);
+                max_energy = max_energy.max(energy);
+                if time >= settling_time {
+                    max_speed_after_settling =
+                        max_speed_after_settling.max(fluid_max_speed(&simulation.particles));
+                    if time <= half_time {
+                        max_energy_first_half = max_energy_first_half.max(energy);
+                    } else {
+                        max_energy_second_half = max_energy_second_half.max(energy);
+                    }
+                }
+            },
+            |simulation, k| {
+                let time = times[k];
+                let particles = &simulation.particles;
+                let eos = simulation.model.settings.equation_of_state;
+                let mut values = Vec::new();
+                let mut references = Vec::new();
+                for i in 0..particles.len() {
+                    let y = particles.position[i][1];
+                    if particles.kind[i] != ParticleKind::Fluid || y >= surface_cut {
+                        continue;
+                    }
+                    let pressure = eos.pressure(particles.density[i], 0.0);
+                    let exact = hydrostatic.pressure(y);
+                    values.push(pressure);
+                    references.push(exact);
+                    if k + 1 == times.len() {
+                        profiles.push(ProfileRow {
+                            observable: "pressure".into(),
+                            time,
+                            coordinate: Some(y),
+                            value: pressure,
+                            reference: Some(exact),
+                        });
+                    }
+                }
+                if let Ok(norms) = ErrorNorms::compute(&values, &references) {
+                    if time >= settling_time {
+                        worst_pressure_error = worst_pressure_error.max(norms.relative_l2);
+                    }
+                    checks.push(CheckResult {
+                        name: "pressure".into(),
+                        time,
+                        error: norms.into(),
+                    });
+                }
+                profiles.push(ProfileRow {
+                    observable: "kinetic_energy".into(),
+                    time,
+                    coordinate: None,
+                    value: fluid_kinetic_energy(particles),
+                    reference: Some(0.0),
+                });
+            },
+        );
+        // e-folding rate of the sampled kinetic energy over the second half, per √(H/g):
+        // the least-squares slope of ln E against t/√(H/g).
+        let series: Vec<(f64, f64)> = profiles
+            .iter()
+            .filter(|row| row.observable == "kinetic_energy" && row.time > half_time)
+            .map(|row| (row.time / time_unit, row.value.max(f64::MIN_POSITIVE).ln()))
+            .collect();
+        let growth_rate_per_time_unit = least_squares_slope(&series);
+        let final_energy = fluid_kinetic_energy(&simulation.particles);
+        let minimum_energy = profiles
+            .iter()
+            .filter(|row| row.observable == "kinetic_energy" && row.time >= settling_time)
+            .map(|row| row.value)
+            .fold(f64::INFINITY, f64::min);
+        let potential_scale = case.density * case.gravity * height * height * width;
+        let final_pressure_error = checks
+            .last()
+            .map_or(f64::NAN, |check| check.error.relative_l2);
+        let scalars = vec![
+            (
+                "max_spurious_speed_over_sqrt_gh".to_string(),
+                max_speed_after_settling / case.speed_unit(),
+            ),
+            (
+                "final_spurious_speed_over_sqrt_gh".to_string(),
+                fluid_max_speed(&simulation.particles) / case.speed_unit(),
+            ),
+            (
+                "worst_pressure_relative_l2".to_string(),
+                worst_pressure_error,
+            ),
+            (
+                "final_pressure_relative_l2".to_string(),
+                final_pressure_error,
+            ),
+            (
+                "max_kinetic_energy_over_potential_scale".to_string(),
+                max_energy / potential_scale,
+            ),
+            (
+                "kinetic_energy_growth_second_half_over_first".to_string(),
+                max_energy_second_half / max_energy_first_half.max(f64::MIN_POSITIVE),
+            ),
+            (
+                "kinetic_energy_final_over_minimum_after_settling".to_string(),
+                final_energy / minimum_energy.max(f64::MIN_POSITIVE),
+            ),
+            (
+                "kinetic_energy_growth_rate_second_half".to_string(),
+                growth_rate_per_time_unit,
+            ),
+            (
+                "completed".to_string(),
+                if result.outcome.is_completed() {
+                    1.0
+                } else {
+                    0.0
+                },
+            ),
+        ];
+        let parts = RunParts {
+            case: "still-water".into(),
+            dimension: 2,
+            resolution: self.resolution,
+            spacing,
+            smoothing_length: simulation.model.kernel.smoothing_length(),
+            summary,
+            simulated_time: simulation.time(),
+            profiles,
+            checks,
+            scalars,
+        };
+        Ok(parts.into_case_run(scheme, result))
+    }
+}
+
+/// Slope of the least-squares line through `points` (NaN for fewer than two).
+pub(crate) fn least_squares_slope(points: &[(f64, f64)]) -> f64 {
+    let count = points.len() as f64;
+    if points.len() < 2 {
+        return f64::NAN;
+    }
+    let mean_x = points.iter().map(|p| p.0).sum::<f64>() / count;
+    let mean_y = points.iter().map(|p| p.1).sum::<f64>() / count;
+    let covariance: f64 = points.iter().map(|p| (p.0 - mean_x) * (p.1 - mean_y)).sum();
+    let variance: f64 = points.iter().map(|p| (p.0 - mean_x).powi(2)).sum();
+    covariance / variance
+}
