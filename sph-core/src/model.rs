@@ -75,6 +75,10 @@ pub struct Model<const D: usize, K: Kernel<D>, T: PairTerm<D>> {
     wall_scratch: Vec<adami::WallValues<D>>,
     pairs: HalfPairs<D>,
     shared: SharedRates<D>,
+    /// Set by the density pass after its neighbour search, taken by the force pass that
+    /// follows at the same positions (which then skips the search); cleared by anything
+    /// else that may move or reorder particles.
+    searched: bool,
 }
 
 impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
@@ -139,6 +143,7 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
             wall_scratch: Vec::new(),
             pairs: HalfPairs::default(),
             shared: SharedRates::default(),
+            searched: false,
         })
     }
 
@@ -162,6 +167,7 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
     /// the same `indices`): the neighbour list is remapped instead of rebuilt. Not calling it
     /// is safe too (the list notices that particles moved and rebuilds).
     pub fn gather(&mut self, indices: &[u32]) {
+        self.searched = false;
         self.list.gather(indices);
     }
 
@@ -177,6 +183,7 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
     /// the one of the run the reference came from; a reference for another particle count is
     /// harmless (the next evaluation rebuilds).
     pub fn rebuild_neighbour_list(&mut self, positions: &[Vector<D>]) {
+        self.searched = false;
         self.list.rebuild(positions);
     }
 
@@ -230,11 +237,11 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
         let n = state.position.len();
         let fields = &mut self.fields;
         fields.resize(n);
-        fields.viscous_velocity.copy_from_slice(state.velocity);
+        parallel_copy(&mut fields.viscous_velocity, state.velocity);
 
         // Density: summation or the integrated value.
         match self.settings.density_method {
-            DensityMethod::Continuity => fields.density.copy_from_slice(state.density),
+            DensityMethod::Continuity => parallel_copy(&mut fields.density, state.density),
             DensityMethod::Summation => {
                 let list = &self.list;
                 let kernel = &self.kernel;
@@ -325,8 +332,13 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
         rates: &mut Vec<ParticleRate<D>>,
     ) {
         let n = state.position.len();
-        // 1. Neighbour search: reuse the list unless a particle moved more than skin/2.
-        self.list.update(state.position);
+        // 1. Neighbour search: reuse the list unless a particle moved more than skin/2 (not
+        // even checked right after the density pass at these positions).
+        if std::mem::take(&mut self.searched) {
+            debug_assert!(self.list.is_current(state.position));
+        } else {
+            self.list.update(state.position);
+        }
         // 2–4. Density, pressure, wall values.
         self.compute_fields(&state);
         // 5. Pair terms over the half list.
@@ -374,6 +386,14 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
         };
         half_pass::<D, K, T, R>(&inputs, &mut self.shared);
     }
+}
+
+/// `destination.copy_from_slice(source)` in parallel chunks.
+fn parallel_copy<V: Copy + Send + Sync>(destination: &mut [V], source: &[V]) {
+    destination
+        .par_chunks_mut(crate::PARTICLES_PER_TASK)
+        .zip(source.par_chunks(crate::PARTICLES_PER_TASK))
+        .for_each(|(destination, source)| destination.copy_from_slice(source));
 }
 
 /// A pass's partial sum as the rates it stands for.
@@ -530,6 +550,7 @@ impl<const D: usize, T: PairTerm<D>> PairSum<D, T> for f64 {
 
 impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> RateModel<D> for Model<D, K, T> {
     fn rates(&mut self, state: StateView<'_, D>, rates: &mut Vec<ParticleRate<D>>) {
+        self.searched = false;
         self.evaluate::<ParticleRate<D>>(state, rates);
     }
 
@@ -548,7 +569,8 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> RateModel<D> for Model<D, K, 
     }
 
     /// The forces alone: the density terms ran in the preceding density pass, so dρ/dt is
-    /// left zero here (the pass skips continuity and δ-SPH).
+    /// left zero here (the pass skips continuity and δ-SPH), and that pass's neighbour
+    /// search holds (the positions are the same: the trait's contract).
     fn rates_at_same_positions(
         &mut self,
         state: StateView<'_, D>,
@@ -561,13 +583,15 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> RateModel<D> for Model<D, K, 
     fn density_rates(&mut self, state: StateView<'_, D>, density_rates: &mut Vec<f64>) {
         let n = state.position.len();
         density_rates.resize(n, 0.0);
+        self.searched = false;
         if self.settings.density_method == DensityMethod::Summation {
             density_rates.iter_mut().for_each(|rate| *rate = 0.0);
             return;
         }
         self.list.update(state.position);
+        self.searched = true;
         self.fields.resize(n);
-        self.fields.density.copy_from_slice(state.density);
+        parallel_copy(&mut self.fields.density, state.density);
         self.half_pass::<f64>(&state);
         let shared = &self.shared;
         let adami = self.settings.wall_treatment == WallTreatment::Adami;
@@ -587,9 +611,10 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> RateModel<D> for Model<D, K, 
     fn wrap_positions(&self, positions: &mut [Vector<D>]) {
         let domain = self.grid.domain();
         if domain.periodic.iter().any(|p| *p) {
-            for position in positions {
-                domain.wrap(position);
-            }
+            positions
+                .par_iter_mut()
+                .with_min_len(crate::PARTICLES_PER_TASK)
+                .for_each(|position| domain.wrap(position));
         }
     }
 }

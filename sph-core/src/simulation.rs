@@ -144,22 +144,42 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>, I: TimeIntegrator<D>> Simulat
                     .reference_density()
                     .unwrap_or(1.0);
                 let fields = self.model.fields();
+                // Parallel maxima (exact in any order); of |v|² and |a|², so one square root
+                // each (√ is monotone: the same bits as the largest of the norms).
+                let largest = |values: &[f64]| {
+                    values
+                        .par_iter()
+                        .with_min_len(crate::PARTICLES_PER_TASK)
+                        .copied()
+                        .reduce(|| 0.0, f64::max)
+                };
                 let sound_speed = settings
                     .equation_of_state
                     .reference_sound_speed()
-                    .unwrap_or_else(|| fields.sound_speed.iter().copied().fold(0.0, f64::max));
-                let mut max_speed: f64 = 0.0;
-                for (velocity, kind) in self.particles.velocity.iter().zip(&self.particles.kind) {
-                    if *kind == ParticleKind::Fluid {
-                        max_speed = max_speed.max(velocity.norm());
-                    }
-                }
+                    .unwrap_or_else(|| largest(&fields.sound_speed));
+                let max_speed = self
+                    .particles
+                    .velocity
+                    .par_iter()
+                    .zip(&self.particles.kind)
+                    .with_min_len(crate::PARTICLES_PER_TASK)
+                    .map(|(velocity, kind)| {
+                        if *kind == ParticleKind::Fluid {
+                            velocity.norm_squared()
+                        } else {
+                            0.0
+                        }
+                    })
+                    .reduce(|| 0.0, f64::max)
+                    .sqrt();
                 let rates = self.integrator.last_rates();
                 let max_acceleration = if rates.len() == self.particles.len() {
                     rates
-                        .iter()
-                        .map(|r| r.acceleration.norm())
-                        .fold(0.0, f64::max)
+                        .par_iter()
+                        .with_min_len(crate::PARTICLES_PER_TASK)
+                        .map(|r| r.acceleration.norm_squared())
+                        .reduce(|| 0.0, f64::max)
+                        .sqrt()
                 } else {
                     settings.body_force.norm()
                 };
@@ -250,15 +270,24 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>, I: TimeIntegrator<D>> Simulat
         }
         let summation = settings.density_method == DensityMethod::Summation;
         let adami = settings.wall_treatment == WallTreatment::Adami;
-        for (k, kind) in self.particles.kind.iter().enumerate() {
-            let derived = match kind {
-                ParticleKind::Fluid => summation,
-                ParticleKind::Wall => summation || adami,
-            };
-            if derived {
-                self.particles.density[k] = fields.density[k];
-            }
+        if !summation && !adami {
+            return;
         }
+        self.particles
+            .density
+            .par_iter_mut()
+            .zip(&self.particles.kind)
+            .zip(&fields.density)
+            .with_min_len(crate::PARTICLES_PER_TASK)
+            .for_each(|((density, kind), derived_density)| {
+                let derived = match kind {
+                    ParticleKind::Fluid => summation,
+                    ParticleKind::Wall => summation || adami,
+                };
+                if derived {
+                    *density = *derived_density;
+                }
+            });
     }
 
     fn apply_sinks(&mut self) {
@@ -301,13 +330,19 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>, I: TimeIntegrator<D>> Simulat
             step: self.step,
             time: self.time,
         };
-        // Chunks in parallel, each a plain loop (per-particle tasks cost more than the checks).
+        // Chunks in parallel, each a branch-free scan (per-particle tasks cost more than the
+        // checks); only a chunk with a failing particle runs the checks that name it.
         const CHUNK: usize = crate::PARTICLES_PER_TASK;
         let n = self.particles.len();
         match (0..n.div_ceil(CHUNK))
             .into_par_iter()
             .find_map_first(|chunk| {
-                (chunk * CHUNK..((chunk + 1) * CHUNK).min(n))
+                let range = chunk * CHUNK..((chunk + 1) * CHUNK).min(n);
+                if range.clone().fold(true, |ok, k| ok & context.passes(k)) {
+                    return None;
+                }
+                range
+                    .into_iter()
                     .find_map(|k| context.check_particle(k).err())
             }) {
             Some(error) => Err(error),
@@ -326,6 +361,32 @@ struct CheckContext<'a, const D: usize> {
 }
 
 impl<const D: usize> CheckContext<'_, D> {
+    /// Whether particle k passes every check of [`CheckContext::check_particle`], without a
+    /// branch (the two must agree: `passes(k) == check_particle(k).is_ok()`).
+    #[inline(always)]
+    fn passes(&self, k: usize) -> bool {
+        let particles = self.particles;
+        let position = &particles.position[k];
+        let density = particles.density[k];
+        let mut finite = density.is_finite() & particles.energy[k].is_finite();
+        for axis in 0..D {
+            finite &= position[axis].is_finite() & particles.velocity[k][axis].is_finite();
+        }
+        let mut fluid_ok = true;
+        if let (Some((low, high)), Some(rho0)) =
+            (self.checks.density_ratio_band, self.reference_density)
+        {
+            let ratio = density / rho0;
+            fluid_ok &= (ratio >= low) & (ratio <= high);
+        }
+        if let Some((lower, upper)) = self.checks.containment {
+            for axis in 0..D {
+                fluid_ok &= (position[axis] >= lower[axis]) & (position[axis] <= upper[axis]);
+            }
+        }
+        finite & (fluid_ok | (particles.kind[k] != ParticleKind::Fluid))
+    }
+
     /// The checks of particle k.
     fn check_particle(&self, k: usize) -> Result<(), StepError> {
         let particles = self.particles;
@@ -417,4 +478,94 @@ pub fn evaluate_rates<const D: usize, K: Kernel<D>, T: PairTerm<D>>(
     let mut rates = Vec::new();
     model.rates(crate::integrator::view(particles), &mut rates);
     rates
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Particles that each fail (or pass) one check: every finite field, the density band,
+    /// the containment box, for fluid and wall particles.
+    fn probe_particles() -> Particles<2> {
+        let mut particles = Particles::new();
+        let good = (
+            Vector::<2>::new(0.5, 0.5),
+            Vector::<2>::new(0.1, -0.1),
+            1000.0,
+            1.0,
+        );
+        let mut cases = vec![good];
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            cases.push((Vector::<2>::new(bad, 0.5), good.1, good.2, good.3));
+            cases.push((Vector::<2>::new(0.5, bad), good.1, good.2, good.3));
+            cases.push((good.0, Vector::<2>::new(bad, 0.0), good.2, good.3));
+            cases.push((good.0, Vector::<2>::new(0.0, bad), good.2, good.3));
+            cases.push((good.0, good.1, bad, good.3));
+            cases.push((good.0, good.1, good.2, bad));
+        }
+        // The band's edges are inside; just beyond them is not.
+        for density in [500.0, 1500.0, 499.999, 1500.001, 0.0, -1.0] {
+            cases.push((good.0, good.1, density, good.3));
+        }
+        // The box's faces are inside; just beyond them is not.
+        for position in [
+            [0.0, 0.5],
+            [1.0, 0.5],
+            [0.5, 0.0],
+            [0.5, 1.0],
+            [-1e-12, 0.5],
+            [0.5, 1.0 + 1e-12],
+        ] {
+            cases.push((Vector::<2>::from(position), good.1, good.2, good.3));
+        }
+        for kind in [ParticleKind::Fluid, ParticleKind::Wall] {
+            for &(position, velocity, density, energy) in &cases {
+                particles.push(position, velocity, density, 1.0, kind);
+                *particles.energy.last_mut().expect("just pushed") = energy;
+            }
+        }
+        particles
+    }
+
+    #[test]
+    fn the_branch_free_scan_agrees_with_the_named_checks_on_every_failure() {
+        let particles = probe_particles();
+        for checks in [
+            StepChecks::default(),
+            StepChecks {
+                density_ratio_band: None,
+                containment: None,
+            },
+            StepChecks {
+                density_ratio_band: Some((0.5, 1.5)),
+                containment: Some((Vector::<2>::zeros(), Vector::<2>::new(1.0, 1.0))),
+            },
+        ] {
+            for reference_density in [Some(1000.0), None] {
+                let context = CheckContext {
+                    particles: &particles,
+                    checks: &checks,
+                    reference_density,
+                    step: 0,
+                    time: 0.0,
+                };
+                let mut failures = 0;
+                for k in 0..particles.len() {
+                    let named = context.check_particle(k);
+                    failures += usize::from(named.is_err());
+                    assert_eq!(
+                        context.passes(k),
+                        named.is_ok(),
+                        "particle {k} ({:?}, {:?}, ρ {}, e {}, {:?}), checks {checks:?}, ρ0 {reference_density:?}",
+                        particles.position[k],
+                        particles.velocity[k],
+                        particles.density[k],
+                        particles.energy[k],
+                        particles.kind[k],
+                    );
+                }
+                assert!(failures > 0, "the probes must fail some check");
+            }
+        }
+    }
 }
