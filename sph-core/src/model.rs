@@ -237,11 +237,12 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
         let n = state.position.len();
         let fields = &mut self.fields;
         fields.resize(n);
-        parallel_copy(&mut fields.viscous_velocity, state.velocity);
 
         // Density: summation or the integrated value.
+        // (The integrated value is copied in the equation-of-state loop below.)
+        let continuity = self.settings.density_method == DensityMethod::Continuity;
         match self.settings.density_method {
-            DensityMethod::Continuity => parallel_copy(&mut fields.density, state.density),
+            DensityMethod::Continuity => {}
             DensityMethod::Summation => {
                 let list = &self.list;
                 let kernel = &self.kernel;
@@ -274,26 +275,46 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
             }
         }
 
-        // Pressure from the equation of state.
+        // Pressure from the equation of state, in one loop with the copies of the velocity
+        // (the viscous velocity, changed below for Adami walls) and the integrated density.
         let eos = self.settings.equation_of_state;
-        fields
-            .pressure
-            .par_iter_mut()
-            .zip(fields.pressure_over_density_squared.par_iter_mut())
-            .zip(fields.sound_speed.par_iter_mut())
-            .zip(fields.inverse_density.par_iter_mut())
-            .zip(fields.density.par_iter().zip(state.energy.par_iter()))
-            .with_min_len(crate::PARTICLES_PER_TASK)
+        let chunk = crate::PARTICLES_PER_TASK;
+        (
+            fields.pressure.par_chunks_mut(chunk),
+            fields.pressure_over_density_squared.par_chunks_mut(chunk),
+            fields.sound_speed.par_chunks_mut(chunk),
+            fields.inverse_density.par_chunks_mut(chunk),
+            fields.density.par_chunks_mut(chunk),
+            fields.viscous_velocity.par_chunks_mut(chunk),
+            state.density[..n].par_chunks(chunk),
+            state.velocity[..n].par_chunks(chunk),
+            state.energy[..n].par_chunks(chunk),
+        )
+            .into_par_iter()
             .for_each(
                 |(
-                    (((pressure, pressure_over_density_squared), sound_speed), inverse_density),
-                    (&density, &energy),
+                    pressure,
+                    pressure_over_density_squared,
+                    sound_speed,
+                    inverse_density,
+                    density,
+                    viscous_velocity,
+                    state_density,
+                    state_velocity,
+                    energy,
                 )| {
-                    let p = eos.pressure(density, energy);
-                    *pressure = p;
-                    *pressure_over_density_squared = p / (density * density);
-                    *sound_speed = eos.sound_speed(density, energy);
-                    *inverse_density = 1.0 / density;
+                    if continuity {
+                        density.copy_from_slice(state_density);
+                    }
+                    viscous_velocity.copy_from_slice(state_velocity);
+                    for k in 0..pressure.len() {
+                        let (density, energy) = (density[k], energy[k]);
+                        let p = eos.pressure(density, energy);
+                        pressure[k] = p;
+                        pressure_over_density_squared[k] = p / (density * density);
+                        sound_speed[k] = eos.sound_speed(density, energy);
+                        inverse_density[k] = 1.0 / density;
+                    }
                 },
             );
         if self.terms.needs_temperature() {
@@ -608,14 +629,9 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> RateModel<D> for Model<D, K, 
             });
     }
 
-    fn wrap_positions(&self, positions: &mut [Vector<D>]) {
+    fn periodic_domain(&self) -> Option<Domain<D>> {
         let domain = self.grid.domain();
-        if domain.periodic.iter().any(|p| *p) {
-            positions
-                .par_iter_mut()
-                .with_min_len(crate::PARTICLES_PER_TASK)
-                .for_each(|position| domain.wrap(position));
-        }
+        domain.periodic.iter().any(|p| *p).then_some(*domain)
     }
 }
 

@@ -144,42 +144,43 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>, I: TimeIntegrator<D>> Simulat
                     .reference_density()
                     .unwrap_or(1.0);
                 let fields = self.model.fields();
-                // Parallel maxima (exact in any order); of |v|² and |a|², so one square root
-                // each (√ is monotone: the same bits as the largest of the norms).
-                let largest = |values: &[f64]| {
-                    values
-                        .par_iter()
-                        .with_min_len(crate::PARTICLES_PER_TASK)
-                        .copied()
-                        .reduce(|| 0.0, f64::max)
-                };
+                // Maxima in parallel (exact in any order).
                 let sound_speed = settings
                     .equation_of_state
                     .reference_sound_speed()
-                    .unwrap_or_else(|| largest(&fields.sound_speed));
-                let max_speed = self
-                    .particles
-                    .velocity
-                    .par_iter()
-                    .zip(&self.particles.kind)
+                    .unwrap_or_else(|| {
+                        fields
+                            .sound_speed
+                            .par_iter()
+                            .with_min_len(crate::PARTICLES_PER_TASK)
+                            .copied()
+                            .reduce(|| 0.0, f64::max)
+                    });
+                // |v|² of the fluid and |a|² of every particle, both maxima in one pass, and
+                // one square root of each (√ is monotone: the bits of the largest norm).
+                let rates = self.integrator.last_rates();
+                let particles = &self.particles;
+                let with_rates = rates.len() == particles.len();
+                let (speed_squared, acceleration_squared) = (0..particles.len())
+                    .into_par_iter()
                     .with_min_len(crate::PARTICLES_PER_TASK)
-                    .map(|(velocity, kind)| {
-                        if *kind == ParticleKind::Fluid {
-                            velocity.norm_squared()
+                    .map(|k| {
+                        let speed = if particles.kind[k] == ParticleKind::Fluid {
+                            particles.velocity[k].norm_squared()
                         } else {
                             0.0
-                        }
+                        };
+                        let acceleration = if with_rates {
+                            rates[k].acceleration.norm_squared()
+                        } else {
+                            0.0
+                        };
+                        (speed, acceleration)
                     })
-                    .reduce(|| 0.0, f64::max)
-                    .sqrt();
-                let rates = self.integrator.last_rates();
-                let max_acceleration = if rates.len() == self.particles.len() {
-                    rates
-                        .par_iter()
-                        .with_min_len(crate::PARTICLES_PER_TASK)
-                        .map(|r| r.acceleration.norm_squared())
-                        .reduce(|| 0.0, f64::max)
-                        .sqrt()
+                    .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
+                let max_speed = speed_squared.sqrt();
+                let max_acceleration = if with_rates {
+                    acceleration_squared.sqrt()
                 } else {
                     settings.body_force.norm()
                 };

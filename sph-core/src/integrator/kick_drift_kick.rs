@@ -33,14 +33,23 @@ impl<const D: usize> TimeIntegrator<D> for KickDriftKick<D> {
     fn advance<M: RateModel<D>>(&mut self, particles: &mut Particles<D>, model: &mut M, dt: f64) {
         self.cache.ensure(particles, model);
         let half = 0.5 * dt;
-        kick_velocity_and_energy(particles, &self.cache.rates, half);
+        // Kick, drift and wrap in one loop.
+        let domain = model.periodic_domain();
         particles
             .position
             .par_iter_mut()
-            .zip(&particles.velocity)
+            .zip(particles.velocity.par_iter_mut())
+            .zip(particles.energy.par_iter_mut())
+            .zip(&self.cache.rates)
             .with_min_len(PARTICLES_PER_TASK)
-            .for_each(|(position, velocity)| *position += velocity * dt);
-        model.wrap_positions(&mut particles.position);
+            .for_each(|(((position, velocity), energy), rate)| {
+                *velocity += rate.acceleration * half;
+                *energy += rate.energy_rate * half;
+                *position += *velocity * dt;
+                if let Some(domain) = &domain {
+                    domain.wrap(position);
+                }
+            });
         model.density_rates(
             StateView {
                 position: &particles.position,

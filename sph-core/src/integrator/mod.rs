@@ -13,6 +13,7 @@ use rayon::prelude::*;
 
 use crate::PARTICLES_PER_TASK;
 use crate::dimension::Vector;
+use crate::neighbor_grid::Domain;
 use crate::particles::{ParticleKind, Particles, gather_into};
 use crate::terms::ParticleRate;
 
@@ -56,8 +57,20 @@ pub trait RateModel<const D: usize> {
     ) {
         self.rates(state, rates);
     }
-    /// Wraps positions into the periodic box after a drift (default: nothing to wrap).
-    fn wrap_positions(&self, _positions: &mut [Vector<D>]) {}
+    /// Wraps positions into the periodic box after a drift (into [`RateModel::periodic_domain`]).
+    fn wrap_positions(&self, positions: &mut [Vector<D>]) {
+        if let Some(domain) = self.periodic_domain() {
+            positions
+                .par_iter_mut()
+                .with_min_len(PARTICLES_PER_TASK)
+                .for_each(|position| domain.wrap(position));
+        }
+    }
+    /// The domain positions wrap in when it has a periodic axis (`None`: nothing wraps);
+    /// [`RateModel::wrap_positions`] applies it.
+    fn periodic_domain(&self) -> Option<Domain<D>> {
+        None
+    }
     /// Applies the model's bound on the density after an integrator changed it (the
     /// [`crate::model::ModelSettings::density_floor`]; default: no bound).
     fn constrain_density(&self, _density: &mut [f64], _kind: &[ParticleKind]) {}
