@@ -68,13 +68,24 @@ fn main() -> ExitCode {
             };
         }
     };
-    let result = match cli.command {
+    // The command runs on a worker of the thread pool (RAYON_NUM_THREADS, default one per
+    // core): the solver's parallel loops then split work among the workers directly, where
+    // from the main thread every loop (a few dozen per step) would be handed to the pool and
+    // waited for, a sleep and a wake-up each (a quarter of a small scene's run time).
+    let run = move || match cli.command {
         Command::List => command::list::execute(),
         Command::Run(args) => command::run::execute(args),
         Command::Study(args) => command::study::execute(args),
         Command::Report(args) => command::report::execute(args),
         Command::Resume(args) => command::resume::execute(args),
         Command::Score(args) => command::score::execute(args),
+    };
+    let result = match rayon::ThreadPoolBuilder::new().build() {
+        Ok(pool) => pool.install(run),
+        Err(error) => {
+            eprintln!("error: could not start the thread pool ({error}); running on this thread");
+            run()
+        }
     };
     match result {
         Ok(code) => code,

@@ -199,7 +199,20 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>, I: TimeIntegrator<D>> Simulat
     }
 
     /// Advances one step, at most to `limit_time`.
+    ///
+    /// The step runs on a thread of the rayon pool: called from another thread, it is
+    /// handed to the global pool once, so that the step's parallel loops (a few dozen) split
+    /// their work among the workers directly instead of each being handed over and waited
+    /// for — a sleep and a wake-up each, which cost a small scene a quarter of its run time.
     pub fn step_until(&mut self, limit_time: f64) -> Result<StepReport, StepError> {
+        if rayon::current_thread_index().is_some() {
+            self.step_on_this_thread(limit_time)
+        } else {
+            rayon::scope(|_| self.step_on_this_thread(limit_time))
+        }
+    }
+
+    fn step_on_this_thread(&mut self, limit_time: f64) -> Result<StepReport, StepError> {
         // Reorder by cell now and then, for memory locality in the pair loops.
         if self.reorder_interval > 0 && self.step.is_multiple_of(self.reorder_interval) {
             self.reorder_by_cell();
