@@ -238,41 +238,38 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
         let fields = &mut self.fields;
         fields.resize(n);
 
-        // Density: summation or the integrated value.
-        // (The integrated value is copied in the equation-of-state loop below.)
+        // Density: summation here; the integrated value is copied in the equation-of-state
+        // loop below.
         let continuity = self.settings.density_method == DensityMethod::Continuity;
-        match self.settings.density_method {
-            DensityMethod::Continuity => {}
-            DensityMethod::Summation => {
-                let list = &self.list;
-                let kernel = &self.kernel;
-                let positions = state.position;
-                let mass = &state.mass[..positions.len()];
-                let self_weight = kernel.value(0.0);
-                fields
-                    .density
-                    .par_iter_mut()
-                    .enumerate()
-                    .with_min_len(256)
-                    .for_each_init(HitBuffer::default, |hits, (i, density)| {
-                        // Self first, then the neighbours in ascending index.
-                        let neighbours = list.with_neighbors(
-                            i,
-                            positions,
-                            hits,
-                            |squared| kernel.value(squared.sqrt()),
-                            |indices, _, _, weights| {
-                                let items = MassWeights {
-                                    indices,
-                                    weights,
-                                    mass,
-                                };
-                                lane_sum(indices.len(), 0.0, &items)
-                            },
-                        );
-                        *density = mass[i] * self_weight + neighbours;
-                    });
-            }
+        if !continuity {
+            let list = &self.list;
+            let kernel = &self.kernel;
+            let positions = state.position;
+            let mass = &state.mass[..positions.len()];
+            let self_weight = kernel.value(0.0);
+            fields
+                .density
+                .par_iter_mut()
+                .enumerate()
+                .with_min_len(256)
+                .for_each_init(HitBuffer::default, |hits, (i, density)| {
+                    // Self first, then the neighbours in ascending index.
+                    let neighbours = list.with_neighbors(
+                        i,
+                        positions,
+                        hits,
+                        |squared| kernel.value(squared.sqrt()),
+                        |indices, _, _, weights| {
+                            let items = MassWeights {
+                                indices,
+                                weights,
+                                mass,
+                            };
+                            lane_sum(indices.len(), 0.0, &items)
+                        },
+                    );
+                    *density = mass[i] * self_weight + neighbours;
+                });
         }
 
         // Pressure from the equation of state, in one loop with the copies of the velocity
