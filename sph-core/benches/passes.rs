@@ -6,6 +6,9 @@
 //! pair work alone. `density/new-positions` alternates between two position sets 1e-12 m
 //! apart, so that every density pass finds its pairs anew, as the density pass of a step
 //! does. The skin list behind it stays valid (its rebuild is in the `neighbours` bench).
+//! `density+force` is the two in a row, as a step runs them: the force pass then replays the
+//! density pass's interacting pairs instead of finding them again (throughput counted over
+//! both passes: twice the directed pairs).
 
 mod common;
 
@@ -51,6 +54,16 @@ fn bench_passes<const D: usize>(c: &mut Criterion, label: &str, target: usize) {
         group.bench_function(format!("force/{threads}t"), |b| {
             b.iter(|| pool.install(|| model.rates_at_same_positions(view(particles), &mut rates)))
         });
+        group.throughput(Throughput::Elements(2 * pairs));
+        group.bench_function(format!("density+force/{threads}t"), |b| {
+            b.iter(|| {
+                pool.install(|| {
+                    model.density_rates(view(particles), &mut density_rates);
+                    model.rates_at_same_positions(view(particles), &mut rates);
+                })
+            })
+        });
+        group.throughput(Throughput::Elements(pairs));
     }
     group.finish();
 }

@@ -76,6 +76,13 @@ fn main() {
             model.rates_at_same_positions(view(&particles), &mut rates);
         }
         let force = thread_cpu_seconds() - start;
+        // The two as kick-drift-kick runs them: the force pass replays the density pass's pairs.
+        let start = thread_cpu_seconds();
+        for _ in 0..repeats {
+            model.density_rates(view(&particles), &mut density_rates);
+            model.rates_at_same_positions(view(&particles), &mut rates);
+        }
+        let both = thread_cpu_seconds() - start;
         // Alternating between two nearby position sets: every density pass finds its pairs anew.
         let mut moved = particles.clone();
         for position in &mut moved.position {
@@ -89,9 +96,11 @@ fn main() {
         }
         let density_new_positions = thread_cpu_seconds() - start;
         println!(
-            "density pass {:.1}, force pass {:.1}, density pass at new positions {:.1} ns/particle",
+            "density pass {:.1}, force pass {:.1}, density then force pass {:.1}, \
+             density pass at new positions {:.1} ns/particle",
             per_particle(density),
             per_particle(force),
+            per_particle(both),
             per_particle(density_new_positions)
         );
     });

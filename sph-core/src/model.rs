@@ -22,7 +22,7 @@ use crate::neighbor_grid::{Domain, NeighborGrid};
 use crate::particles::ParticleKind;
 use crate::terms::{Pair, PairTerm, ParticleFields, ParticleRate};
 use half_pairs::HalfPairs;
-use half_pass::{PassInputs, Shared, SharedRates, half_pass};
+use half_pass::{HitSource, PassInputs, RecordedHits, Shared, SharedRates, half_pass};
 use neighbor_list::{HitBuffer, NeighborList};
 
 /// How density is obtained.
@@ -75,10 +75,16 @@ pub struct Model<const D: usize, K: Kernel<D>, T: PairTerm<D>> {
     wall_scratch: Vec<adami::WallValues<D>>,
     pairs: HalfPairs<D>,
     shared: SharedRates<D>,
+    /// The interacting pairs the density pass found, which the force pass that follows at
+    /// the same positions replays.
+    recorded: RecordedHits,
     /// Set by the density pass after its neighbour search, taken by the force pass that
-    /// follows at the same positions (which then skips the search); cleared by anything
-    /// else that may move or reorder particles.
+    /// follows at the same positions (which then skips the search and replays the density
+    /// pass's pairs); cleared by anything else that may move or reorder particles.
     searched: bool,
+    /// Force passes that replayed the density pass's pairs (for the tests).
+    #[cfg(test)]
+    replays: u64,
 }
 
 impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
@@ -143,7 +149,10 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
             wall_scratch: Vec::new(),
             pairs: HalfPairs::default(),
             shared: SharedRates::default(),
+            recorded: RecordedHits::default(),
             searched: false,
+            #[cfg(test)]
+            replays: 0,
         })
     }
 
@@ -351,8 +360,10 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
     ) {
         let n = state.position.len();
         // 1. Neighbour search: reuse the list unless a particle moved more than skin/2 (not
-        // even checked right after the density pass at these positions).
-        if std::mem::take(&mut self.searched) {
+        // even checked right after the density pass at these positions, whose interacting
+        // pairs are then replayed).
+        let replay = std::mem::take(&mut self.searched);
+        if replay {
             debug_assert!(self.list.is_current(state.position));
         } else {
             self.list.update(state.position);
@@ -360,7 +371,12 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
         // 2–4. Density, pressure, wall values.
         self.compute_fields(&state);
         // 5. Pair terms over the half list.
-        self.half_pass::<R>(&state);
+        #[cfg(test)]
+        {
+            self.replays += u64::from(replay);
+        }
+        let hits = if replay { Hits::Replay } else { Hits::Search };
+        self.half_pass::<R>(&state, hits);
         // 6. Body force on the fluid; walls are never accelerated (Adami walls get no pair
         // sums at all: their values are extrapolated, not integrated).
         rates.resize(n, ParticleRate::default());
@@ -387,7 +403,7 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
 
     /// The pair terms of `R` over the half list at the state's positions (the list must be
     /// current): afterwards `R::load(&self.shared, p)` is particle p's sum.
-    fn half_pass<R: PairSum<D, T> + Shared<D>>(&mut self, state: &StateView<'_, D>) {
+    fn half_pass<R: PairSum<D, T> + Shared<D>>(&mut self, state: &StateView<'_, D>, hits: Hits) {
         // Adami walls take no pair sums: their wall–wall pairs are dropped.
         let adami = self.settings.wall_treatment == WallTreatment::Adami;
         let kind = state.kind;
@@ -402,8 +418,24 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
             state,
             fields: &self.fields,
         };
-        half_pass::<D, K, T, R>(&inputs, &mut self.shared);
+        let source = match hits {
+            Hits::Search => HitSource::Search,
+            Hits::Record => HitSource::Record(&mut self.recorded),
+            Hits::Replay => HitSource::Replay(&self.recorded),
+        };
+        half_pass::<D, K, T, R>(&inputs, &mut self.shared, source);
     }
+}
+
+/// Where a half pass of the model gets its interacting pairs.
+#[derive(Debug, Clone, Copy)]
+enum Hits {
+    /// Compacted from the half list at the current positions.
+    Search,
+    /// Compacted and recorded (the density pass).
+    Record,
+    /// The recorded ones (the force pass right after the density pass, same positions).
+    Replay,
 }
 
 /// `destination.copy_from_slice(source)` in parallel chunks.
@@ -610,7 +642,7 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> RateModel<D> for Model<D, K, 
         self.searched = true;
         self.fields.resize(n);
         parallel_copy(&mut self.fields.density, state.density);
-        self.half_pass::<f64>(&state);
+        self.half_pass::<f64>(&state, Hits::Record);
         let shared = &self.shared;
         let adami = self.settings.wall_treatment == WallTreatment::Adami;
         density_rates

@@ -89,6 +89,11 @@ impl<const D: usize> HalfPairs<D> {
         &self.partners[self.start[i] as usize..self.start[i + 1] as usize]
     }
 
+    /// The candidates of the consecutive rows `rows`, row after row.
+    pub(crate) fn candidates_of(&self, rows: std::ops::Range<usize>) -> &[u32] {
+        &self.partners[self.start[rows.start] as usize..self.start[rows.end] as usize]
+    }
+
     /// The colours, each a list of block ids, in pass order.
     pub(crate) fn colours(&self) -> &[Vec<u32>] {
         &self.colours
@@ -97,6 +102,11 @@ impl<const D: usize> HalfPairs<D> {
     /// Rows of block `block` among `count` particles.
     pub(crate) fn block_rows(&self, block: u32, count: usize) -> std::ops::Range<usize> {
         rows_of(block as usize, self.block, count)
+    }
+
+    /// Blocks among `count` particles.
+    pub(crate) fn block_count(&self, count: usize) -> usize {
+        count.div_ceil(self.block.max(1))
     }
 
     /// Rows per block.

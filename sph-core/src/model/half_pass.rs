@@ -8,12 +8,13 @@
 //! and rayon's join orders the colours — they only let disjoint, data-dependent writes from
 //! several threads be expressed in safe Rust.
 
+use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use rayon::prelude::*;
 
 use super::half_pairs::HalfPairs;
-use super::neighbor_list::{HitBuffer, NeighborList};
+use super::neighbor_list::{HitBuffer, HitSlices, NeighborList};
 use super::{ForceRate, LaneItem, PairSum, lane_sum};
 use crate::dimension::Vector;
 use crate::integrator::StateView;
@@ -157,10 +158,48 @@ pub(crate) struct PassInputs<'a, const D: usize, K, T> {
     pub(crate) fields: &'a ParticleFields<D>,
 }
 
+/// The interacting pairs of one block's rows as a pass found them, row after row: per row the
+/// count, then the partners j and their mapped kernel values (gradient factors).
+#[derive(Debug, Default)]
+struct BlockHits {
+    counts: Vec<u32>,
+    index: Vec<u32>,
+    mapped: Vec<f64>,
+}
+
+/// The interacting pairs a pass found, block by block, for a later pass at the same positions
+/// over the same half list (kick-drift-kick's force pass after its density pass): that pass
+/// then skips the candidate compaction and the kernel evaluations. One lock per block per
+/// pass (uncontended: a block is run by one task), which lets the blocks of a colour write
+/// their own records in safe Rust.
+#[derive(Debug, Default)]
+pub(crate) struct RecordedHits {
+    blocks: Vec<Mutex<BlockHits>>,
+}
+
+impl Clone for RecordedHits {
+    /// An empty record (it is scratch between two passes).
+    fn clone(&self) -> Self {
+        Self::default()
+    }
+}
+
+/// Where a pass gets each row's interacting pairs.
+pub(crate) enum HitSource<'a> {
+    /// Compacts the row's candidates at the current positions.
+    Search,
+    /// Compacts, and records the hits.
+    Record(&'a mut RecordedHits),
+    /// Replays the hits recorded by the last `Record` pass, which ran at the same positions
+    /// over the same half list (the caller's guarantee).
+    Replay(&'a RecordedHits),
+}
+
 /// Runs the pass: afterwards `R::load(shared, p)` is particle p's sum over all its pairs.
 pub(crate) fn half_pass<const D: usize, K, T, R>(
     inputs: &PassInputs<'_, D, K, T>,
     shared: &mut SharedRates<D>,
+    source: HitSource<'_>,
 ) where
     K: Kernel<D>,
     T: PairTerm<D>,
@@ -174,26 +213,151 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
         .into_par_iter()
         .with_min_len(crate::PARTICLES_PER_TASK)
         .for_each(|p| R::clear(shared, p));
+    let (recorded, record) = match source {
+        HitSource::Search => (None, false),
+        HitSource::Record(recorded) => {
+            let blocks = inputs.pairs.block_count(n);
+            recorded.blocks.resize_with(blocks, Default::default);
+            (Some(&*recorded), true)
+        }
+        HitSource::Replay(recorded) => (Some(recorded), false),
+    };
     for colour in inputs.pairs.colours() {
         colour
             .par_iter()
             .for_each_init(HitBuffer::default, |hits, &block| {
-                for i in inputs.pairs.block_rows(block, n) {
-                    let sum = row_sum::<D, K, T, R>(inputs, fields, shared, i, hits);
-                    sum.add_to(shared, i);
+                let block_rows = inputs.pairs.block_rows(block, n);
+                let Some(recorded) = recorded else {
+                    for i in block_rows {
+                        let length = inputs.pairs.row(i).len();
+                        let slices = hits.slices(length);
+                        let (sum, _) =
+                            searched_row_sum::<D, K, T, R>(inputs, fields, shared, i, slices);
+                        sum.add_to(shared, i);
+                    }
+                    return;
+                };
+                let mut block_hits = recorded.blocks[block as usize]
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner);
+                let BlockHits {
+                    counts,
+                    index,
+                    mapped,
+                } = &mut *block_hits;
+                if record {
+                    // Room for every candidate of the block's rows (a row keeps at most its
+                    // candidates), so no row's compaction can run past the end.
+                    let room = inputs.pairs.candidates_of(block_rows.clone()).len();
+                    if index.len() < room {
+                        index.resize(room, 0);
+                        mapped.resize(room, 0.0);
+                    }
+                    counts.clear();
+                    let mut first = 0;
+                    for i in block_rows {
+                        let length = inputs.pairs.row(i).len();
+                        let slices =
+                            hits.slices_with(length, &mut index[first..], &mut mapped[first..]);
+                        let (sum, count) =
+                            searched_row_sum::<D, K, T, R>(inputs, fields, shared, i, slices);
+                        sum.add_to(shared, i);
+                        counts.push(count as u32);
+                        first += count;
+                    }
+                } else {
+                    debug_assert_eq!(
+                        counts.len(),
+                        block_rows.len(),
+                        "a replay of another half list"
+                    );
+                    let mut first = 0;
+                    for (i, &count) in block_rows.zip(counts.iter()) {
+                        let last = first + count as usize;
+                        let recorded = (&index[first..last], &mapped[first..last]);
+                        let sum = replayed_row_sum::<D, K, T, R>(
+                            inputs, fields, shared, i, hits, recorded,
+                        );
+                        sum.add_to(shared, i);
+                        first = last;
+                    }
                 }
             });
     }
 }
 
-/// Row i: Σⱼ>ᵢ of the i halves (returned) while the j halves are added to `shared`.
+/// A row's hits: indices j, separations rᵢⱼ, squared distances, gradient factors.
+type RowHits<'a, const D: usize> = (&'a [u32], &'a [Vector<D>], &'a [f64], &'a [f64]);
+
+/// Row i: Σⱼ>ᵢ of the i halves (returned, with the number of pairs) while the j halves are
+/// added to `shared`; the row's candidates within the support now, in ascending j, are
+/// compacted into `slices`.
 #[inline(always)]
-fn row_sum<const D: usize, K, T, R>(
+fn searched_row_sum<const D: usize, K, T, R>(
+    inputs: &PassInputs<'_, D, K, T>,
+    fields: FieldsView<'_, D>,
+    shared: &SharedRates<D>,
+    i: usize,
+    slices: HitSlices<'_, D>,
+) -> (R, usize)
+where
+    K: Kernel<D>,
+    T: PairTerm<D>,
+    R: PairSum<D, T> + Shared<D>,
+{
+    let kernel = inputs.kernel;
+    inputs.list.with_candidates_in(
+        i,
+        inputs.pairs.row(i),
+        inputs.state.position,
+        slices,
+        |squared| kernel.gradient_factor(squared.sqrt()),
+        |indices, offsets, squared, factors| {
+            let hits = (indices, offsets, squared, factors);
+            let sum = pair_sum::<D, K, T, R>(inputs, fields, shared, i, hits);
+            (sum, indices.len())
+        },
+    )
+}
+
+/// Row i as [`searched_row_sum`], over the hits (indices, gradient factors) an earlier pass
+/// at the same positions recorded.
+#[inline(always)]
+fn replayed_row_sum<const D: usize, K, T, R>(
     inputs: &PassInputs<'_, D, K, T>,
     fields: FieldsView<'_, D>,
     shared: &SharedRates<D>,
     i: usize,
     hits: &mut HitBuffer<D>,
+    (indices, factors): (&[u32], &[f64]),
+) -> R
+where
+    K: Kernel<D>,
+    T: PairTerm<D>,
+    R: PairSum<D, T> + Shared<D>,
+{
+    let positions = inputs.state.position;
+    inputs.list.with_hits(
+        i,
+        indices,
+        factors,
+        positions,
+        hits,
+        |indices, offsets, squared, factors| {
+            let hits = (indices, offsets, squared, factors);
+            pair_sum::<D, K, T, R>(inputs, fields, shared, i, hits)
+        },
+    )
+}
+
+/// Σ over row i's hits of the i halves (returned) while the j halves go to `shared`.
+#[inline(always)]
+fn pair_sum<const D: usize, K, T, R>(
+    inputs: &PassInputs<'_, D, K, T>,
+    fields: FieldsView<'_, D>,
+    shared: &SharedRates<D>,
+    i: usize,
+    (indices, offsets, squared, gradient_factors): RowHits<'_, D>,
 ) -> R
 where
     K: Kernel<D>,
@@ -202,38 +366,27 @@ where
 {
     let state = inputs.state;
     let n = state.position.len();
-    let kernel = inputs.kernel;
     let velocity = &state.velocity[..n];
     let mass = &state.mass[..n];
     let kind = &state.kind[..n];
-    // The row's candidates within the support now, in ascending j.
-    inputs.list.with_candidates(
+    let items = HalfPairItems {
+        terms: inputs.terms,
+        shared,
         i,
-        inputs.pairs.row(i),
-        state.position,
-        hits,
-        |squared| kernel.gradient_factor(squared.sqrt()),
-        |indices, offsets, squared, gradient_factors| {
-            let items = HalfPairItems {
-                terms: inputs.terms,
-                shared,
-                i,
-                indices,
-                offsets,
-                squared,
-                gradient_factors,
-                velocity_i: velocity[i],
-                mass_i: mass[i],
-                i_is_fluid: kind[i] == ParticleKind::Fluid,
-                velocity,
-                mass,
-                kind,
-                smoothing_length: kernel.smoothing_length(),
-                fields,
-            };
-            lane_sum(indices.len(), R::plus_identity(), &items)
-        },
-    )
+        indices,
+        offsets,
+        squared,
+        gradient_factors,
+        velocity_i: velocity[i],
+        mass_i: mass[i],
+        i_is_fluid: kind[i] == ParticleKind::Fluid,
+        velocity,
+        mass,
+        kind,
+        smoothing_length: inputs.kernel.smoothing_length(),
+        fields,
+    };
+    lane_sum(indices.len(), R::plus_identity(), &items)
 }
 
 /// The pairs of row i as a lane sum's items; each item also adds the j half to `shared`.

@@ -323,53 +323,96 @@ impl<const D: usize> NeighborList<D> {
         map: impl Fn(f64) -> f64,
         visit: impl FnOnce(&[u32], &[Vector<D>], &[f64], &[f64]) -> R,
     ) -> R {
-        let count = self
-            .compact_row(positions[i], candidates, positions, hits)
-            .len();
-        let index = &hits.index[..count];
-        let offsets = &hits.offset[..count];
-        let squared = &hits.distance_squared[..count];
-        let mapped = &mut hits.mapped[..count];
+        let slices = hits.slices(candidates.len());
+        self.with_candidates_in(i, candidates, positions, slices, map, visit)
+    }
+
+    /// As [`NeighborList::with_candidates`], with the hits written to the front of `slices`
+    /// (each at least `candidates.len()` long): its indices and mapped values may be a record
+    /// that outlives the call.
+    #[inline(always)]
+    pub(crate) fn with_candidates_in<R>(
+        &self,
+        i: usize,
+        candidates: &[u32],
+        positions: &[Vector<D>],
+        slices: HitSlices<'_, D>,
+        map: impl Fn(f64) -> f64,
+        visit: impl FnOnce(&[u32], &[Vector<D>], &[f64], &[f64]) -> R,
+    ) -> R {
+        let length = candidates.len();
+        let index = &mut slices.index[..length];
+        let mapped = &mut slices.mapped[..length];
+        let offsets = &mut slices.offset[..length];
+        let squared = &mut slices.distance_squared[..length];
+        let position = positions[i];
+        let count = if self.needs_fold(&position) {
+            self.compact::<true>(position, candidates, positions, index, offsets, squared)
+        } else {
+            self.compact::<false>(position, candidates, positions, index, offsets, squared)
+        };
+        let (squared, mapped) = (&squared[..count], &mut mapped[..count]);
         for k in 0..count {
             mapped[k] = map(squared[k]);
         }
-        visit(index, offsets, squared, mapped)
+        visit(&index[..count], &offsets[..count], squared, mapped)
     }
 
-    /// The candidates of a row within the support of `position`, ascending (`hits` is the
-    /// scratch they are compacted in).
+    /// As [`NeighborList::with_candidates`] for hits an earlier pass at the same positions
+    /// found (`indices`, each within the support, ascending) and mapped (`mapped`): only the
+    /// separations and squared distances are recomputed, by the compaction's own arithmetic,
+    /// so `visit` sees the same values bit for bit.
     #[inline(always)]
-    pub(crate) fn compact_row<'h>(
+    pub(crate) fn with_hits<R>(
         &self,
-        position: Vector<D>,
-        candidates: &[u32],
+        i: usize,
+        indices: &[u32],
+        mapped: &[f64],
         positions: &[Vector<D>],
-        hits: &'h mut HitBuffer<D>,
-    ) -> &'h [u32] {
-        hits.reserve(candidates.len());
-        let count = if self.needs_fold(&position) {
-            self.compact::<true>(position, candidates, positions, hits)
-        } else {
-            self.compact::<false>(position, candidates, positions, hits)
-        };
-        &hits.index[..count]
+        hits: &mut HitBuffer<D>,
+        visit: impl FnOnce(&[u32], &[Vector<D>], &[f64], &[f64]) -> R,
+    ) -> R {
+        let count = indices.len();
+        hits.reserve(count);
+        let position = positions[i];
+        let offsets = &mut hits.offset[..count];
+        let squared = &mut hits.distance_squared[..count];
+        let fold = self.needs_fold(&position);
+        for ((&j, offset), squared) in indices.iter().zip(offsets.iter_mut()).zip(squared) {
+            let separation = position - positions[j as usize];
+            *offset = if fold {
+                self.fold(separation)
+            } else {
+                separation
+            };
+            *squared = offset.norm_squared();
+        }
+        visit(
+            indices,
+            &hits.offset[..count],
+            &hits.distance_squared[..count],
+            mapped,
+        )
     }
 
-    /// Writes the candidates within the support to the front of `hits` without a branch per
-    /// candidate (a hit advances the cursor); returns how many. `FOLD`: fold to the minimum
-    /// image (see [`NeighborList::needs_fold`]).
+    /// Writes the candidates within the support to the front of `index`, `offsets` and
+    /// `squared` (each as long as `candidates`) without a branch per candidate (a hit
+    /// advances the cursor); returns how many. `FOLD`: fold to the minimum image (see
+    /// [`NeighborList::needs_fold`]).
     #[inline(always)]
     fn compact<const FOLD: bool>(
         &self,
         position: Vector<D>,
         candidates: &[u32],
         positions: &[Vector<D>],
-        hits: &mut HitBuffer<D>,
+        index: &mut [u32],
+        offsets: &mut [Vector<D>],
+        squared: &mut [f64],
     ) -> usize {
         let support_squared = self.support_radius * self.support_radius;
-        let index = &mut hits.index[..candidates.len()];
-        let offsets = &mut hits.offset[..candidates.len()];
-        let squared = &mut hits.distance_squared[..candidates.len()];
+        let index = &mut index[..candidates.len()];
+        let offsets = &mut offsets[..candidates.len()];
+        let squared = &mut squared[..candidates.len()];
         let mut count = 0usize;
         for &j in candidates {
             let separation = position - positions[j as usize];
@@ -401,6 +444,14 @@ impl<const D: usize> NeighborVisitor<D> for NeighborList<D> {
     }
 }
 
+/// Where [`NeighborList::with_candidates_in`] writes a row's hits.
+pub(crate) struct HitSlices<'a, const D: usize> {
+    index: &'a mut [u32],
+    mapped: &'a mut [f64],
+    offset: &'a mut [Vector<D>],
+    distance_squared: &'a mut [f64],
+}
+
 /// Scratch of one task in the pair passes: one particle's neighbours (index, r_ij, r²).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct HitBuffer<const D: usize> {
@@ -411,6 +462,37 @@ pub(crate) struct HitBuffer<const D: usize> {
 }
 
 impl<const D: usize> HitBuffer<D> {
+    /// This buffer as slices for [`NeighborList::with_candidates_in`] of up to `length`
+    /// candidates.
+    #[inline(always)]
+    pub(crate) fn slices(&mut self, length: usize) -> HitSlices<'_, D> {
+        self.reserve(length);
+        HitSlices {
+            index: &mut self.index[..length],
+            mapped: &mut self.mapped[..length],
+            offset: &mut self.offset[..length],
+            distance_squared: &mut self.distance_squared[..length],
+        }
+    }
+
+    /// Slices for [`NeighborList::with_candidates_in`] of up to `length` candidates: the
+    /// given `index` and `mapped` (a record), this buffer's separations and squared distances.
+    #[inline(always)]
+    pub(crate) fn slices_with<'a>(
+        &'a mut self,
+        length: usize,
+        index: &'a mut [u32],
+        mapped: &'a mut [f64],
+    ) -> HitSlices<'a, D> {
+        self.reserve(length);
+        HitSlices {
+            index,
+            mapped,
+            offset: &mut self.offset[..length],
+            distance_squared: &mut self.distance_squared[..length],
+        }
+    }
+
     #[inline(always)]
     fn reserve(&mut self, length: usize) {
         if self.index.len() < length {

@@ -177,6 +177,34 @@ fn a_restored_neighbour_list_gives_bitwise_the_rates_of_the_list_it_was_taken_fr
 }
 
 #[test]
+fn the_force_pass_replaying_the_density_pass_pairs_gives_the_bits_of_one_that_searches() {
+    let (start, domain) = channel(7);
+    let mut particles = start.clone();
+    let mut model = model(domain, DensityMethod::Continuity);
+    for round in 0..3 {
+        let mut density_rates = Vec::new();
+        model.density_rates(view(&particles), &mut density_rates);
+        let mut replayed = Vec::new();
+        model.rates_at_same_positions(view(&particles), &mut replayed);
+        assert_eq!(model.replays, round + 1, "the force pass replayed");
+        // The flag is taken: the same call now searches the half list itself.
+        let mut searched = Vec::new();
+        model.rates_at_same_positions(view(&particles), &mut searched);
+        assert_eq!(model.replays, round + 1, "the second force pass searched");
+        assert_eq!(bits(&replayed), bits(&searched), "round {round}");
+        // Within half the skin of the start, some particles across the periodic face.
+        particles = start.clone();
+        let half_skin = 0.5 * model.neighbour_list_skin();
+        jiggle(&mut particles, &domain, half_skin, 8 + round);
+    }
+    assert_eq!(
+        model.neighbour_list_builds(),
+        1,
+        "one list, three position sets"
+    );
+}
+
+#[test]
 fn summation_density_is_bitwise_the_same_whether_the_neighbour_list_was_reused_or_rebuilt() {
     let (mut particles, domain) = channel(8);
     let mut reused: Model<2, WendlandC2<2>, (PressureGradient, MorrisViscosity)> = Model::new(
