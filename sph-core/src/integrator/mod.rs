@@ -48,8 +48,9 @@ pub trait RateModel<const D: usize> {
         density_rates.extend(rates.iter().map(|rate| rate.density_rate));
     }
     /// Like [`RateModel::rates`], for a state whose positions are those of the immediately
-    /// preceding [`RateModel::density_rates`] call: the neighbour search may be reused, and
-    /// the density terms (which that call evaluated) may be skipped, leaving dρ/dt zero.
+    /// preceding [`RateModel::density_rates`] call: the neighbour search and the interacting
+    /// pairs that call found (with their kernel values) may be reused, and the density terms
+    /// (which that call evaluated) may be skipped, leaving dρ/dt zero.
     fn rates_at_same_positions(
         &mut self,
         state: StateView<'_, D>,

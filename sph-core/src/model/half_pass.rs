@@ -7,6 +7,14 @@
 //! atomics and need not be — the colouring guarantees one writer per particle within a colour,
 //! and rayon's join orders the colours — they only let disjoint, data-dependent writes from
 //! several threads be expressed in safe Rust.
+//!
+//! A row's pairs within the support are compacted from its candidates and their kernel
+//! gradient factors computed (one √ each) before the terms run. Kick-drift-kick evaluates its
+//! density pass and its force pass at the same positions, so the density pass records each
+//! row's hits (index j and gradient factor, compacted straight into a per-block record) and the
+//! force pass replays them, recomputing only rᵢⱼ and r² (a subtraction, from the same
+//! operands: the same bits). The record costs the density pass next to nothing and takes the
+//! compaction and the kernel evaluations off the force pass (≈ 10 % of a 2D step).
 
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -14,7 +22,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use rayon::prelude::*;
 
 use super::half_pairs::HalfPairs;
-use super::neighbor_list::{HitBuffer, HitSlices, NeighborList};
+use super::neighbor_list::{HitBuffer, NeighborList, RowHits};
 use super::{ForceRate, LaneItem, PairSum, lane_sum};
 use crate::dimension::Vector;
 use crate::integrator::StateView;
@@ -222,6 +230,10 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
         }
         HitSource::Replay(recorded) => (Some(recorded), false),
     };
+    let positions = inputs.state.position;
+    let kernel = inputs.kernel;
+    // The pair terms take the kernel gradient factor of each pair.
+    let map = |squared: f64| kernel.gradient_factor(squared.sqrt());
     for colour in inputs.pairs.colours() {
         colour
             .par_iter()
@@ -229,11 +241,12 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                 let block_rows = inputs.pairs.block_rows(block, n);
                 let Some(recorded) = recorded else {
                     for i in block_rows {
-                        let length = inputs.pairs.row(i).len();
-                        let slices = hits.slices(length);
-                        let (sum, _) =
-                            searched_row_sum::<D, K, T, R>(inputs, fields, shared, i, slices);
-                        sum.add_to(shared, i);
+                        let candidates = inputs.pairs.row(i);
+                        let slices = hits.slices(candidates.len());
+                        let row = inputs
+                            .list
+                            .candidates_within(i, candidates, positions, slices, map);
+                        pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(shared, i);
                     }
                     return;
                 };
@@ -256,12 +269,14 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                     counts.clear();
                     let mut first = 0;
                     for i in block_rows {
-                        let length = inputs.pairs.row(i).len();
-                        let slices =
-                            hits.slices_with(length, &mut index[first..], &mut mapped[first..]);
-                        let (sum, count) =
-                            searched_row_sum::<D, K, T, R>(inputs, fields, shared, i, slices);
-                        sum.add_to(shared, i);
+                        let candidates = inputs.pairs.row(i);
+                        let kept = (&mut index[first..], &mut mapped[first..]);
+                        let slices = hits.slices_with(candidates.len(), kept.0, kept.1);
+                        let row = inputs
+                            .list
+                            .candidates_within(i, candidates, positions, slices, map);
+                        let count = row.0.len();
+                        pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(shared, i);
                         counts.push(count as u32);
                         first += count;
                     }
@@ -275,79 +290,13 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                     for (i, &count) in block_rows.zip(counts.iter()) {
                         let last = first + count as usize;
                         let recorded = (&index[first..last], &mapped[first..last]);
-                        let sum = replayed_row_sum::<D, K, T, R>(
-                            inputs, fields, shared, i, hits, recorded,
-                        );
-                        sum.add_to(shared, i);
+                        let row = inputs.list.recorded_hits(i, recorded, positions, hits);
+                        pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(shared, i);
                         first = last;
                     }
                 }
             });
     }
-}
-
-/// A row's hits: indices j, separations rᵢⱼ, squared distances, gradient factors.
-type RowHits<'a, const D: usize> = (&'a [u32], &'a [Vector<D>], &'a [f64], &'a [f64]);
-
-/// Row i: Σⱼ>ᵢ of the i halves (returned, with the number of pairs) while the j halves are
-/// added to `shared`; the row's candidates within the support now, in ascending j, are
-/// compacted into `slices`.
-#[inline(always)]
-fn searched_row_sum<const D: usize, K, T, R>(
-    inputs: &PassInputs<'_, D, K, T>,
-    fields: FieldsView<'_, D>,
-    shared: &SharedRates<D>,
-    i: usize,
-    slices: HitSlices<'_, D>,
-) -> (R, usize)
-where
-    K: Kernel<D>,
-    T: PairTerm<D>,
-    R: PairSum<D, T> + Shared<D>,
-{
-    let kernel = inputs.kernel;
-    inputs.list.with_candidates_in(
-        i,
-        inputs.pairs.row(i),
-        inputs.state.position,
-        slices,
-        |squared| kernel.gradient_factor(squared.sqrt()),
-        |indices, offsets, squared, factors| {
-            let hits = (indices, offsets, squared, factors);
-            let sum = pair_sum::<D, K, T, R>(inputs, fields, shared, i, hits);
-            (sum, indices.len())
-        },
-    )
-}
-
-/// Row i as [`searched_row_sum`], over the hits (indices, gradient factors) an earlier pass
-/// at the same positions recorded.
-#[inline(always)]
-fn replayed_row_sum<const D: usize, K, T, R>(
-    inputs: &PassInputs<'_, D, K, T>,
-    fields: FieldsView<'_, D>,
-    shared: &SharedRates<D>,
-    i: usize,
-    hits: &mut HitBuffer<D>,
-    (indices, factors): (&[u32], &[f64]),
-) -> R
-where
-    K: Kernel<D>,
-    T: PairTerm<D>,
-    R: PairSum<D, T> + Shared<D>,
-{
-    let positions = inputs.state.position;
-    inputs.list.with_hits(
-        i,
-        indices,
-        factors,
-        positions,
-        hits,
-        |indices, offsets, squared, factors| {
-            let hits = (indices, offsets, squared, factors);
-            pair_sum::<D, K, T, R>(inputs, fields, shared, i, hits)
-        },
-    )
 }
 
 /// Σ over row i's hits of the i halves (returned) while the j halves go to `shared`.

@@ -324,22 +324,25 @@ impl<const D: usize> NeighborList<D> {
         visit: impl FnOnce(&[u32], &[Vector<D>], &[f64], &[f64]) -> R,
     ) -> R {
         let slices = hits.slices(candidates.len());
-        self.with_candidates_in(i, candidates, positions, slices, map, visit)
+        let (index, offsets, squared, mapped) =
+            self.candidates_within(i, candidates, positions, slices, map);
+        visit(index, offsets, squared, mapped)
     }
 
-    /// As [`NeighborList::with_candidates`], with the hits written to the front of `slices`
-    /// (each at least `candidates.len()` long): its indices and mapped values may be a record
-    /// that outlives the call.
+    /// The `candidates` of i within the support now, ascending, compacted into the front of
+    /// `slices` (each at least `candidates.len()` long; the indices and mapped values may be
+    /// a record that outlives the call), with `map` (a kernel evaluation) applied to the
+    /// squared distances in a separate elementwise loop. Returns them as a row's hits, not
+    /// through a closure, so that the caller's pair loop is compiled in line.
     #[inline(always)]
-    pub(crate) fn with_candidates_in<R>(
+    pub(crate) fn candidates_within<'a>(
         &self,
         i: usize,
         candidates: &[u32],
         positions: &[Vector<D>],
-        slices: HitSlices<'_, D>,
+        slices: HitSlices<'a, D>,
         map: impl Fn(f64) -> f64,
-        visit: impl FnOnce(&[u32], &[Vector<D>], &[f64], &[f64]) -> R,
-    ) -> R {
+    ) -> RowHits<'a, D> {
         let length = candidates.len();
         let index = &mut slices.index[..length];
         let mapped = &mut slices.mapped[..length];
@@ -351,34 +354,41 @@ impl<const D: usize> NeighborList<D> {
         } else {
             self.compact::<false>(position, candidates, positions, index, offsets, squared)
         };
-        let (squared, mapped) = (&squared[..count], &mut mapped[..count]);
-        for k in 0..count {
-            mapped[k] = map(squared[k]);
+        let mapped = &mut mapped[..count];
+        for (mapped, squared) in mapped.iter_mut().zip(&squared[..count]) {
+            *mapped = map(*squared);
         }
-        visit(&index[..count], &offsets[..count], squared, mapped)
+        (
+            &index[..count],
+            &offsets[..count],
+            &squared[..count],
+            mapped,
+        )
     }
 
-    /// As [`NeighborList::with_candidates`] for hits an earlier pass at the same positions
-    /// found (`indices`, each within the support, ascending) and mapped (`mapped`): only the
-    /// separations and squared distances are recomputed, by the compaction's own arithmetic,
-    /// so `visit` sees the same values bit for bit.
+    /// Hits an earlier pass at the same positions found (`indices`, each within the support,
+    /// ascending) and mapped (`mapped`) as a row's hits: only the separations and squared
+    /// distances are recomputed (into `hits`), by the compaction's own arithmetic, so they are
+    /// the same bit for bit.
     #[inline(always)]
-    pub(crate) fn with_hits<R>(
+    pub(crate) fn recorded_hits<'a>(
         &self,
         i: usize,
-        indices: &[u32],
-        mapped: &[f64],
+        (indices, mapped): (&'a [u32], &'a [f64]),
         positions: &[Vector<D>],
-        hits: &mut HitBuffer<D>,
-        visit: impl FnOnce(&[u32], &[Vector<D>], &[f64], &[f64]) -> R,
-    ) -> R {
+        hits: &'a mut HitBuffer<D>,
+    ) -> RowHits<'a, D> {
         let count = indices.len();
         hits.reserve(count);
         let position = positions[i];
         let offsets = &mut hits.offset[..count];
         let squared = &mut hits.distance_squared[..count];
         let fold = self.needs_fold(&position);
-        for ((&j, offset), squared) in indices.iter().zip(offsets.iter_mut()).zip(squared) {
+        for ((&j, offset), squared) in indices
+            .iter()
+            .zip(offsets.iter_mut())
+            .zip(squared.iter_mut())
+        {
             let separation = position - positions[j as usize];
             *offset = if fold {
                 self.fold(separation)
@@ -386,13 +396,12 @@ impl<const D: usize> NeighborList<D> {
                 separation
             };
             *squared = offset.norm_squared();
+            debug_assert!(
+                *squared < self.support_radius * self.support_radius,
+                "replayed hits of other positions"
+            );
         }
-        visit(
-            indices,
-            &hits.offset[..count],
-            &hits.distance_squared[..count],
-            mapped,
-        )
+        (indices, offsets, squared, mapped)
     }
 
     /// Writes the candidates within the support to the front of `index`, `offsets` and
@@ -444,7 +453,11 @@ impl<const D: usize> NeighborVisitor<D> for NeighborList<D> {
     }
 }
 
-/// Where [`NeighborList::with_candidates_in`] writes a row's hits.
+/// A row's hits: indices j, separations rᵢⱼ, squared distances, mapped values (e.g. kernel
+/// gradient factors).
+pub(crate) type RowHits<'a, const D: usize> = (&'a [u32], &'a [Vector<D>], &'a [f64], &'a [f64]);
+
+/// Where [`NeighborList::candidates_within`] writes a row's hits.
 pub(crate) struct HitSlices<'a, const D: usize> {
     index: &'a mut [u32],
     mapped: &'a mut [f64],
@@ -462,7 +475,7 @@ pub(crate) struct HitBuffer<const D: usize> {
 }
 
 impl<const D: usize> HitBuffer<D> {
-    /// This buffer as slices for [`NeighborList::with_candidates_in`] of up to `length`
+    /// This buffer as slices for [`NeighborList::candidates_within`] of up to `length`
     /// candidates.
     #[inline(always)]
     pub(crate) fn slices(&mut self, length: usize) -> HitSlices<'_, D> {
@@ -475,7 +488,7 @@ impl<const D: usize> HitBuffer<D> {
         }
     }
 
-    /// Slices for [`NeighborList::with_candidates_in`] of up to `length` candidates: the
+    /// Slices for [`NeighborList::candidates_within`] of up to `length` candidates: the
     /// given `index` and `mapped` (a record), this buffer's separations and squared distances.
     #[inline(always)]
     pub(crate) fn slices_with<'a>(
