@@ -168,7 +168,7 @@ pub(crate) struct PassInputs<'a, const D: usize, K, T> {
 
 /// The interacting pairs of one block's rows as a pass found them, row after row: per row the
 /// count, then the partners j and their mapped kernel values (gradient factors).
-#[derive(Debug, Default)]
+#[derive(Debug, Default, Clone)]
 struct BlockHits {
     counts: Vec<u32>,
     index: Vec<u32>,
@@ -186,9 +186,18 @@ pub(crate) struct RecordedHits {
 }
 
 impl Clone for RecordedHits {
-    /// An empty record (it is scratch between two passes).
+    /// A copy of the record (a model cloned between its density and force passes replays
+    /// the same pairs as the original).
     fn clone(&self) -> Self {
-        Self::default()
+        let blocks = self.blocks.iter().map(|block| {
+            let block = block
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            Mutex::new(block.clone())
+        });
+        Self {
+            blocks: blocks.collect(),
+        }
     }
 }
 

@@ -205,6 +205,20 @@ fn the_force_pass_replaying_the_density_pass_pairs_gives_the_bits_of_one_that_se
 }
 
 #[test]
+fn a_model_cloned_between_its_density_and_force_passes_replays_the_same_pairs() {
+    let (particles, domain) = channel(9);
+    let mut original = model(domain, DensityMethod::Continuity);
+    let mut density_rates = Vec::new();
+    original.density_rates(view(&particles), &mut density_rates);
+    let mut copy = original.clone();
+    let (mut from_original, mut from_copy) = (Vec::new(), Vec::new());
+    original.rates_at_same_positions(view(&particles), &mut from_original);
+    copy.rates_at_same_positions(view(&particles), &mut from_copy);
+    assert_eq!(copy.replays, 1, "the copy replayed");
+    assert_eq!(bits(&from_original), bits(&from_copy));
+}
+
+#[test]
 fn summation_density_is_bitwise_the_same_whether_the_neighbour_list_was_reused_or_rebuilt() {
     let (mut particles, domain) = channel(8);
     let mut reused: Model<2, WendlandC2<2>, (PressureGradient, MorrisViscosity)> = Model::new(
