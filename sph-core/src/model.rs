@@ -371,10 +371,6 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
         // 2–4. Density, pressure, wall values.
         self.compute_fields(&state);
         // 5. Pair terms over the half list.
-        #[cfg(test)]
-        {
-            self.replays += u64::from(replay);
-        }
         let hits = if replay { Hits::Replay } else { Hits::Search };
         self.half_pass::<R>(&state, hits);
         // 6. Body force on the fluid; walls are never accelerated (Adami walls get no pair
@@ -407,9 +403,19 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
         // Adami walls take no pair sums: their wall–wall pairs are dropped.
         let adami = self.settings.wall_treatment == WallTreatment::Adami;
         let kind = state.kind;
-        self.pairs.update(&self.list, kind, |i, j| {
+        let remade = self.pairs.update(&self.list, kind, |i, j| {
             !adami || kind[i] == ParticleKind::Fluid || kind[j] == ParticleKind::Fluid
         });
+        // A record is of the half list it was made with (remade only if the particles' kinds
+        // changed since the density pass: then the pairs are searched again).
+        let hits = match hits {
+            Hits::Replay if remade => Hits::Search,
+            hits => hits,
+        };
+        #[cfg(test)]
+        {
+            self.replays += u64::from(matches!(hits, Hits::Replay));
+        }
         let inputs = PassInputs {
             list: &self.list,
             pairs: &self.pairs,

@@ -68,19 +68,21 @@ impl<const D: usize> HalfPairs<D> {
     /// Makes the pairs those of `list` (which must be current): remade unless they were made
     /// from the same generation of the list with the same `key`. `keep(i, j)` drops pairs no
     /// pass needs (e.g. wall–wall pairs with Adami walls); it must be a function of `key`.
+    /// Returns whether they were remade.
     pub(crate) fn update(
         &mut self,
         list: &NeighborList<D>,
         key: &[ParticleKind],
         keep: impl Fn(usize, usize) -> bool + Sync,
-    ) {
+    ) -> bool {
         if self.generation == list.generation() && self.key.as_slice() == key {
-            return;
+            return false;
         }
         self.build(list, key.len(), keep);
         self.generation = list.generation();
         self.key.clear();
         self.key.extend_from_slice(key);
+        true
     }
 
     /// Candidates j > i of row i, ascending.

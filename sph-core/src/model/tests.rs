@@ -205,6 +205,25 @@ fn the_force_pass_replaying_the_density_pass_pairs_gives_the_bits_of_one_that_se
 }
 
 #[test]
+fn a_force_pass_after_the_particle_kinds_changed_searches_instead_of_replaying() {
+    let (mut particles, domain) = channel(11);
+    let mut model = model(domain, DensityMethod::Continuity);
+    let mut density_rates = Vec::new();
+    model.density_rates(view(&particles), &mut density_rates);
+    // A fluid particle becomes a wall particle: the half list drops its wall–wall pairs.
+    let fluid = particles
+        .kind
+        .iter()
+        .position(|kind| *kind == ParticleKind::Fluid);
+    particles.kind[fluid.unwrap()] = ParticleKind::Wall;
+    let (mut after_change, mut searched) = (Vec::new(), Vec::new());
+    model.rates_at_same_positions(view(&particles), &mut after_change);
+    assert_eq!(model.replays, 0, "the record was of the old half list");
+    model.rates_at_same_positions(view(&particles), &mut searched);
+    assert_eq!(bits(&after_change), bits(&searched));
+}
+
+#[test]
 fn a_model_cloned_between_its_density_and_force_passes_replays_the_same_pairs() {
     let (particles, domain) = channel(9);
     let mut original = model(domain, DensityMethod::Continuity);
