@@ -22,7 +22,7 @@ use crate::neighbor_grid::{Domain, NeighborGrid};
 use crate::particles::ParticleKind;
 use crate::terms::{Pair, PairTerm, ParticleFields, ParticleRate};
 use half_pairs::HalfPairs;
-use half_pass::{HitSource, PassInputs, RecordedHits, Shared, SharedRates, half_pass};
+use half_pass::{Hits, PassInputs, RecordedHits, Shared, SharedRates, half_pass};
 use neighbor_list::{HitBuffer, NeighborList};
 
 /// How density is obtained.
@@ -424,24 +424,12 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
             state,
             fields: &self.fields,
         };
-        let source = match hits {
-            Hits::Search => HitSource::Search,
-            Hits::Record => HitSource::Record(&mut self.recorded),
-            Hits::Replay => HitSource::Replay(&self.recorded),
-        };
-        half_pass::<D, K, T, R>(&inputs, &mut self.shared, source);
+        if hits == Hits::Record {
+            self.recorded
+                .prepare(self.pairs.block_count(state.position.len()));
+        }
+        half_pass::<D, K, T, R>(&inputs, &mut self.shared, &self.recorded, hits);
     }
-}
-
-/// Where a half pass of the model gets its interacting pairs.
-#[derive(Debug, Clone, Copy)]
-enum Hits {
-    /// Compacted from the half list at the current positions.
-    Search,
-    /// Compacted and recorded (the density pass).
-    Record,
-    /// The recorded ones (the force pass right after the density pass, same positions).
-    Replay,
 }
 
 /// `destination.copy_from_slice(source)` in parallel chunks.

@@ -201,22 +201,32 @@ impl Clone for RecordedHits {
     }
 }
 
+impl RecordedHits {
+    /// Makes room for the records of `blocks` blocks (before a recording pass).
+    pub(crate) fn prepare(&mut self, blocks: usize) {
+        self.blocks.resize_with(blocks, Default::default);
+    }
+}
+
 /// Where a pass gets each row's interacting pairs.
-pub(crate) enum HitSource<'a> {
-    /// Compacts the row's candidates at the current positions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Hits {
+    /// Compacted from the row's candidates at the current positions.
     Search,
-    /// Compacts, and records the hits.
-    Record(&'a mut RecordedHits),
-    /// Replays the hits recorded by the last `Record` pass, which ran at the same positions
-    /// over the same half list (the caller's guarantee).
-    Replay(&'a RecordedHits),
+    /// Compacted, and recorded (the density pass; the record must be
+    /// [`RecordedHits::prepare`]d for the half list's blocks).
+    Record,
+    /// The hits recorded by the last `Record` pass, which ran at the same positions over the
+    /// same half list (the caller's guarantee): the force pass right after the density pass.
+    Replay,
 }
 
 /// Runs the pass: afterwards `R::load(shared, p)` is particle p's sum over all its pairs.
 pub(crate) fn half_pass<const D: usize, K, T, R>(
     inputs: &PassInputs<'_, D, K, T>,
     shared: &mut SharedRates<D>,
-    source: HitSource<'_>,
+    recorded: &RecordedHits,
+    source: Hits,
 ) where
     K: Kernel<D>,
     T: PairTerm<D>,
@@ -230,15 +240,6 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
         .into_par_iter()
         .with_min_len(crate::PARTICLES_PER_TASK)
         .for_each(|p| R::clear(shared, p));
-    let (recorded, record) = match source {
-        HitSource::Search => (None, false),
-        HitSource::Record(recorded) => {
-            let blocks = inputs.pairs.block_count(n);
-            recorded.blocks.resize_with(blocks, Default::default);
-            (Some(&*recorded), true)
-        }
-        HitSource::Replay(recorded) => (Some(recorded), false),
-    };
     let positions = inputs.state.position;
     let kernel = inputs.kernel;
     // The pair terms take the kernel gradient factor of each pair.
@@ -248,7 +249,7 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
             .par_iter()
             .for_each_init(HitBuffer::default, |hits, &block| {
                 let block_rows = inputs.pairs.block_rows(block, n);
-                let Some(recorded) = recorded else {
+                if source == Hits::Search {
                     for i in block_rows {
                         let candidates = inputs.pairs.row(i);
                         let slices = hits.slices(candidates.len());
@@ -258,7 +259,7 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                         pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(shared, i);
                     }
                     return;
-                };
+                }
                 let mut block_hits = recorded.blocks[block as usize]
                     .lock()
                     .unwrap_or_else(std::sync::PoisonError::into_inner);
@@ -267,7 +268,7 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                     index,
                     mapped,
                 } = &mut *block_hits;
-                if record {
+                if source == Hits::Record {
                     // Room for every candidate of the block's rows (a row keeps at most its
                     // candidates), so no row's compaction can run past the end.
                     let room = inputs.pairs.candidates_of(block_rows.clone()).len();
