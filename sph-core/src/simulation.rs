@@ -352,7 +352,7 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>, I: TimeIntegrator<D>> Simulat
             .into_par_iter()
             .find_map_first(|chunk| {
                 let range = chunk * CHUNK..((chunk + 1) * CHUNK).min(n);
-                if range.clone().fold(true, |ok, k| ok & context.passes(k)) {
+                if context.passes(range.clone()) {
                     return None;
                 }
                 range
@@ -375,30 +375,45 @@ struct CheckContext<'a, const D: usize> {
 }
 
 impl<const D: usize> CheckContext<'_, D> {
-    /// Whether particle k passes every check of [`CheckContext::check_particle`], without a
-    /// branch (the two must agree: `passes(k) == check_particle(k).is_ok()`).
+    /// Whether every particle of `range` passes every check of
+    /// [`CheckContext::check_particle`], without a branch (the two must agree: `passes(k..k + 1)
+    /// == check_particle(k).is_ok()`). The fields are cut to the range first and zipped, so the
+    /// scan indexes nothing and compiles to vector code.
     #[inline(always)]
-    fn passes(&self, k: usize) -> bool {
+    fn passes(&self, range: std::ops::Range<usize>) -> bool {
         let particles = self.particles;
-        let position = &particles.position[k];
-        let density = particles.density[k];
-        let mut finite = density.is_finite() & particles.energy[k].is_finite();
-        for axis in 0..D {
-            finite &= position[axis].is_finite() & particles.velocity[k][axis].is_finite();
-        }
-        let mut fluid_ok = true;
-        if let (Some((low, high)), Some(rho0)) =
-            (self.checks.density_ratio_band, self.reference_density)
-        {
-            let ratio = density / rho0;
-            fluid_ok &= (ratio >= low) & (ratio <= high);
-        }
-        if let Some((lower, upper)) = self.checks.containment {
-            for axis in 0..D {
-                fluid_ok &= (position[axis] >= lower[axis]) & (position[axis] <= upper[axis]);
-            }
-        }
-        finite & (fluid_ok | (particles.kind[k] != ParticleKind::Fluid))
+        let fields = particles.position[range.clone()]
+            .iter()
+            .zip(&particles.velocity[range.clone()])
+            .zip(&particles.density[range.clone()])
+            .zip(&particles.energy[range.clone()])
+            .zip(&particles.kind[range]);
+        let band = match (self.checks.density_ratio_band, self.reference_density) {
+            (Some(band), Some(rho0)) => Some((band, rho0)),
+            _ => None,
+        };
+        let containment = self.checks.containment;
+        fields.fold(
+            true,
+            |ok, ((((position, velocity), &density), &energy), &kind)| {
+                let mut finite = density.is_finite() & energy.is_finite();
+                for axis in 0..D {
+                    finite &= position[axis].is_finite() & velocity[axis].is_finite();
+                }
+                let mut fluid_ok = true;
+                if let Some(((low, high), rho0)) = band {
+                    let ratio = density / rho0;
+                    fluid_ok &= (ratio >= low) & (ratio <= high);
+                }
+                if let Some((lower, upper)) = containment {
+                    for axis in 0..D {
+                        fluid_ok &=
+                            (position[axis] >= lower[axis]) & (position[axis] <= upper[axis]);
+                    }
+                }
+                ok & finite & (fluid_ok | (kind != ParticleKind::Fluid))
+            },
+        )
     }
 
     /// The checks of particle k.
@@ -568,7 +583,7 @@ mod tests {
                     let named = context.check_particle(k);
                     failures += usize::from(named.is_err());
                     assert_eq!(
-                        context.passes(k),
+                        context.passes(k..k + 1),
                         named.is_ok(),
                         "particle {k} ({:?}, {:?}, ρ {}, e {}, {:?}), checks {checks:?}, ρ0 {reference_density:?}",
                         particles.position[k],
@@ -579,6 +594,11 @@ mod tests {
                     );
                 }
                 assert!(failures > 0, "the probes must fail some check");
+                assert!(
+                    !context.passes(0..particles.len()),
+                    "a failing chunk passed"
+                );
+                assert!(context.passes(0..0), "an empty chunk failed");
             }
         }
     }
