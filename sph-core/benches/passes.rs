@@ -26,8 +26,8 @@ fn bench_passes<const D: usize>(c: &mut Criterion, label: &str, target: usize) {
     );
     let pairs = common::directed_pairs(&mut scene);
     let mut group = c.benchmark_group(format!("passes/{label}"));
-    group.throughput(Throughput::Elements(pairs));
     for threads in [1, 2] {
+        group.throughput(Throughput::Elements(pairs));
         // The pool is entered inside each iteration: criterion's state is not `Send`.
         let pool = pool(threads);
         let mut density_rates: Vec<f64> = Vec::new();
@@ -63,7 +63,6 @@ fn bench_passes<const D: usize>(c: &mut Criterion, label: &str, target: usize) {
                 })
             })
         });
-        group.throughput(Throughput::Elements(pairs));
     }
     group.finish();
 }

@@ -424,11 +424,7 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
             state,
             fields: &self.fields,
         };
-        if hits == Hits::Record {
-            self.recorded
-                .prepare(self.pairs.block_count(state.position.len()));
-        }
-        half_pass::<D, K, T, R>(&inputs, &mut self.shared, &self.recorded, hits);
+        half_pass::<D, K, T, R>(&inputs, &mut self.shared, &mut self.recorded, hits);
     }
 }
 

@@ -203,7 +203,7 @@ impl Clone for RecordedHits {
 
 impl RecordedHits {
     /// Makes room for the records of `blocks` blocks (before a recording pass).
-    pub(crate) fn prepare(&mut self, blocks: usize) {
+    fn prepare(&mut self, blocks: usize) {
         self.blocks.resize_with(blocks, Default::default);
     }
 }
@@ -213,8 +213,7 @@ impl RecordedHits {
 pub(crate) enum Hits {
     /// Compacted from the row's candidates at the current positions.
     Search,
-    /// Compacted, and recorded (the density pass; the record must be
-    /// [`RecordedHits::prepare`]d for the half list's blocks).
+    /// Compacted, and recorded (the density pass).
     Record,
     /// The hits recorded by the last `Record` pass, which ran at the same positions over the
     /// same half list (the caller's guarantee): the force pass right after the density pass.
@@ -225,7 +224,7 @@ pub(crate) enum Hits {
 pub(crate) fn half_pass<const D: usize, K, T, R>(
     inputs: &PassInputs<'_, D, K, T>,
     shared: &mut SharedRates<D>,
-    recorded: &RecordedHits,
+    recorded: &mut RecordedHits,
     source: Hits,
 ) where
     K: Kernel<D>,
@@ -235,6 +234,10 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
     let n = inputs.state.position.len();
     shared.resize(n);
     let shared = &*shared;
+    if source == Hits::Record {
+        recorded.prepare(inputs.pairs.block_count(n));
+    }
+    let recorded = &*recorded;
     let fields = inputs.fields.view(n);
     (0..n)
         .into_par_iter()

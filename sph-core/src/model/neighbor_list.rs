@@ -368,8 +368,8 @@ impl<const D: usize> NeighborList<D> {
 
     /// Hits an earlier pass at the same positions found (`indices`, each within the support,
     /// ascending) and mapped (`mapped`) as a row's hits: only the separations and squared
-    /// distances are recomputed (into `hits`), by the compaction's own arithmetic, so they are
-    /// the same bit for bit.
+    /// distances are recomputed (into `hits`), by the compaction's own
+    /// [`NeighborList::separation`], so they are the same bit for bit.
     #[inline(always)]
     pub(crate) fn recorded_hits<'a>(
         &self,
@@ -389,19 +389,36 @@ impl<const D: usize> NeighborList<D> {
             .zip(offsets.iter_mut())
             .zip(squared.iter_mut())
         {
-            let separation = position - positions[j as usize];
-            *offset = if fold {
-                self.fold(separation)
+            let other = positions[j as usize];
+            (*offset, *squared) = if fold {
+                self.separation::<true>(position, other)
             } else {
-                separation
+                self.separation::<false>(position, other)
             };
-            *squared = offset.norm_squared();
             debug_assert!(
                 *squared < self.support_radius * self.support_radius,
                 "replayed hits of other positions"
             );
         }
         (indices, offsets, squared, mapped)
+    }
+
+    /// rᵢⱼ = `position` − `other` (folded to the minimum image if `FOLD`) and its square: the
+    /// one computation of the compaction and of the replay, so a replay has the compaction's
+    /// bits.
+    #[inline(always)]
+    fn separation<const FOLD: bool>(
+        &self,
+        position: Vector<D>,
+        other: Vector<D>,
+    ) -> (Vector<D>, f64) {
+        let separation = position - other;
+        let offset = if FOLD {
+            self.fold(separation)
+        } else {
+            separation
+        };
+        (offset, offset.norm_squared())
     }
 
     /// Writes the candidates within the support to the front of `index`, `offsets` and
@@ -424,13 +441,8 @@ impl<const D: usize> NeighborList<D> {
         let squared = &mut squared[..candidates.len()];
         let mut count = 0usize;
         for &j in candidates {
-            let separation = position - positions[j as usize];
-            let offset = if FOLD {
-                self.fold(separation)
-            } else {
-                separation
-            };
-            let distance_squared = offset.norm_squared();
+            let (offset, distance_squared) =
+                self.separation::<FOLD>(position, positions[j as usize]);
             // `count` never passes the candidate's own position, so these stay in bounds.
             index[count] = j;
             offsets[count] = offset;
