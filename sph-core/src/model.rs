@@ -9,6 +9,7 @@
 mod half_pairs;
 mod half_pass;
 mod neighbor_list;
+mod per_thread;
 
 use rayon::prelude::*;
 
@@ -24,6 +25,7 @@ use crate::terms::{Pair, PairTerm, ParticleFields, ParticleRate};
 use half_pairs::HalfPairs;
 use half_pass::{Hits, PassInputs, RecordedHits, Shared, SharedRates, half_pass};
 use neighbor_list::{HitBuffer, NeighborList};
+use per_thread::PerThread;
 
 /// How density is obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
@@ -78,6 +80,8 @@ pub struct Model<const D: usize, K: Kernel<D>, T: PairTerm<D>> {
     /// The interacting pairs the density pass found, which the force pass that follows at
     /// the same positions replays.
     recorded: RecordedHits,
+    /// Each thread's buffer for a row's hits (kept, so that a warm step allocates nothing).
+    hit_buffers: PerThread<HitBuffer<D>>,
     /// Set by the density pass after its neighbour search, taken by the force pass that
     /// follows at the same positions (which then skips the search and replays the density
     /// pass's pairs); cleared by anything else that may move or reorder particles.
@@ -150,6 +154,7 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
             pairs: HalfPairs::default(),
             shared: SharedRates::default(),
             recorded: RecordedHits::default(),
+            hit_buffers: PerThread::default(),
             searched: false,
             #[cfg(test)]
             replays: 0,
@@ -256,28 +261,33 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
             let positions = state.position;
             let mass = &state.mass[..positions.len()];
             let self_weight = kernel.value(0.0);
-            fields
-                .density
-                .par_iter_mut()
+            self.hit_buffers.prepare();
+            let hit_buffers = &self.hit_buffers;
+            const ROWS: usize = 256;
+            fields.density[..n]
+                .par_chunks_mut(ROWS)
                 .enumerate()
-                .with_min_len(256)
-                .for_each_init(HitBuffer::default, |hits, (i, density)| {
-                    // Self first, then the neighbours in ascending index.
-                    let neighbours = list.with_neighbors(
-                        i,
-                        positions,
-                        hits,
-                        |squared| kernel.value(squared.sqrt()),
-                        |indices, _, _, weights| {
-                            let items = MassWeights {
-                                indices,
-                                weights,
-                                mass,
-                            };
-                            lane_sum(indices.len(), 0.0, &items)
-                        },
-                    );
-                    *density = mass[i] * self_weight + neighbours;
+                .for_each(|(chunk, densities)| {
+                    let mut hits = hit_buffers.lock();
+                    for (k, density) in densities.iter_mut().enumerate() {
+                        let i = chunk * ROWS + k;
+                        // Self first, then the neighbours in ascending index.
+                        let neighbours = list.with_neighbors(
+                            i,
+                            positions,
+                            &mut hits,
+                            |squared| kernel.value(squared.sqrt()),
+                            |indices, _, _, weights| {
+                                let items = MassWeights {
+                                    indices,
+                                    weights,
+                                    mass,
+                                };
+                                lane_sum(indices.len(), f64::plus_identity(), &items)
+                            },
+                        );
+                        *density = mass[i] * self_weight + neighbours;
+                    }
                 });
         }
 
@@ -424,7 +434,14 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
             state,
             fields: &self.fields,
         };
-        half_pass::<D, K, T, R>(&inputs, &mut self.shared, &mut self.recorded, hits);
+        self.hit_buffers.prepare();
+        half_pass::<D, K, T, R>(
+            &inputs,
+            &mut self.shared,
+            &mut self.recorded,
+            &self.hit_buffers,
+            hits,
+        );
     }
 }
 
@@ -465,7 +482,9 @@ const _: () = assert!(LANES == 4, "lane_sum is written out for four lanes");
 
 /// A partial sum of the pair loops.
 trait PartialSum: Copy {
-    /// The empty sum.
+    /// The empty sum: −0.0 in every component, the IEEE additive identity (−0.0 + x is x for
+    /// every x, +0.0 + x is not for x = −0.0), so the compiler drops the first addition to
+    /// a fresh sum: a pair's j half is its terms' values themselves.
     fn plus_identity() -> Self;
     /// The sum of two partial sums.
     fn plus(self, other: Self) -> Self;
@@ -474,7 +493,7 @@ trait PartialSum: Copy {
 impl PartialSum for f64 {
     #[inline(always)]
     fn plus_identity() -> Self {
-        0.0
+        -0.0
     }
     #[inline(always)]
     fn plus(self, other: Self) -> Self {
@@ -485,7 +504,11 @@ impl PartialSum for f64 {
 impl<const D: usize> PartialSum for ParticleRate<D> {
     #[inline(always)]
     fn plus_identity() -> Self {
-        ParticleRate::default()
+        ParticleRate {
+            acceleration: Vector::<D>::repeat(-0.0),
+            density_rate: -0.0,
+            energy_rate: -0.0,
+        }
     }
     #[inline(always)]
     fn plus(self, other: Self) -> Self {
@@ -552,7 +575,7 @@ struct ForceRate<const D: usize>(ParticleRate<D>);
 impl<const D: usize> PartialSum for ForceRate<D> {
     #[inline(always)]
     fn plus_identity() -> Self {
-        ForceRate(ParticleRate::default())
+        ForceRate(ParticleRate::plus_identity())
     }
     #[inline(always)]
     fn plus(self, other: Self) -> Self {

@@ -23,6 +23,7 @@ use rayon::prelude::*;
 
 use super::half_pairs::HalfPairs;
 use super::neighbor_list::{HitBuffer, NeighborList, RowHits};
+use super::per_thread::PerThread;
 use super::{ForceRate, LaneItem, PairSum, lane_sum};
 use crate::dimension::Vector;
 use crate::integrator::StateView;
@@ -221,10 +222,12 @@ pub(crate) enum Hits {
 }
 
 /// Runs the pass: afterwards `R::load(shared, p)` is particle p's sum over all its pairs.
+/// `hit_buffers` must be prepared for the current pool.
 pub(crate) fn half_pass<const D: usize, K, T, R>(
     inputs: &PassInputs<'_, D, K, T>,
     shared: &mut SharedRates<D>,
     recorded: &mut RecordedHits,
+    hit_buffers: &PerThread<HitBuffer<D>>,
     source: Hits,
 ) where
     K: Kernel<D>,
@@ -248,67 +251,67 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
     // The pair terms take the kernel gradient factor of each pair.
     let map = |squared: f64| kernel.gradient_factor(squared.sqrt());
     for colour in inputs.pairs.colours() {
-        colour
-            .par_iter()
-            .for_each_init(HitBuffer::default, |hits, &block| {
-                let block_rows = inputs.pairs.block_rows(block, n);
-                if source == Hits::Search {
-                    for i in block_rows {
-                        let candidates = inputs.pairs.row(i);
-                        let slices = hits.slices(candidates.len());
-                        let row = inputs
-                            .list
-                            .candidates_within(i, candidates, positions, slices, map);
-                        pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(shared, i);
-                    }
-                    return;
+        colour.par_iter().for_each(|&block| {
+            let mut hits = hit_buffers.lock();
+            let hits = &mut *hits;
+            let block_rows = inputs.pairs.block_rows(block, n);
+            if source == Hits::Search {
+                for i in block_rows {
+                    let candidates = inputs.pairs.row(i);
+                    let slices = hits.slices(candidates.len());
+                    let row = inputs
+                        .list
+                        .candidates_within(i, candidates, positions, slices, map);
+                    pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(shared, i);
                 }
-                let mut block_hits = recorded.blocks[block as usize]
-                    .lock()
-                    .unwrap_or_else(std::sync::PoisonError::into_inner);
-                let BlockHits {
-                    counts,
-                    index,
-                    mapped,
-                } = &mut *block_hits;
-                if source == Hits::Record {
-                    // Room for every candidate of the block's rows (a row keeps at most its
-                    // candidates), so no row's compaction can run past the end.
-                    let room = inputs.pairs.candidates_of(block_rows.clone()).len();
-                    if index.len() < room {
-                        index.resize(room, 0);
-                        mapped.resize(room, 0.0);
-                    }
-                    counts.clear();
-                    let mut first = 0;
-                    for i in block_rows {
-                        let candidates = inputs.pairs.row(i);
-                        let kept = (&mut index[first..], &mut mapped[first..]);
-                        let slices = hits.slices_with(candidates.len(), kept.0, kept.1);
-                        let row = inputs
-                            .list
-                            .candidates_within(i, candidates, positions, slices, map);
-                        let count = row.0.len();
-                        pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(shared, i);
-                        counts.push(count as u32);
-                        first += count;
-                    }
-                } else {
-                    debug_assert_eq!(
-                        counts.len(),
-                        block_rows.len(),
-                        "a replay of another half list"
-                    );
-                    let mut first = 0;
-                    for (i, &count) in block_rows.zip(counts.iter()) {
-                        let last = first + count as usize;
-                        let recorded = (&index[first..last], &mapped[first..last]);
-                        let row = inputs.list.recorded_hits(i, recorded, positions, hits);
-                        pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(shared, i);
-                        first = last;
-                    }
+                return;
+            }
+            let mut block_hits = recorded.blocks[block as usize]
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            let BlockHits {
+                counts,
+                index,
+                mapped,
+            } = &mut *block_hits;
+            if source == Hits::Record {
+                // Room for every candidate of the block's rows (a row keeps at most its
+                // candidates), so no row's compaction can run past the end.
+                let room = inputs.pairs.candidates_of(block_rows.clone()).len();
+                if index.len() < room {
+                    index.resize(room, 0);
+                    mapped.resize(room, 0.0);
                 }
-            });
+                counts.clear();
+                let mut first = 0;
+                for i in block_rows {
+                    let candidates = inputs.pairs.row(i);
+                    let kept = (&mut index[first..], &mut mapped[first..]);
+                    let slices = hits.slices_with(candidates.len(), kept.0, kept.1);
+                    let row = inputs
+                        .list
+                        .candidates_within(i, candidates, positions, slices, map);
+                    let count = row.0.len();
+                    pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(shared, i);
+                    counts.push(count as u32);
+                    first += count;
+                }
+            } else {
+                debug_assert_eq!(
+                    counts.len(),
+                    block_rows.len(),
+                    "a replay of another half list"
+                );
+                let mut first = 0;
+                for (i, &count) in block_rows.zip(counts.iter()) {
+                    let last = first + count as usize;
+                    let recorded = (&index[first..last], &mapped[first..last]);
+                    let row = inputs.list.recorded_hits(i, recorded, positions, hits);
+                    pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(shared, i);
+                    first = last;
+                }
+            }
+        });
     }
 }
 
