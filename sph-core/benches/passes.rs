@@ -8,7 +8,9 @@
 //! does. The skin list behind it stays valid (its rebuild is in the `neighbours` bench).
 //! `density+force` is the two in a row, as a step runs them: the force pass then replays the
 //! density pass's interacting pairs instead of finding them again (throughput counted over
-//! both passes: twice the directed pairs).
+//! both passes: twice the directed pairs). `reference-force/1t` is the yardstick: the force
+//! pass's pair loop written by hand over plain arrays, with the pairs found beforehand
+//! (`common::reference`); it is checked against the engine's force pass before it is timed.
 
 mod common;
 
@@ -64,6 +66,24 @@ fn bench_passes<const D: usize>(c: &mut Criterion, label: &str, target: usize) {
             })
         });
     }
+    let mut reference = common::reference::ReferencePairs::new(&scene);
+    assert_eq!(
+        reference.directed_pairs(),
+        pairs,
+        "the reference finds the engine's pairs"
+    );
+    let mut rates: Vec<ParticleRate<D>> = Vec::new();
+    scene
+        .model
+        .rates_at_same_positions(view(&scene.particles), &mut rates);
+    reference.force_loop();
+    let difference = reference.relative_difference(&rates);
+    assert!(
+        difference < 1e-12,
+        "the reference force loop differs from the engine's force pass by {difference:e} of the largest acceleration"
+    );
+    group.throughput(Throughput::Elements(pairs));
+    group.bench_function("reference-force/1t", |b| b.iter(|| reference.force_loop()));
     group.finish();
 }
 

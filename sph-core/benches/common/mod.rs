@@ -4,6 +4,8 @@
 //! Each bench file compiles this module; not every file uses every item.
 #![allow(dead_code)]
 
+pub mod reference;
+
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use sph_core::Vector;
