@@ -91,8 +91,9 @@ impl<const D: usize> Clone for SharedRates<D> {
 pub(crate) trait Shared<const D: usize>: Sized {
     /// Zeroes the components this sum uses, for particle p.
     fn clear(shared: &SharedRates<D>, p: usize);
-    /// Adds `self` to particle p.
-    fn add_to(&self, shared: &SharedRates<D>, p: usize);
+    /// Adds `self` to particle p; the energy rate only if `energy` (false when no term of the
+    /// pass changes it: [`PairTerm::CHANGES_ENERGY`], a constant, so the branch folds away).
+    fn add_to(&self, shared: &SharedRates<D>, p: usize, energy: bool);
     /// Particle p's sum.
     fn load(shared: &SharedRates<D>, p: usize) -> Self;
 }
@@ -103,7 +104,7 @@ impl<const D: usize> Shared<D> for f64 {
         shared.density_rate[p].set(0.0);
     }
     #[inline(always)]
-    fn add_to(&self, shared: &SharedRates<D>, p: usize) {
+    fn add_to(&self, shared: &SharedRates<D>, p: usize, _energy: bool) {
         shared.density_rate[p].add(*self);
     }
     #[inline(always)]
@@ -121,9 +122,11 @@ impl<const D: usize> Shared<D> for ForceRate<D> {
         shared.energy_rate[p].set(0.0);
     }
     #[inline(always)]
-    fn add_to(&self, shared: &SharedRates<D>, p: usize) {
+    fn add_to(&self, shared: &SharedRates<D>, p: usize, energy: bool) {
         shared.add_acceleration(p, &self.0.acceleration);
-        shared.energy_rate[p].add(self.0.energy_rate);
+        if energy {
+            shared.energy_rate[p].add(self.0.energy_rate);
+        }
     }
     #[inline(always)]
     fn load(shared: &SharedRates<D>, p: usize) -> Self {
@@ -142,10 +145,12 @@ impl<const D: usize> Shared<D> for ParticleRate<D> {
         <f64 as Shared<D>>::clear(shared, p);
     }
     #[inline(always)]
-    fn add_to(&self, shared: &SharedRates<D>, p: usize) {
+    fn add_to(&self, shared: &SharedRates<D>, p: usize, energy: bool) {
         shared.add_acceleration(p, &self.acceleration);
         shared.density_rate[p].add(self.density_rate);
-        shared.energy_rate[p].add(self.energy_rate);
+        if energy {
+            shared.energy_rate[p].add(self.energy_rate);
+        }
     }
     #[inline(always)]
     fn load(shared: &SharedRates<D>, p: usize) -> Self {
@@ -262,7 +267,11 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                     let row = inputs
                         .list
                         .candidates_within(i, candidates, positions, slices, map);
-                    pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(shared, i);
+                    pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(
+                        shared,
+                        i,
+                        T::CHANGES_ENERGY,
+                    );
                 }
                 return;
             }
@@ -292,7 +301,11 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                         .list
                         .candidates_within(i, candidates, positions, slices, map);
                     let count = row.0.len();
-                    pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(shared, i);
+                    pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(
+                        shared,
+                        i,
+                        T::CHANGES_ENERGY,
+                    );
                     counts.push(count as u32);
                     first += count;
                 }
@@ -307,7 +320,11 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                     let last = first + count as usize;
                     let recorded = (&index[first..last], &mapped[first..last]);
                     let row = inputs.list.recorded_hits(i, recorded, positions, hits);
-                    pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(shared, i);
+                    pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(
+                        shared,
+                        i,
+                        T::CHANGES_ENERGY,
+                    );
                     first = last;
                 }
             }
@@ -395,6 +412,6 @@ impl<const D: usize, T: PairTerm<D>, R: PairSum<D, T> + Shared<D>> LaneItem<R>
         };
         let mut other = R::plus_identity();
         R::accumulate_pair(self.terms, &pair, sum, &mut other);
-        other.add_to(self.shared, j);
+        other.add_to(self.shared, j, T::CHANGES_ENERGY);
     }
 }

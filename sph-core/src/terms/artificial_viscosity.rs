@@ -30,6 +30,7 @@ impl ArtificialViscosity {
 }
 
 impl<const D: usize> PairTerm<D> for ArtificialViscosity {
+    const CHANGES_ENERGY: bool = false;
     #[inline(always)]
     fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>) {
         let pi = self.pi(pair);

@@ -15,6 +15,7 @@ pub struct BackgroundPressure {
 }
 
 impl<const D: usize> PairTerm<D> for BackgroundPressure {
+    const CHANGES_ENERGY: bool = false;
     #[inline(always)]
     fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>) {
         let fields = pair.fields;

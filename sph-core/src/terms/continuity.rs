@@ -7,6 +7,7 @@ use super::{Pair, PairTerm, ParticleRate};
 pub struct Continuity;
 
 impl<const D: usize> PairTerm<D> for Continuity {
+    const CHANGES_ENERGY: bool = false;
     #[inline(always)]
     fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>) {
         self.accumulate_density(pair, &mut rate.density_rate);

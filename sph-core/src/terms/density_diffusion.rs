@@ -13,6 +13,7 @@ pub struct DensityDiffusion {
 }
 
 impl<const D: usize> PairTerm<D> for DensityDiffusion {
+    const CHANGES_ENERGY: bool = false;
     #[inline(always)]
     fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>) {
         self.accumulate_density(pair, &mut rate.density_rate);

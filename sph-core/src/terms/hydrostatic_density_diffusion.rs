@@ -23,6 +23,7 @@ pub struct HydrostaticDensityDiffusion<const D: usize> {
 }
 
 impl<const D: usize> PairTerm<D> for HydrostaticDensityDiffusion<D> {
+    const CHANGES_ENERGY: bool = false;
     #[inline(always)]
     fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>) {
         self.accumulate_density(pair, &mut rate.density_rate);

@@ -172,6 +172,11 @@ impl<const D: usize> Default for ParticleRate<D> {
 
 /// One term of the SPH equations, summed over the neighbours of a particle.
 pub trait PairTerm<const D: usize>: Send + Sync + std::fmt::Debug + Clone {
+    /// Whether the term can change de/dt. A pass whose terms all leave it alone skips the
+    /// energy rate's scatter (a load, an addition of −0.0 and a store per pair). The default
+    /// is the safe one; a term that never writes `energy_rate` says `false` (held by
+    /// `the_pair_halves_of_every_term_match_the_term_evaluated_from_each_side`).
+    const CHANGES_ENERGY: bool = true;
     /// Adds this pair's contribution to particle i's rates.
     fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>);
     /// Adds this pair's contribution to dρᵢ/dt only (the density pass of schemes that advance
@@ -229,6 +234,7 @@ pub trait PairTerm<const D: usize>: Send + Sync + std::fmt::Debug + Clone {
 }
 
 impl<const D: usize> PairTerm<D> for () {
+    const CHANGES_ENERGY: bool = false;
     #[inline(always)]
     fn accumulate(&self, _pair: &Pair<D>, _rate: &mut ParticleRate<D>) {}
     #[inline(always)]
@@ -253,6 +259,7 @@ impl<const D: usize> PairTerm<D> for () {
 /// A term switched at run time (scene files): `None` adds nothing. Costs one predictable
 /// branch per pair; compile-time scenes use the plain term instead.
 impl<const D: usize, T: PairTerm<D>> PairTerm<D> for Option<T> {
+    const CHANGES_ENERGY: bool = T::CHANGES_ENERGY;
     #[inline(always)]
     fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>) {
         if let Some(term) = self {
@@ -316,6 +323,7 @@ impl<const D: usize, T: PairTerm<D>> PairTerm<D> for Option<T> {
 macro_rules! tuple_pair_term {
     ($($name:ident $index:tt),+) => {
         impl<const D: usize, $($name: PairTerm<D>),+> PairTerm<D> for ($($name,)+) {
+            const CHANGES_ENERGY: bool = false $(|| $name::CHANGES_ENERGY)+;
             #[inline(always)]
             fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>) {
                 $(self.$index.accumulate(pair, rate);)+

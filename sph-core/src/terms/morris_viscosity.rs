@@ -14,6 +14,7 @@ pub struct MorrisViscosity {
 }
 
 impl<const D: usize> PairTerm<D> for MorrisViscosity {
+    const CHANGES_ENERGY: bool = false;
     #[inline(always)]
     fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>) {
         let fields = pair.fields;

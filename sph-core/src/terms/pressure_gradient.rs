@@ -8,6 +8,7 @@ use super::{Pair, PairTerm, ParticleRate};
 pub struct PressureGradient;
 
 impl<const D: usize> PairTerm<D> for PressureGradient {
+    const CHANGES_ENERGY: bool = false;
     #[inline(always)]
     fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>) {
         let fields = pair.fields;

@@ -212,6 +212,19 @@ fn assert_pair_halves_match<T: PairTerm<2>>(terms: T) {
             let scale = expected_i.abs() + expected_j.abs();
             assert!(close(rate_i, expected_i, scale), "density, i");
             assert!(close(rate_j, expected_j, scale), "density, j");
+
+            if !T::CHANGES_ENERGY {
+                // Said not to change de/dt: the passes then skip its scatter.
+                let (mut rate_i, mut rate_j) = (ParticleRate::default(), ParticleRate::default());
+                terms.accumulate_pair(&pair, &mut rate_i, &mut rate_j);
+                terms.accumulate(&pair, &mut rate_i);
+                terms.accumulate(&swapped, &mut rate_j);
+                assert!(
+                    rate_i.energy_rate == 0.0 && rate_j.energy_rate == 0.0,
+                    "{:?} says CHANGES_ENERGY = false but changes de/dt",
+                    terms
+                );
+            }
         }
     }
 }
@@ -239,6 +252,17 @@ fn the_pair_halves_of_every_term_match_the_term_evaluated_from_each_side() {
         conductivity: 0.6,
         heat_capacity: 4186.0,
     });
+    assert_pair_halves_match(RegularisedHeatConduction {
+        conductivity: 0.6,
+        heat_capacity: 4186.0,
+        regularisation: 0.01,
+    });
+    assert_pair_halves_match(HydrostaticDensityDiffusion {
+        delta: 0.1,
+        sound_speed: 10.0,
+        gravity: Vector::<2>::new(0.0, -9.81),
+    });
+    assert_pair_halves_match(BackgroundPressure { pressure: 10.0 });
     assert_pair_halves_match((
         Continuity,
         PressureGradient,
