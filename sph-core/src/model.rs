@@ -386,15 +386,11 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
         // 6. Body force on the fluid; walls are never accelerated (Adami walls get no pair
         // sums at all: their values are extrapolated, not integrated).
         rates.resize(n, ParticleRate::default());
-        let shared = &self.shared;
         let settings = &self.settings;
         let adami = settings.wall_treatment == WallTreatment::Adami;
-        rates
-            .par_iter_mut()
-            .enumerate()
-            .with_min_len(crate::PARTICLES_PER_TASK)
-            .for_each(|(i, rate)| {
-                let mut sum = R::load(shared, i).into_rate();
+        self.shared
+            .take_into::<R, _>(rates, |i, sum: R, rate: &mut ParticleRate<D>| {
+                let mut sum = sum.into_rate();
                 if state.kind[i] == ParticleKind::Fluid {
                     sum.acceleration += settings.body_force;
                 } else if adami {
@@ -656,15 +652,11 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> RateModel<D> for Model<D, K, 
         self.fields.resize(n);
         parallel_copy(&mut self.fields.density, state.density);
         self.half_pass::<f64>(&state, Hits::Record);
-        let shared = &self.shared;
         let adami = self.settings.wall_treatment == WallTreatment::Adami;
-        density_rates
-            .par_iter_mut()
-            .enumerate()
-            .with_min_len(crate::PARTICLES_PER_TASK)
-            .for_each(|(i, rate)| {
+        self.shared
+            .take_into::<f64, _>(density_rates, |i, sum: f64, rate: &mut f64| {
                 *rate = if state.kind[i] == ParticleKind::Fluid || !adami {
-                    <f64 as Shared<D>>::load(shared, i)
+                    sum
                 } else {
                     0.0
                 };

@@ -50,15 +50,40 @@ impl Accumulator {
     }
 }
 
-/// Per-particle sums of a half-list pass.
+/// Per-particle sums of a half-list pass. A pass's sums are read out with
+/// [`SharedRates::take_into`], which zeroes them as it reads, so the next pass need not clear
+/// them in a loop of its own; `clean` says whether every accumulator is zero.
 #[derive(Debug, Default)]
 pub(crate) struct SharedRates<const D: usize> {
     acceleration: Vec<[Accumulator; D]>,
     density_rate: Vec<Accumulator>,
     energy_rate: Vec<Accumulator>,
+    clean: bool,
 }
 
 impl<const D: usize> SharedRates<D> {
+    /// Hands particle i's sum of type `R` to `write(i, sum, &mut out[i])` for every i, in
+    /// parallel, zeroing the sums as it reads them (`out` has one entry per particle of the
+    /// last pass). Afterwards every accumulator is zero again: a pass touches only the
+    /// components of its `R`, all of which are taken here.
+    pub(crate) fn take_into<R: Shared<D>, V: Send>(
+        &mut self,
+        out: &mut [V],
+        write: impl Fn(usize, R, &mut V) + Sync,
+    ) {
+        let whole = out.len() == self.density_rate.len();
+        let shared = &*self;
+        out.par_iter_mut()
+            .enumerate()
+            .with_min_len(crate::PARTICLES_PER_TASK)
+            .for_each(|(i, value)| {
+                let sum = R::load(shared, i);
+                R::clear(shared, i);
+                write(i, sum, value);
+            });
+        self.clean = whole;
+    }
+
     fn resize(&mut self, n: usize) {
         self.acceleration
             .resize_with(n, || std::array::from_fn(|_| Accumulator::default()));
@@ -226,7 +251,8 @@ pub(crate) enum Hits {
     Replay,
 }
 
-/// Runs the pass: afterwards `R::load(shared, p)` is particle p's sum over all its pairs.
+/// Runs the pass: afterwards `R::load(shared, p)` is particle p's sum over all its pairs (to
+/// be read with [`SharedRates::take_into`]).
 /// `hit_buffers` must be prepared for the current pool.
 pub(crate) fn half_pass<const D: usize, K, T, R>(
     inputs: &PassInputs<'_, D, K, T>,
@@ -241,16 +267,22 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
 {
     let n = inputs.state.position.len();
     shared.resize(n);
+    if !shared.clean {
+        // Sums a pass left unread (or a fresh set): zero every component.
+        let all = &*shared;
+        (0..n)
+            .into_par_iter()
+            .with_min_len(crate::PARTICLES_PER_TASK)
+            .for_each(|p| ParticleRate::<D>::clear(all, p));
+    }
+    // Dirty until the caller takes the sums.
+    shared.clean = false;
     let shared = &*shared;
     if source == Hits::Record {
         recorded.prepare(inputs.pairs.block_count(n));
     }
     let recorded = &*recorded;
     let fields = inputs.fields.view(n);
-    (0..n)
-        .into_par_iter()
-        .with_min_len(crate::PARTICLES_PER_TASK)
-        .for_each(|p| R::clear(shared, p));
     let positions = inputs.state.position;
     let kernel = inputs.kernel;
     // The pair terms take the kernel gradient factor of each pair.
