@@ -430,12 +430,11 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
             state,
             fields: &self.fields,
         };
-        self.hit_buffers.prepare();
         half_pass::<D, K, T, R>(
             &inputs,
             &mut self.shared,
             &mut self.recorded,
-            &self.hit_buffers,
+            &mut self.hit_buffers,
             hits,
         );
     }

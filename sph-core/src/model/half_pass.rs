@@ -253,12 +253,11 @@ pub(crate) enum Hits {
 
 /// Runs the pass: afterwards `R::load(shared, p)` is particle p's sum over all its pairs (to
 /// be read with [`SharedRates::take_into`]).
-/// `hit_buffers` must be prepared for the current pool.
 pub(crate) fn half_pass<const D: usize, K, T, R>(
     inputs: &PassInputs<'_, D, K, T>,
     shared: &mut SharedRates<D>,
     recorded: &mut RecordedHits,
-    hit_buffers: &PerThread<HitBuffer<D>>,
+    hit_buffers: &mut PerThread<HitBuffer<D>>,
     source: Hits,
 ) where
     K: Kernel<D>,
@@ -282,6 +281,8 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
         recorded.prepare(inputs.pairs.block_count(n));
     }
     let recorded = &*recorded;
+    hit_buffers.prepare();
+    let hit_buffers = &*hit_buffers;
     let fields = inputs.fields.view(n);
     let positions = inputs.state.position;
     let kernel = inputs.kernel;
