@@ -59,49 +59,53 @@ fn main() {
             1e9 * cpu / (n * steps) as f64,
             1e9 * wall / (n * steps) as f64
         );
-        // The passes alone, at fixed positions (ns per particle, CPU).
+        // The passes alone, at fixed positions (ns per particle: this thread's CPU, and wall).
         let repeats = steps.max(10);
         let per_particle = |seconds: f64| 1e9 * seconds / (n * repeats) as f64;
+        let timed = |work: &mut dyn FnMut()| {
+            let cpu = thread_cpu_seconds();
+            let wall = std::time::Instant::now();
+            work();
+            let wall = wall.elapsed().as_secs_f64();
+            let cpu = thread_cpu_seconds() - cpu;
+            format!("{:.1} CPU / {:.1} wall", per_particle(cpu), per_particle(wall))
+        };
         let mut density_rates = Vec::new();
         let mut rates: Vec<ParticleRate<2>> = Vec::new();
         let particles = scene.particles.clone();
         let model = &mut scene.model;
-        let start = thread_cpu_seconds();
-        for _ in 0..repeats {
-            model.density_rates(view(&particles), &mut density_rates);
-        }
-        let density = thread_cpu_seconds() - start;
-        let start = thread_cpu_seconds();
-        for _ in 0..repeats {
-            model.rates_at_same_positions(view(&particles), &mut rates);
-        }
-        let force = thread_cpu_seconds() - start;
+        let density = timed(&mut || {
+            for _ in 0..repeats {
+                model.density_rates(view(&particles), &mut density_rates);
+            }
+        });
+        let force = timed(&mut || {
+            for _ in 0..repeats {
+                model.rates_at_same_positions(view(&particles), &mut rates);
+            }
+        });
         // The two as kick-drift-kick runs them: the force pass replays the density pass's pairs.
-        let start = thread_cpu_seconds();
-        for _ in 0..repeats {
-            model.density_rates(view(&particles), &mut density_rates);
-            model.rates_at_same_positions(view(&particles), &mut rates);
-        }
-        let both = thread_cpu_seconds() - start;
+        let both = timed(&mut || {
+            for _ in 0..repeats {
+                model.density_rates(view(&particles), &mut density_rates);
+                model.rates_at_same_positions(view(&particles), &mut rates);
+            }
+        });
         // Alternating between two nearby position sets: every density pass finds its pairs anew.
         let mut moved = particles.clone();
         for position in &mut moved.position {
             position[0] += 1e-12;
             model.domain().wrap(position);
         }
-        let start = thread_cpu_seconds();
-        for k in 0..repeats {
-            let state = if k % 2 == 0 { &moved } else { &particles };
-            model.density_rates(view(state), &mut density_rates);
-        }
-        let density_new_positions = thread_cpu_seconds() - start;
+        let density_new_positions = timed(&mut || {
+            for k in 0..repeats {
+                let state = if k % 2 == 0 { &moved } else { &particles };
+                model.density_rates(view(state), &mut density_rates);
+            }
+        });
         println!(
-            "density pass {:.1}, force pass {:.1}, density then force pass {:.1}, \
-             density pass at new positions {:.1} ns/particle",
-            per_particle(density),
-            per_particle(force),
-            per_particle(both),
-            per_particle(density_new_positions)
+            "ns per particle: density pass {density}, force pass {force}, \
+             density then force pass {both}, density pass at new positions {density_new_positions}"
         );
     });
 }

@@ -14,7 +14,10 @@
 //! row's hits (index j and gradient factor, compacted straight into a per-block record) and the
 //! force pass replays them, recomputing only rᵢⱼ and r² (a subtraction, from the same
 //! operands: the same bits). The record costs the density pass next to nothing and takes the
-//! compaction and the kernel evaluations off the force pass (≈ 10 % of a 2D step).
+//! compaction and the kernel evaluations off the force pass (≈ 10 % of a 2D step). The replay
+//! recomputes rᵢⱼ and r² inside the pair loop, at each pair, rather than into a buffer the
+//! loop then reads back (three stores and three loads fewer per pair in 2D: the force pass's
+//! pair loop is bound by its loads and stores, not its arithmetic).
 
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -290,10 +293,9 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
     let map = |squared: f64| kernel.gradient_factor(squared.sqrt());
     for colour in inputs.pairs.colours() {
         colour.par_iter().for_each(|&block| {
-            let mut hits = hit_buffers.lock();
-            let hits = &mut *hits;
             let block_rows = inputs.pairs.block_rows(block, n);
             if source == Hits::Search {
+                let mut hits = hit_buffers.lock();
                 for i in block_rows {
                     let candidates = inputs.pairs.row(i);
                     let slices = hits.slices(candidates.len());
@@ -317,6 +319,7 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                 mapped,
             } = &mut *block_hits;
             if source == Hits::Record {
+                let mut hits = hit_buffers.lock();
                 // Room for every candidate of the block's rows (a row keeps at most its
                 // candidates), so no row's compaction can run past the end.
                 let room = inputs.pairs.candidates_of(block_rows.clone()).len();
@@ -351,13 +354,9 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                 let mut first = 0;
                 for (i, &count) in block_rows.zip(counts.iter()) {
                     let last = first + count as usize;
-                    let recorded = (&index[first..last], &mapped[first..last]);
-                    let row = inputs.list.recorded_hits(i, recorded, positions, hits);
-                    pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(
-                        shared,
-                        i,
-                        T::CHANGES_ENERGY,
-                    );
+                    let (indices, mapped) = (&index[first..last], &mapped[first..last]);
+                    let sum: R = recomputed_pair_sum(inputs, fields, shared, i, indices, mapped);
+                    sum.add_to(shared, i, T::CHANGES_ENERGY);
                     first = last;
                 }
             }
@@ -379,6 +378,87 @@ where
     T: PairTerm<D>,
     R: PairSum<D, T> + Shared<D>,
 {
+    let separations = Stored { offsets, squared };
+    pair_sum_with(
+        inputs,
+        fields,
+        shared,
+        i,
+        indices,
+        gradient_factors,
+        separations,
+    )
+}
+
+/// [`pair_sum_with`] over hits `indices` (with their kernel gradient factors
+/// `gradient_factors`), the separations recomputed from the positions at each pair.
+#[inline(always)]
+fn recomputed_pair_sum<const D: usize, K, T, R>(
+    inputs: &PassInputs<'_, D, K, T>,
+    fields: FieldsView<'_, D>,
+    shared: &SharedRates<D>,
+    i: usize,
+    indices: &[u32],
+    gradient_factors: &[f64],
+) -> R
+where
+    K: Kernel<D>,
+    T: PairTerm<D>,
+    R: PairSum<D, T> + Shared<D>,
+{
+    let (list, positions) = (inputs.list, inputs.state.position);
+    let position = positions[i];
+    if list.needs_fold(&position) {
+        let separations = Recomputed::<D, true> {
+            list,
+            position,
+            positions,
+        };
+        pair_sum_with(
+            inputs,
+            fields,
+            shared,
+            i,
+            indices,
+            gradient_factors,
+            separations,
+        )
+    } else {
+        let separations = Recomputed::<D, false> {
+            list,
+            position,
+            positions,
+        };
+        pair_sum_with(
+            inputs,
+            fields,
+            shared,
+            i,
+            indices,
+            gradient_factors,
+            separations,
+        )
+    }
+}
+
+/// Σ over row i's hits `indices` of the i halves (returned) while the j halves go to
+/// `shared`; each hit's separation and squared distance from `separations`.
+#[inline(always)]
+fn pair_sum_with<const D: usize, K, T, R, S>(
+    inputs: &PassInputs<'_, D, K, T>,
+    fields: FieldsView<'_, D>,
+    shared: &SharedRates<D>,
+    i: usize,
+    indices: &[u32],
+    gradient_factors: &[f64],
+    separations: S,
+) -> R
+where
+    K: Kernel<D>,
+    T: PairTerm<D>,
+    R: PairSum<D, T> + Shared<D>,
+    S: Separations<D>,
+{
     let state = inputs.state;
     let n = state.position.len();
     let velocity = &state.velocity[..n];
@@ -389,8 +469,7 @@ where
         shared,
         i,
         indices,
-        offsets,
-        squared,
+        separations,
         gradient_factors,
         velocity_i: velocity[i],
         mass_i: mass[i],
@@ -404,14 +483,54 @@ where
     lane_sum(indices.len(), R::plus_identity(), &items)
 }
 
+/// Where a row's pair separations rᵢⱼ and squared distances come from.
+trait Separations<const D: usize> {
+    /// Hit k's (partner j's) separation and its square.
+    fn at(&self, k: usize, j: usize) -> (Vector<D>, f64);
+}
+
+/// As a search compacted them (one entry per hit).
+struct Stored<'a, const D: usize> {
+    offsets: &'a [Vector<D>],
+    squared: &'a [f64],
+}
+
+impl<const D: usize> Separations<D> for Stored<'_, D> {
+    #[inline(always)]
+    fn at(&self, k: usize, _j: usize) -> (Vector<D>, f64) {
+        (self.offsets[k], self.squared[k])
+    }
+}
+
+/// Recomputed from the positions at each pair (a replay of an earlier pass's hits), by the
+/// compaction's own [`NeighborList::separation`], so they are its bits.
+struct Recomputed<'a, const D: usize, const FOLD: bool> {
+    list: &'a NeighborList<D>,
+    position: Vector<D>,
+    positions: &'a [Vector<D>],
+}
+
+impl<const D: usize, const FOLD: bool> Separations<D> for Recomputed<'_, D, FOLD> {
+    #[inline(always)]
+    fn at(&self, _k: usize, j: usize) -> (Vector<D>, f64) {
+        let separation = self
+            .list
+            .separation::<FOLD>(self.position, self.positions[j]);
+        debug_assert!(
+            separation.1 < self.list.support_radius * self.list.support_radius,
+            "replayed hits of other positions"
+        );
+        separation
+    }
+}
+
 /// The pairs of row i as a lane sum's items; each item also adds the j half to `shared`.
-struct HalfPairItems<'a, const D: usize, T> {
+struct HalfPairItems<'a, const D: usize, T, S> {
     terms: &'a T,
     shared: &'a SharedRates<D>,
     i: usize,
     indices: &'a [u32],
-    offsets: &'a [Vector<D>],
-    squared: &'a [f64],
+    separations: S,
     gradient_factors: &'a [f64],
     velocity_i: Vector<D>,
     mass_i: f64,
@@ -423,17 +542,18 @@ struct HalfPairItems<'a, const D: usize, T> {
     fields: FieldsView<'a, D>,
 }
 
-impl<const D: usize, T: PairTerm<D>, R: PairSum<D, T> + Shared<D>> LaneItem<R>
-    for HalfPairItems<'_, D, T>
+impl<const D: usize, T: PairTerm<D>, R: PairSum<D, T> + Shared<D>, S: Separations<D>> LaneItem<R>
+    for HalfPairItems<'_, D, T, S>
 {
     #[inline(always)]
     fn add(&self, k: usize, sum: &mut R) {
         let j = self.indices[k] as usize;
+        let (offset, distance_squared) = self.separations.at(k, j);
         let pair = Pair {
             i: self.i,
             j,
-            offset: self.offsets[k],
-            distance_squared: self.squared[k],
+            offset,
+            distance_squared,
             gradient_factor: self.gradient_factors[k],
             velocity_difference: self.velocity_i - self.velocity[j],
             mass_j: self.mass[j],
