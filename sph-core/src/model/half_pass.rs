@@ -15,9 +15,11 @@
 //! force pass replays them, recomputing only rᵢⱼ and r² (a subtraction, from the same
 //! operands: the same bits). The record costs the density pass next to nothing and takes the
 //! compaction and the kernel evaluations off the force pass (≈ 10 % of a 2D step). The replay
-//! recomputes rᵢⱼ and r² inside the pair loop, at each pair, rather than into a buffer the
-//! loop then reads back (three stores and three loads fewer per pair in 2D: the force pass's
-//! pair loop is bound by its loads and stores, not its arithmetic).
+//! recomputes rᵢⱼ and r² in 2D inside the pair loop, at each pair, rather than into a buffer
+//! the loop then reads back (three stores and three loads fewer per pair: the force pass's
+//! pair loop is bound by its loads and stores, not its arithmetic; ≈ 8 % off the 2D replay).
+//! In 3D the buffer is faster (measured: recomputing there made the replay ≈ 8 % slower), so
+//! 3D keeps it.
 
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -346,6 +348,7 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                     first += count;
                 }
             } else {
+                let mut hits = hit_buffers.lock();
                 debug_assert_eq!(
                     counts.len(),
                     block_rows.len(),
@@ -355,7 +358,15 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                 for (i, &count) in block_rows.zip(counts.iter()) {
                     let last = first + count as usize;
                     let (indices, mapped) = (&index[first..last], &mapped[first..last]);
-                    let sum: R = recomputed_pair_sum(inputs, fields, shared, i, indices, mapped);
+                    let sum: R = if D == 2 {
+                        recomputed_pair_sum(inputs, fields, shared, i, indices, mapped)
+                    } else {
+                        let row =
+                            inputs
+                                .list
+                                .recorded_hits(i, (indices, mapped), positions, &mut hits);
+                        pair_sum(inputs, fields, shared, i, row)
+                    };
                     sum.add_to(shared, i, T::CHANGES_ENERGY);
                     first = last;
                 }

@@ -366,6 +366,43 @@ impl<const D: usize> NeighborList<D> {
         )
     }
 
+    /// Hits an earlier pass at the same positions found (`indices`, each within the support,
+    /// ascending) and mapped (`mapped`) as a row's hits: only the separations and squared
+    /// distances are recomputed (into `hits`, ahead of the pair loop), by the compaction's own
+    /// [`NeighborList::separation`], so they are the same bit for bit.
+    #[inline(always)]
+    pub(crate) fn recorded_hits<'a>(
+        &self,
+        i: usize,
+        (indices, mapped): (&'a [u32], &'a [f64]),
+        positions: &[Vector<D>],
+        hits: &'a mut HitBuffer<D>,
+    ) -> RowHits<'a, D> {
+        let count = indices.len();
+        hits.reserve(count);
+        let position = positions[i];
+        let offsets = &mut hits.offset[..count];
+        let squared = &mut hits.distance_squared[..count];
+        let fold = self.needs_fold(&position);
+        for ((&j, offset), squared) in indices
+            .iter()
+            .zip(offsets.iter_mut())
+            .zip(squared.iter_mut())
+        {
+            let other = positions[j as usize];
+            (*offset, *squared) = if fold {
+                self.separation::<true>(position, other)
+            } else {
+                self.separation::<false>(position, other)
+            };
+            debug_assert!(
+                *squared < self.support_radius * self.support_radius,
+                "replayed hits of other positions"
+            );
+        }
+        (indices, offsets, squared, mapped)
+    }
+
     /// rᵢⱼ = `position` − `other` (folded to the minimum image if `FOLD`) and its square: the
     /// one computation of the compaction and of the replay, so a replay has the compaction's
     /// bits.

@@ -50,7 +50,39 @@ fn channel(seed: u64) -> (Particles<2>, Domain<2>) {
     (particles, domain)
 }
 
-fn model(domain: Domain<2>, density_method: DensityMethod) -> Model<2, WendlandC2<2>, Terms> {
+/// Fluid on a jittered 10³ lattice filling a box periodic along every axis.
+fn periodic_cube(seed: u64) -> (Particles<3>, Domain<3>) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let spacing = 0.01;
+    let mut particles = Particles::<3>::new();
+    for x in 0..10 {
+        for y in 0..10 {
+            for z in 0..10 {
+                let mut position = Vector::<3>::new(x as f64, y as f64, z as f64);
+                position = (position.add_scalar(0.5)
+                    + Vector::<3>::from_fn(|_, _| rng.random_range(-0.1..0.1)))
+                    * spacing;
+                let velocity = Vector::<3>::from_fn(|_, _| rng.random_range(-0.01..0.01));
+                let density = 1000.0 * rng.random_range(0.99..1.01);
+                particles.push(position, velocity, density, 1e-3, ParticleKind::Fluid);
+            }
+        }
+    }
+    let domain = Domain {
+        lower: Vector::<3>::zeros(),
+        upper: Vector::<3>::from_element(0.1),
+        periodic: [true; 3],
+    };
+    for position in &mut particles.position {
+        domain.wrap(position);
+    }
+    (particles, domain)
+}
+
+fn model<const D: usize>(
+    domain: Domain<D>,
+    density_method: DensityMethod,
+) -> Model<D, WendlandC2<D>, Terms> {
     let settings = ModelSettings {
         equation_of_state: EquationOfState::Tait(Tait {
             reference_density: 1000.0,
@@ -58,8 +90,13 @@ fn model(domain: Domain<2>, density_method: DensityMethod) -> Model<2, WendlandC
         }),
         density_method,
         wall_treatment: WallTreatment::Adami,
-        body_force: Vector::<2>::new(1.0, -9.81),
-        wall_acceleration: Vector::<2>::zeros(),
+        // Along the first axis and against the last: (1, -9.81) in 2D, (1, 0, -9.81) in 3D.
+        body_force: Vector::<D>::from_fn(|a, _| match a {
+            0 => 1.0,
+            a if a + 1 == D => -9.81,
+            _ => 0.0,
+        }),
+        wall_acceleration: Vector::<D>::zeros(),
         heat_capacity: 1.0,
         density_floor: None,
     };
@@ -71,7 +108,7 @@ fn model(domain: Domain<2>, density_method: DensityMethod) -> Model<2, WendlandC
             regularisation: 0.01,
         },
     );
-    Model::new(WendlandC2::<2>::new(0.013), terms, settings, domain).unwrap()
+    Model::new(WendlandC2::<D>::new(0.013), terms, settings, domain).unwrap()
 }
 
 fn bits(rates: &[ParticleRate<2>]) -> Vec<[u64; 4]> {
@@ -176,21 +213,31 @@ fn a_restored_neighbour_list_gives_bitwise_the_rates_of_the_list_it_was_taken_fr
     assert_eq!(bits(&kept), bits(&restored));
 }
 
+/// The force pass's rates as it replays the density pass's pairs, then as it searches them
+/// (the replay flag is taken by the first call), checking that `replays` counts the first.
+fn replayed_and_searched<const D: usize>(
+    model: &mut Model<D, WendlandC2<D>, Terms>,
+    particles: &Particles<D>,
+    replays: u64,
+) -> (Vec<ParticleRate<D>>, Vec<ParticleRate<D>>) {
+    let mut density_rates = Vec::new();
+    model.density_rates(view(particles), &mut density_rates);
+    let mut replayed = Vec::new();
+    model.rates_at_same_positions(view(particles), &mut replayed);
+    assert_eq!(model.replays, replays, "the force pass replayed");
+    let mut searched = Vec::new();
+    model.rates_at_same_positions(view(particles), &mut searched);
+    assert_eq!(model.replays, replays, "the second force pass searched");
+    (replayed, searched)
+}
+
 #[test]
 fn the_force_pass_replaying_the_density_pass_pairs_gives_the_bits_of_one_that_searches() {
     let (start, domain) = channel(7);
     let mut particles = start.clone();
     let mut model = model(domain, DensityMethod::Continuity);
     for round in 0..3 {
-        let mut density_rates = Vec::new();
-        model.density_rates(view(&particles), &mut density_rates);
-        let mut replayed = Vec::new();
-        model.rates_at_same_positions(view(&particles), &mut replayed);
-        assert_eq!(model.replays, round + 1, "the force pass replayed");
-        // The flag is taken: the same call now searches the half list itself.
-        let mut searched = Vec::new();
-        model.rates_at_same_positions(view(&particles), &mut searched);
-        assert_eq!(model.replays, round + 1, "the second force pass searched");
+        let (replayed, searched) = replayed_and_searched(&mut model, &particles, round + 1);
         assert_eq!(bits(&replayed), bits(&searched), "round {round}");
         // Within half the skin of the start, some particles across the periodic face.
         particles = start.clone();
@@ -201,6 +248,43 @@ fn the_force_pass_replaying_the_density_pass_pairs_gives_the_bits_of_one_that_se
         model.neighbour_list_builds(),
         1,
         "one list, three position sets"
+    );
+}
+
+#[test]
+fn in_3d_the_force_pass_replaying_the_density_pass_pairs_gives_the_bits_of_one_that_searches() {
+    // 3D replays through a buffer of separations, 2D recomputes them in the pair loop.
+    let (start, domain) = periodic_cube(3);
+    let mut model = model(domain, DensityMethod::Continuity);
+    let bits = |rates: &[ParticleRate<3>]| -> Vec<[u64; 5]> {
+        rates
+            .iter()
+            .map(|rate| {
+                let a = rate.acceleration;
+                [a[0], a[1], a[2], rate.density_rate, rate.energy_rate].map(f64::to_bits)
+            })
+            .collect()
+    };
+    let mut particles = start.clone();
+    for round in 0..2 {
+        let (replayed, searched) = replayed_and_searched(&mut model, &particles, round + 1);
+        assert!(
+            replayed.iter().any(|rate| rate.acceleration.norm() > 0.0),
+            "the pairs interact"
+        );
+        assert_eq!(bits(&replayed), bits(&searched), "round {round}");
+        particles = start.clone();
+        let mut rng = ChaCha8Rng::seed_from_u64(20 + round);
+        let half_skin = 0.5 * model.neighbour_list_skin();
+        for position in &mut particles.position {
+            *position += Vector::<3>::from_fn(|_, _| rng.random_range(-0.5..0.5)) * half_skin;
+            domain.wrap(position);
+        }
+    }
+    assert_eq!(
+        model.neighbour_list_builds(),
+        1,
+        "one list, two position sets"
     );
 }
 
