@@ -11,6 +11,9 @@
 //! both passes: twice the directed pairs). `reference-force/1t` is the yardstick: the force
 //! pass's pair loop written by hand over plain arrays, with the pairs found beforehand
 //! (`common::reference`); it is checked against the engine's force pass before it is timed.
+//! `reference-density/1t` is the density pass's: continuity written by hand, finding its hits
+//! among candidates within the support + the engine's skin as the engine's density pass does
+//! (`density/new-positions` is the engine's counterpart); checked against the engine too.
 
 mod common;
 
@@ -84,6 +87,30 @@ fn bench_passes<const D: usize>(c: &mut Criterion, label: &str, target: usize) {
     );
     group.throughput(Throughput::Elements(pairs));
     group.bench_function("reference-force/1t", |b| b.iter(|| reference.force_loop()));
+    let skin = scene.model.neighbour_list_skin();
+    let mut density = common::reference::ReferenceDensity::new(&scene, skin);
+    assert_eq!(
+        density.density_loop(),
+        pairs,
+        "the reference density loop finds the engine's pairs"
+    );
+    let mut density_rates = Vec::new();
+    scene
+        .model
+        .density_rates(view(&scene.particles), &mut density_rates);
+    let difference = density.relative_difference(&density_rates);
+    assert!(
+        difference < 1e-12,
+        "the reference density loop differs from the engine's density pass by {difference:e} of the largest rate"
+    );
+    eprintln!(
+        "passes/{label}: reference-density has {} candidate pairs i < j (support + skin {skin:e} m) for {} interacting",
+        density.candidate_pairs(),
+        pairs / 2
+    );
+    group.bench_function("reference-density/1t", |b| {
+        b.iter(|| density.density_loop())
+    });
     group.finish();
 }
 

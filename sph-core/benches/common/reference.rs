@@ -67,53 +67,11 @@ impl<const D: usize> ReferencePairs<D> {
             .map(|(&rho, &e)| eos.pressure(rho, e) / (rho * rho))
             .collect();
         let inverse_density = particles.density.iter().map(|&rho| 1.0 / rho).collect();
-        // Cells of at least the support per axis; partners from the 3^D cells around.
-        let cells = ((length / support).floor() as usize).max(3);
-        let cell_of = |x: &[f64; D]| -> [usize; D] {
-            std::array::from_fn(|a| {
-                (((x[a] - domain.lower[a]) / length * cells as f64) as usize).min(cells - 1)
-            })
-        };
-        let flat = |c: [usize; D]| c.iter().fold(0, |k, &c| k * cells + c);
-        let mut members = vec![Vec::new(); cells.pow(D as u32)];
-        for (p, x) in position.iter().enumerate() {
-            members[flat(cell_of(x))].push(p as u32);
-        }
-        let minimum_image = |d: f64| d - length * (d / length).round();
-        let (mut start, mut partner, mut gradient_factor, mut fold) =
-            (vec![0], Vec::new(), Vec::new(), Vec::new());
-        let mut row = Vec::new();
-        for i in 0..n {
-            let home = cell_of(&position[i]);
-            row.clear();
-            let mut across = false;
-            for stencil in 0..3usize.pow(D as u32) {
-                let mut cell = [0; D];
-                let mut rest = stencil;
-                for a in 0..D {
-                    cell[a] = (home[a] + cells + rest % 3 - 1) % cells;
-                    rest /= 3;
-                }
-                for &j in &members[flat(cell)] {
-                    let j = j as usize;
-                    if j <= i {
-                        continue;
-                    }
-                    let plain: [f64; D] = std::array::from_fn(|a| position[i][a] - position[j][a]);
-                    let offset: [f64; D] = std::array::from_fn(|a| minimum_image(plain[a]));
-                    let squared: f64 = offset.iter().map(|d| d * d).sum();
-                    if squared < support * support {
-                        across |= plain != offset;
-                        row.push((j as u32, kernel.gradient_factor(squared.sqrt())));
-                    }
-                }
-            }
-            row.sort_by_key(|&(j, _)| j);
-            partner.extend(row.iter().map(|&(j, _)| j));
-            gradient_factor.extend(row.iter().map(|&(_, f)| f));
-            start.push(partner.len());
-            fold.push(across);
-        }
+        let found = pairs_within(&position, domain, support, |squared| {
+            kernel.gradient_factor(squared.sqrt())
+        });
+        let (start, partner, gradient_factor, fold) =
+            (found.start, found.partner, found.mapped, found.fold);
         let viscosity = morris();
         Self {
             position,
@@ -200,6 +158,205 @@ impl<const D: usize> ReferencePairs<D> {
                 difference = difference.max((reference[a] - rate.acceleration[a]).abs());
             }
         }
+        difference / largest
+    }
+}
+
+/// The pairs i < j within `radius` of each other (minimum image across the periodic faces),
+/// by row i, partners ascending, each with `map(r²)`; `fold[i]` when a partner of row i lies
+/// across a periodic face. A plain cell search, independent of the engine's.
+pub struct FoundPairs {
+    pub start: Vec<usize>,
+    pub partner: Vec<u32>,
+    pub mapped: Vec<f64>,
+    pub fold: Vec<bool>,
+}
+
+pub fn pairs_within<const D: usize>(
+    position: &[[f64; D]],
+    domain: &sph_core::neighbor_grid::Domain<D>,
+    radius: f64,
+    map: impl Fn(f64) -> f64,
+) -> FoundPairs {
+    let n = position.len();
+    let length = domain.upper[0] - domain.lower[0];
+    // Cells of at least the radius per axis; partners from the 3^D cells around.
+    let cells = ((length / radius).floor() as usize).max(3);
+    let cell_of = |x: &[f64; D]| -> [usize; D] {
+        std::array::from_fn(|a| {
+            (((x[a] - domain.lower[a]) / length * cells as f64) as usize).min(cells - 1)
+        })
+    };
+    let flat = |c: [usize; D]| c.iter().fold(0, |k, &c| k * cells + c);
+    let mut members = vec![Vec::new(); cells.pow(D as u32)];
+    for (p, x) in position.iter().enumerate() {
+        members[flat(cell_of(x))].push(p as u32);
+    }
+    let minimum_image = |d: f64| d - length * (d / length).round();
+    let mut found = FoundPairs {
+        start: vec![0],
+        partner: Vec::new(),
+        mapped: Vec::new(),
+        fold: Vec::new(),
+    };
+    let mut row = Vec::new();
+    for i in 0..n {
+        let home = cell_of(&position[i]);
+        row.clear();
+        let mut across = false;
+        for stencil in 0..3usize.pow(D as u32) {
+            let mut cell = [0; D];
+            let mut rest = stencil;
+            for a in 0..D {
+                cell[a] = (home[a] + cells + rest % 3 - 1) % cells;
+                rest /= 3;
+            }
+            for &j in &members[flat(cell)] {
+                let j = j as usize;
+                if j <= i {
+                    continue;
+                }
+                let plain: [f64; D] = std::array::from_fn(|a| position[i][a] - position[j][a]);
+                let offset: [f64; D] = std::array::from_fn(|a| minimum_image(plain[a]));
+                let squared: f64 = offset.iter().map(|d| d * d).sum();
+                if squared < radius * radius {
+                    across |= plain != offset;
+                    row.push((j as u32, map(squared)));
+                }
+            }
+        }
+        row.sort_by_key(|&(j, _)| j);
+        found.partner.extend(row.iter().map(|&(j, _)| j));
+        found.mapped.extend(row.iter().map(|&(_, f)| f));
+        found.start.push(found.partner.len());
+        found.fold.push(across);
+    }
+    found
+}
+
+/// A hand-written density pass, the yardstick of the engine's: continuity over a half list of
+/// candidates (the pairs within support + the engine's skin, found by [`pairs_within`]), each
+/// row's candidates within the support compacted without a branch, their kernel gradient
+/// factors computed in a loop of their own (one √ each), then the pair loop: the i half in
+/// four lanes, the j half scattered. The work per candidate and per hit is the engine's
+/// density pass's (`density/new-positions`: it too finds its hits among the candidates), over
+/// plain arrays, with no term tuple, colouring or atomics.
+pub struct ReferenceDensity<const D: usize> {
+    position: Vec<[f64; D]>,
+    velocity: Vec<[f64; D]>,
+    mass: Vec<f64>,
+    candidates: FoundPairs,
+    kernel: WendlandC2<D>,
+    length: f64,
+    /// Scratch of one row: the hits' indices, separations, squared distances, factors.
+    index: Vec<u32>,
+    offset: Vec<[f64; D]>,
+    squared: Vec<f64>,
+    factor: Vec<f64>,
+    /// The output: dρ/dt.
+    pub density_rate: Vec<f64>,
+}
+
+impl<const D: usize> ReferenceDensity<D> {
+    /// The candidates of the box's current state within the support + `skin`.
+    pub fn new(scene: &BoxScene<D, StandardTerms>, skin: f64) -> Self {
+        let particles = &scene.particles;
+        let kernel = WendlandC2::<D>::new(H_OVER_DX * SPACING);
+        let domain = scene.model.domain();
+        let position: Vec<[f64; D]> = particles
+            .position
+            .iter()
+            .map(|x| std::array::from_fn(|a| x[a]))
+            .collect();
+        let candidates = pairs_within(&position, domain, kernel.support_radius() + skin, |_| 0.0);
+        let widest = (0..position.len())
+            .map(|i| candidates.start[i + 1] - candidates.start[i])
+            .max()
+            .unwrap_or(0);
+        Self {
+            velocity: particles
+                .velocity
+                .iter()
+                .map(|v| std::array::from_fn(|a| v[a]))
+                .collect(),
+            mass: particles.mass.clone(),
+            length: domain.upper[0] - domain.lower[0],
+            density_rate: vec![0.0; position.len()],
+            position,
+            candidates,
+            kernel,
+            index: vec![0; widest],
+            offset: vec![[0.0; D]; widest],
+            squared: vec![0.0; widest],
+            factor: vec![0.0; widest],
+        }
+    }
+
+    /// Candidate pairs i < j.
+    pub fn candidate_pairs(&self) -> usize {
+        self.candidates.partner.len()
+    }
+
+    /// The density loop: afterwards `density_rate` holds Σⱼ mⱼ vᵢⱼ·∇ᵢWᵢⱼ; returns the
+    /// directed pairs it found within the support.
+    #[inline(never)]
+    pub fn density_loop(&mut self) -> u64 {
+        let n = self.position.len();
+        let (x, v, m) = (&self.position[..n], &self.velocity[..n], &self.mass[..n]);
+        let rate = &mut self.density_rate[..n];
+        let (length, kernel) = (self.length, self.kernel);
+        let support_squared = kernel.support_radius() * kernel.support_radius();
+        rate.fill(0.0);
+        let mut hits = 0;
+        for i in 0..n {
+            let candidates =
+                &self.candidates.partner[self.candidates.start[i]..self.candidates.start[i + 1]];
+            let fold = self.candidates.fold[i];
+            let (xi, vi, mi) = (x[i], v[i], m[i]);
+            let width = candidates.len();
+            let (index, offset) = (&mut self.index[..width], &mut self.offset[..width]);
+            let (squared, factor) = (&mut self.squared[..width], &mut self.factor[..width]);
+            let mut count = 0;
+            for &j in candidates {
+                let mut separation: [f64; D] = std::array::from_fn(|a| xi[a] - x[j as usize][a]);
+                if fold {
+                    for d in &mut separation {
+                        *d -= length * (*d / length).round();
+                    }
+                }
+                let r2: f64 = separation.iter().map(|d| d * d).sum();
+                index[count] = j;
+                offset[count] = separation;
+                squared[count] = r2;
+                count += (r2 < support_squared) as usize;
+            }
+            for (f, r2) in factor[..count].iter_mut().zip(&squared[..count]) {
+                *f = kernel.gradient_factor(r2.sqrt());
+            }
+            let mut lanes = [0.0; 4];
+            for k in 0..count {
+                let j = index[k] as usize;
+                let projection: f64 = factor[k]
+                    * (0..D)
+                        .map(|a| (vi[a] - v[j][a]) * offset[k][a])
+                        .sum::<f64>();
+                lanes[k % 4] += m[j] * projection;
+                rate[j] += mi * projection;
+            }
+            rate[i] += (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
+            hits += count as u64;
+        }
+        2 * hits
+    }
+
+    /// The largest difference from the engine's density rates, relative to the largest.
+    pub fn relative_difference(&self, rates: &[f64]) -> f64 {
+        let largest = rates.iter().fold(0.0f64, |l, r| l.max(r.abs()));
+        let difference = self
+            .density_rate
+            .iter()
+            .zip(rates)
+            .fold(0.0f64, |d, (a, b)| d.max((a - b).abs()));
         difference / largest
     }
 }
