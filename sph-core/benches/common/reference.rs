@@ -46,16 +46,8 @@ impl<const D: usize> ReferencePairs<D> {
         let support = kernel.support_radius();
         let domain = scene.model.domain();
         let length = domain.upper[0] - domain.lower[0];
-        let position: Vec<[f64; D]> = particles
-            .position
-            .iter()
-            .map(|x| std::array::from_fn(|a| x[a]))
-            .collect();
-        let velocity: Vec<[f64; D]> = particles
-            .velocity
-            .iter()
-            .map(|v| std::array::from_fn(|a| v[a]))
-            .collect();
+        let position = arrays(&particles.position);
+        let velocity = arrays(&particles.velocity);
         let eos = EquationOfState::Tait(Tait {
             reference_density: DENSITY,
             sound_speed: SOUND_SPEED,
@@ -121,9 +113,7 @@ impl<const D: usize> ReferencePairs<D> {
                 let j = j as usize;
                 let mut offset: [f64; D] = std::array::from_fn(|a| xi[a] - x[j][a]);
                 if fold {
-                    for d in &mut offset {
-                        *d -= length * (*d / length).round();
-                    }
+                    offset = offset.map(|d| minimum_image(d, length));
                 }
                 let squared: f64 = offset.iter().map(|d| d * d).sum();
                 let lane = &mut lanes[k % 4];
@@ -162,6 +152,20 @@ impl<const D: usize> ReferencePairs<D> {
     }
 }
 
+/// The `D` components of each vector as a plain array.
+fn arrays<const D: usize>(vectors: &[sph_core::Vector<D>]) -> Vec<[f64; D]> {
+    vectors
+        .iter()
+        .map(|x| std::array::from_fn(|a| x[a]))
+        .collect()
+}
+
+/// `d` folded to the minimum image in a periodic box of side `length`.
+#[inline(always)]
+fn minimum_image(d: f64, length: f64) -> f64 {
+    d - length * (d / length).round()
+}
+
 /// The pairs i < j within `radius` of each other (minimum image across the periodic faces),
 /// by row i, partners ascending, each with `map(r²)`; `fold[i]` when a partner of row i lies
 /// across a periodic face. A plain cell search, independent of the engine's.
@@ -192,7 +196,6 @@ pub fn pairs_within<const D: usize>(
     for (p, x) in position.iter().enumerate() {
         members[flat(cell_of(x))].push(p as u32);
     }
-    let minimum_image = |d: f64| d - length * (d / length).round();
     let mut found = FoundPairs {
         start: vec![0],
         partner: Vec::new(),
@@ -217,7 +220,7 @@ pub fn pairs_within<const D: usize>(
                     continue;
                 }
                 let plain: [f64; D] = std::array::from_fn(|a| position[i][a] - position[j][a]);
-                let offset: [f64; D] = std::array::from_fn(|a| minimum_image(plain[a]));
+                let offset: [f64; D] = std::array::from_fn(|a| minimum_image(plain[a], length));
                 let squared: f64 = offset.iter().map(|d| d * d).sum();
                 if squared < radius * radius {
                     across |= plain != offset;
@@ -263,22 +266,14 @@ impl<const D: usize> ReferenceDensity<D> {
         let particles = &scene.particles;
         let kernel = WendlandC2::<D>::new(H_OVER_DX * SPACING);
         let domain = scene.model.domain();
-        let position: Vec<[f64; D]> = particles
-            .position
-            .iter()
-            .map(|x| std::array::from_fn(|a| x[a]))
-            .collect();
+        let position = arrays(&particles.position);
         let candidates = pairs_within(&position, domain, kernel.support_radius() + skin, |_| 0.0);
         let widest = (0..position.len())
             .map(|i| candidates.start[i + 1] - candidates.start[i])
             .max()
             .unwrap_or(0);
         Self {
-            velocity: particles
-                .velocity
-                .iter()
-                .map(|v| std::array::from_fn(|a| v[a]))
-                .collect(),
+            velocity: arrays(&particles.velocity),
             mass: particles.mass.clone(),
             length: domain.upper[0] - domain.lower[0],
             density_rate: vec![0.0; position.len()],
@@ -320,9 +315,7 @@ impl<const D: usize> ReferenceDensity<D> {
             for &j in candidates {
                 let mut separation: [f64; D] = std::array::from_fn(|a| xi[a] - x[j as usize][a]);
                 if fold {
-                    for d in &mut separation {
-                        *d -= length * (*d / length).round();
-                    }
+                    separation = separation.map(|d| minimum_image(d, length));
                 }
                 let r2: f64 = separation.iter().map(|d| d * d).sum();
                 index[count] = j;

@@ -382,7 +382,7 @@ fn pair_sum<const D: usize, K, T, R>(
     fields: FieldsView<'_, D>,
     shared: &SharedRates<D>,
     i: usize,
-    (indices, offsets, squared, gradient_factors): RowHits<'_, D>,
+    (indices, offsets, squared, factors): RowHits<'_, D>,
 ) -> R
 where
     K: Kernel<D>,
@@ -390,19 +390,11 @@ where
     R: PairSum<D, T> + Shared<D>,
 {
     let separations = Stored { offsets, squared };
-    pair_sum_with(
-        inputs,
-        fields,
-        shared,
-        i,
-        indices,
-        gradient_factors,
-        separations,
-    )
+    pair_sum_with(inputs, fields, shared, i, indices, factors, separations)
 }
 
-/// [`pair_sum_with`] over hits `indices` (with their kernel gradient factors
-/// `gradient_factors`), the separations recomputed from the positions at each pair.
+/// [`pair_sum_with`] over hits `indices` (with their kernel gradient factors `factors`), the
+/// separations recomputed from the positions at each pair.
 #[inline(always)]
 fn recomputed_pair_sum<const D: usize, K, T, R>(
     inputs: &PassInputs<'_, D, K, T>,
@@ -410,7 +402,7 @@ fn recomputed_pair_sum<const D: usize, K, T, R>(
     shared: &SharedRates<D>,
     i: usize,
     indices: &[u32],
-    gradient_factors: &[f64],
+    factors: &[f64],
 ) -> R
 where
     K: Kernel<D>,
@@ -418,37 +410,12 @@ where
     R: PairSum<D, T> + Shared<D>,
 {
     let (list, positions) = (inputs.list, inputs.state.position);
-    let position = positions[i];
-    if list.needs_fold(&position) {
-        let separations = Recomputed::<D, true> {
-            list,
-            position,
-            positions,
-        };
-        pair_sum_with(
-            inputs,
-            fields,
-            shared,
-            i,
-            indices,
-            gradient_factors,
-            separations,
-        )
+    if list.needs_fold(&positions[i]) {
+        let separations = Recomputed::<D, true>::new(list, positions, i);
+        pair_sum_with(inputs, fields, shared, i, indices, factors, separations)
     } else {
-        let separations = Recomputed::<D, false> {
-            list,
-            position,
-            positions,
-        };
-        pair_sum_with(
-            inputs,
-            fields,
-            shared,
-            i,
-            indices,
-            gradient_factors,
-            separations,
-        )
+        let separations = Recomputed::<D, false>::new(list, positions, i);
+        pair_sum_with(inputs, fields, shared, i, indices, factors, separations)
     }
 }
 
@@ -519,6 +486,18 @@ struct Recomputed<'a, const D: usize, const FOLD: bool> {
     list: &'a NeighborList<D>,
     position: Vector<D>,
     positions: &'a [Vector<D>],
+}
+
+impl<'a, const D: usize, const FOLD: bool> Recomputed<'a, D, FOLD> {
+    /// Row i's separations: rᵢⱼ = `positions[i]` − `positions[j]`.
+    #[inline(always)]
+    fn new(list: &'a NeighborList<D>, positions: &'a [Vector<D>], i: usize) -> Self {
+        Self {
+            list,
+            position: positions[i],
+            positions,
+        }
+    }
 }
 
 impl<const D: usize, const FOLD: bool> Separations<D> for Recomputed<'_, D, FOLD> {
