@@ -24,15 +24,20 @@ pub fn write_atomic(path: &Path, contents: impl AsRef<[u8]>) -> Result<()> {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let serial = COUNTER.fetch_add(1, Ordering::Relaxed);
     let temporary = folder.join(format!(".{file_name}.{}.{serial}.tmp", std::process::id()));
-    {
+    let written = (|| -> Result<()> {
         let mut file = std::fs::File::create(&temporary)
             .with_context(|| format!("creating {}", temporary.display()))?;
         file.write_all(contents.as_ref())
             .with_context(|| format!("writing {}", temporary.display()))?;
         file.sync_all()
             .with_context(|| format!("flushing {}", temporary.display()))?;
+        std::fs::rename(&temporary, path)
+            .with_context(|| format!("renaming {} to {}", temporary.display(), path.display()))
+    })();
+    if written.is_err() {
+        // A full disk or a vanished folder: leave no half-written temporary behind.
+        let _ = std::fs::remove_file(&temporary);
     }
-    std::fs::rename(&temporary, path)
-        .with_context(|| format!("renaming {} to {}", temporary.display(), path.display()))?;
+    written?;
     Ok(())
 }

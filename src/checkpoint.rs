@@ -1,15 +1,18 @@
 //! Checkpoints of a scene run (`checkpoint.json` in the run folder): the scene text, the
 //! particle state, the state the integrator's cached rates were evaluated at, and what was
 //! measured so far, so `sph resume DIR` continues to the same result as an uninterrupted run.
-//! Floats are written in shortest round-trip form and read back exactly.
+//! Floats are written in shortest round-trip form and read back exactly. A checkpoint carries
+//! a digest of its own text and the token of the run that wrote it: an edited or foreign
+//! checkpoint is refused, not taken as it is.
 
 use serde::{Deserialize, Serialize};
 use sph_core::ParticleKind;
 
 use crate::run_summary::CheckSummary;
+use crate::usage_error::UsageError;
 
 /// The checkpoint format tag.
-pub const CHECKPOINT_FORMAT: &str = "sph-checkpoint/1";
+pub const CHECKPOINT_FORMAT: &str = "sph-checkpoint/2";
 /// File name of the checkpoint in a run folder.
 pub const CHECKPOINT_FILE: &str = "checkpoint.json";
 
@@ -91,4 +94,61 @@ pub struct Checkpoint {
     pub heads: Vec<f64>,
     /// Drainage particle count conserved so far.
     pub conserved: bool,
+    /// The token of the run that wrote it (the run folder's summary carries the same).
+    pub run_id: String,
+    /// FNV-1a 64 of the checkpoint's JSON written with an empty digest, in hex.
+    pub digest: String,
+}
+
+/// FNV-1a, 64 bits: a digest that tells an edited or truncated checkpoint from the one the
+/// run wrote (not a defence against forgery).
+fn fnv1a(bytes: &[u8]) -> String {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for &byte in bytes {
+        hash ^= u64::from(byte);
+        hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{hash:016x}")
+}
+
+impl Checkpoint {
+    /// The checkpoint as JSON, with its digest.
+    pub fn to_json(&self) -> serde_json::Result<String> {
+        let mut stamped = self.clone();
+        stamped.digest = String::new();
+        stamped.digest = fnv1a(serde_json::to_string(&stamped)?.as_bytes());
+        Ok(serde_json::to_string(&stamped)? + "\n")
+    }
+
+    /// Reads a checkpoint written by [`Checkpoint::to_json`]: a file that does not parse, has
+    /// another format or does not match its digest is a usage error naming the file.
+    pub fn from_json(text: &str, path: &std::path::Path) -> Result<Self, UsageError> {
+        let refuse = |what: String| {
+            UsageError::new(
+                "checkpoint",
+                path.display(),
+                "a checkpoint.json as `sph run --checkpoint-every` or a stop wrote it",
+                format!("{what}; rerun from the start (`sph run … --force`) or restore the file"),
+            )
+        };
+        let checkpoint: Checkpoint = serde_json::from_str(text)
+            .map_err(|error| refuse(format!("it does not parse ({error})")))?;
+        if checkpoint.format != CHECKPOINT_FORMAT {
+            return Err(refuse(format!(
+                "its format is `{}`, this tool reads `{CHECKPOINT_FORMAT}`",
+                checkpoint.format
+            )));
+        }
+        let mut unstamped = checkpoint.clone();
+        unstamped.digest = String::new();
+        let digest = serde_json::to_string(&unstamped)
+            .map(|json| fnv1a(json.as_bytes()))
+            .unwrap_or_default();
+        if digest != checkpoint.digest {
+            return Err(refuse(
+                "it was changed after it was written (its digest does not match)".to_string(),
+            ));
+        }
+        Ok(checkpoint)
+    }
 }

@@ -2,6 +2,8 @@
 //! convergence / speed-against-error study, score another solver's profile, and write the
 //! validation report. Bad input exits with code 2 and writes nothing.
 
+#[macro_use]
+mod standard_output;
 mod atomic_write;
 mod built_in_case;
 mod checkpoint;
@@ -11,7 +13,9 @@ mod machine_info;
 mod overrides;
 mod profiles_csv;
 mod progress;
+mod run_estimate;
 mod run_folder;
+mod run_folder_claim;
 mod run_spec;
 mod run_summary;
 mod scene;
@@ -54,6 +58,12 @@ enum Command {
 pub const EXIT_RUN_FAILED: u8 = 1;
 /// Exit code of bad input (nothing is written).
 pub const EXIT_USAGE: u8 = 2;
+/// Exit code of a run aborted by a second stop request (nothing more written; the last
+/// checkpoint, if any, stays).
+pub const EXIT_ABORTED: u8 = 3;
+/// Exit code of a run stopped cleanly (Ctrl-C, SIGTERM, SIGHUP or `--stop-after`): summary,
+/// profiles so far and checkpoint written; `sph resume` continues it.
+pub const EXIT_INTERRUPTED: u8 = 130;
 
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {

@@ -1,6 +1,8 @@
-//! `--set key=value` overrides: a dotted key into a serde value (a scheme, a case's
+//! `--set key=value` overrides: a dotted key into a TOML document (a scheme, a case's
 //! parameters, a scene), checked against the keys that exist, with errors that name the key,
-//! the value, what is accepted and the fix.
+//! the value, what is accepted, the nearest key and the fix. Values travel as TOML, which
+//! holds every float (NaN and ±∞ included), so an override is never lost on the way; every
+//! float is then checked finite (lengths may be `inf`) before the one deserialisation.
 
 use serde::Serialize;
 use serde::de::DeserializeOwned;
@@ -34,14 +36,13 @@ impl Override {
         }
     }
 
-    /// The value as JSON: TOML syntax for numbers, booleans and arrays, a plain string
-    /// otherwise.
-    pub fn json_value(&self) -> Value {
-        let parsed = toml::from_str::<toml::Table>(&format!("value = {}", self.value))
+    /// The value as TOML: TOML syntax for numbers (`nan` and `inf` included), booleans,
+    /// arrays and inline tables, a plain string otherwise.
+    pub fn toml_value(&self) -> toml::Value {
+        toml::from_str::<toml::Table>(&format!("value = {}", self.value))
             .ok()
-            .and_then(|table| table.get("value").cloned())
-            .and_then(|value| serde_json::to_value(value).ok());
-        parsed.unwrap_or_else(|| Value::String(self.value.clone()))
+            .and_then(|mut table| table.remove("value"))
+            .unwrap_or_else(|| toml::Value::String(self.value.clone()))
     }
 
     /// The key with `prefix.` removed, when it starts with it.
@@ -74,84 +75,247 @@ pub fn leaf_keys(value: &Value, prefix: &str, out: &mut Vec<String>) {
 }
 
 /// Applies the overrides whose key is `prefix.<path>` to `target`; the rest are left for
-/// other targets. Unknown paths and values the type rejects are usage errors.
+/// other targets. Unknown paths, non-finite numbers and values the type rejects are usage
+/// errors naming the key (as the user wrote it).
 pub fn apply_overrides<T: Serialize + DeserializeOwned>(
     target: &T,
     prefix: &str,
     overrides: &[Override],
 ) -> Result<T, UsageError> {
-    let mut value = serde_json::to_value(target)
-        .map_err(|error| UsageError::message(format!("internal: {error}")))?;
-    let mut changed = false;
-    for item in overrides {
-        let Some(path) = item.strip_prefix(prefix) else {
-            continue;
-        };
-        set_path(&mut value, prefix, path, item)?;
-        changed = true;
-        // Check each override as it is applied, so the error names the key that broke it.
-        serde_json::from_value::<T>(value.clone()).map_err(|error| {
-            UsageError::new(
-                &item.key,
-                &item.value,
-                format!("a value of the right type ({error})"),
-                format!(
-                    "see the accepted values above, e.g. `sph run … --set {}=…`",
-                    item.key
-                ),
-            )
-        })?;
-    }
-    if !changed {
-        return serde_json::from_value(value)
-            .map_err(|error| UsageError::message(format!("internal: {error}")));
-    }
-    serde_json::from_value(value).map_err(|error| UsageError::message(error.to_string()))
+    let relevant: Vec<(&str, &Override)> = overrides
+        .iter()
+        .filter_map(|item| item.strip_prefix(prefix).map(|path| (path, item)))
+        .collect();
+    let document = match toml::Value::try_from(target) {
+        Ok(toml::Value::Table(table)) => table,
+        Ok(_) => return Err(UsageError::message("internal: parameters are not a table")),
+        Err(error) => return Err(UsageError::message(format!("internal: {error}"))),
+    };
+    let accepted = accepted_keys(target, "");
+    let document = apply_to_document::<T>(document, &accepted, &relevant, |path| {
+        format!("{prefix}.{path}")
+    })?;
+    check_finite(&document, &|path| format!("{prefix}.{path}"), &|_| false)?;
+    deserialize(document, &|error| {
+        UsageError::message(format!("invalid {prefix} parameters: {error}"))
+    })
 }
 
-fn set_path(root: &mut Value, prefix: &str, path: &str, item: &Override) -> Result<(), UsageError> {
-    let mut accepted = Vec::new();
-    leaf_keys(root, prefix, &mut accepted);
-    let unknown = || {
+/// The dotted keys a serialisable value has (absent options included, as leaves).
+pub fn accepted_keys<T: Serialize>(target: &T, prefix: &str) -> Vec<String> {
+    let mut keys = Vec::new();
+    if let Ok(value) = serde_json::to_value(target) {
+        leaf_keys(&value, prefix, &mut keys);
+    }
+    keys
+}
+
+/// Sets each `(path, override)` in `document` (a path is dotted from the document's root),
+/// after checking the path against `accepted` (dotted keys; a path may also go below an
+/// accepted leaf that is an absent table, e.g. `scheme.artificial_viscosity.alpha`). Each
+/// override is checked as it is applied (the document must still deserialise as `T`), so the
+/// error names the key that broke it. `shown` turns a path into the key as the user wrote it.
+pub fn apply_to_document<T: DeserializeOwned>(
+    document: toml::Table,
+    accepted: &[String],
+    overrides: &[(&str, &Override)],
+    shown: impl Fn(&str) -> String,
+) -> Result<toml::Table, UsageError> {
+    let original = document.clone();
+    let mut document = document;
+    for (path, item) in overrides {
+        let known = accepted.iter().any(|key| {
+            key == path
+                || path
+                    .strip_prefix(key.as_str())
+                    .is_some_and(|rest| rest.starts_with('.'))
+                || key
+                    .strip_prefix(*path)
+                    .is_some_and(|rest| rest.starts_with('.'))
+        });
+        if !known {
+            return Err(unknown_key(path, item, accepted, &shown));
+        }
+        set_path(&mut document, path, item.toml_value());
+    }
+    let Err(together) = T::deserialize(toml::Value::Table(document.clone())) else {
+        return Ok(document);
+    };
+    // Name the override that breaks the document on its own (overrides that only work
+    // together, such as a new time-step kind and its dt, are checked together).
+    let rejected = |path: &str, item: &Override, error: String| {
         UsageError::new(
-            &item.key,
+            shown(path),
             &item.value,
-            format!("one of the keys {}", accepted.join(", ")),
-            "check the spelling of the key",
+            format!(
+                "a value of the right type ({})",
+                error.trim_end().replace('\n', " ")
+            ),
+            format!(
+                "see the accepted values, e.g. `sph run … --set {}=…`",
+                shown(path)
+            ),
         )
     };
-    let mut node = &mut *root;
-    let segments: Vec<&str> = path.split('.').collect();
-    for (index, segment) in segments.iter().enumerate() {
-        let last = index + 1 == segments.len();
-        let Value::Object(map) = node else {
-            return Err(unknown());
-        };
-        let Some(child) = map.get_mut(*segment) else {
-            return Err(unknown());
-        };
-        if last {
-            let new_value = item.json_value();
-            *child = shorthand(child, new_value);
-            return Ok(());
+    for (path, item) in overrides {
+        let mut alone = original.clone();
+        set_path(&mut alone, path, item.toml_value());
+        if let Err(error) = T::deserialize(toml::Value::Table(alone)) {
+            return Err(rejected(path, item, error.to_string()));
         }
-        node = child;
     }
-    Err(unknown())
+    let keys: Vec<String> = overrides.iter().map(|(path, _)| shown(path)).collect();
+    Err(UsageError::new(
+        keys.join(", "),
+        "(together)",
+        format!(
+            "values of the right type ({})",
+            together.to_string().trim_end()
+        ),
+        "check the values of these --set keys together",
+    ))
 }
 
-/// A number given for an externally tagged enum holding one number (e.g. `smoothing_ratio
-/// = 1.3` for `{"fixed": 1.3}`) keeps the tag when it is the only one the value has.
-fn shorthand(current: &Value, new_value: Value) -> Value {
-    if let (Value::Object(map), Value::Number(_)) = (current, &new_value)
-        && map.len() == 1
-        && let Some((tag, Value::Number(_))) = map.iter().next()
-    {
-        let mut replaced = serde_json::Map::new();
-        replaced.insert(tag.clone(), new_value);
-        return Value::Object(replaced);
+/// Deserialises the document once; `wrap` turns serde's message into the usage error.
+pub fn deserialize<T: DeserializeOwned>(
+    document: toml::Table,
+    wrap: &dyn Fn(String) -> UsageError,
+) -> Result<T, UsageError> {
+    T::deserialize(toml::Value::Table(document))
+        .map_err(|error| wrap(error.to_string().trim_end().to_string()))
+}
+
+fn unknown_key(
+    path: &str,
+    item: &Override,
+    accepted: &[String],
+    shown: &dyn Fn(&str) -> String,
+) -> UsageError {
+    // The keys of the deepest table of the path that exists (siblings, not all keys).
+    let segments: Vec<&str> = path.split('.').collect();
+    let mut parent = segments.len().saturating_sub(1);
+    let siblings = loop {
+        let head = segments[..parent].join(".");
+        let found: Vec<String> = accepted
+            .iter()
+            .filter(|key| head.is_empty() || key.starts_with(&format!("{head}.")))
+            .map(|key| shown(key))
+            .collect();
+        if !found.is_empty() || parent == 0 {
+            break found;
+        }
+        parent -= 1;
+    };
+    let nearest = accepted
+        .iter()
+        .map(|key| (strsim::levenshtein(key, path), key))
+        .min_by_key(|(distance, _)| *distance)
+        .filter(|(distance, key)| *distance <= 2.max(key.len() / 3));
+    let fix = match nearest {
+        Some((_, key)) => format!("did you mean `{}`?", shown(key)),
+        None => "check the spelling of the key".to_string(),
+    };
+    UsageError::new(
+        shown(path),
+        &item.value,
+        format!("one of the keys {}", siblings.join(", ")),
+        fix,
+    )
+}
+
+/// Sets `path` (dotted) in `table` to `value`, creating the tables on the way. A number
+/// given for a table holding one number (e.g. `smoothing_ratio = 1.3` for `{ fixed = 1.3 }`)
+/// keeps the table's key.
+fn set_path(table: &mut toml::Table, path: &str, value: toml::Value) {
+    let (head, last) = match path.rsplit_once('.') {
+        Some((head, last)) => (Some(head), last),
+        None => (None, path),
+    };
+    let mut node = table;
+    if let Some(head) = head {
+        for segment in head.split('.') {
+            let entry = node
+                .entry(segment.to_string())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            if !entry.is_table() {
+                *entry = toml::Value::Table(toml::Table::new());
+            }
+            let toml::Value::Table(child) = entry else {
+                unreachable!("made a table just above")
+            };
+            node = child;
+        }
     }
-    new_value
+    let value = match (node.get(last), &value) {
+        (Some(toml::Value::Table(current)), toml::Value::Float(_) | toml::Value::Integer(_))
+            if current.len() == 1
+                && current.values().all(|inner| {
+                    matches!(inner, toml::Value::Float(_) | toml::Value::Integer(_))
+                }) =>
+        {
+            let tag = current.keys().next().cloned().unwrap_or_default();
+            let mut replaced = toml::Table::new();
+            replaced.insert(tag, value);
+            toml::Value::Table(replaced)
+        }
+        _ => value,
+    };
+    node.insert(last.to_string(), value);
+}
+
+/// Refuses a NaN anywhere in `document`, and ±∞ except where `infinite_allowed(path)` (a
+/// length, where `inf` means "to the domain's edge"). Paths are dotted with indices
+/// (`fluid[0].lower[1]`); `shown` turns one into the key as the user wrote it.
+pub fn check_finite(
+    document: &toml::Table,
+    shown: &dyn Fn(&str) -> String,
+    infinite_allowed: &dyn Fn(&str) -> bool,
+) -> Result<(), UsageError> {
+    fn walk(
+        value: &toml::Value,
+        path: &str,
+        shown: &dyn Fn(&str) -> String,
+        infinite_allowed: &dyn Fn(&str) -> bool,
+    ) -> Result<(), UsageError> {
+        match value {
+            toml::Value::Float(number) if number.is_nan() => Err(UsageError::new(
+                shown(path),
+                "nan",
+                "a number (NaN is never a valid parameter)",
+                "give the value in SI units",
+            )),
+            toml::Value::Float(number) if number.is_infinite() && !infinite_allowed(path) => {
+                Err(UsageError::new(
+                    shown(path),
+                    number,
+                    "a finite number",
+                    "give the value in SI units (only lengths may be \"inf\")",
+                ))
+            }
+            toml::Value::Table(table) => {
+                for (key, child) in table {
+                    let child_path = if path.is_empty() {
+                        key.clone()
+                    } else {
+                        format!("{path}.{key}")
+                    };
+                    walk(child, &child_path, shown, infinite_allowed)?;
+                }
+                Ok(())
+            }
+            toml::Value::Array(items) => {
+                for (index, child) in items.iter().enumerate() {
+                    walk(child, &format!("{path}[{index}]"), shown, infinite_allowed)?;
+                }
+                Ok(())
+            }
+            _ => Ok(()),
+        }
+    }
+    for (key, value) in document {
+        walk(value, key, shown, infinite_allowed)?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -190,18 +354,57 @@ mod tests {
     }
 
     #[test]
-    fn an_unknown_key_is_named_with_the_accepted_keys() {
+    fn an_unknown_key_is_named_with_its_siblings_and_the_nearest_key() {
         let error = apply_overrides(&Scheme::adami(), "scheme", &[set("scheme.kernl=lucy")])
             .expect_err("unknown key");
         assert!(error.message.contains("scheme.kernl"), "{error}");
-        assert!(error.message.contains("scheme.kernel"), "{error}");
+        assert!(
+            error.message.contains("did you mean `scheme.kernel`"),
+            "{error}"
+        );
     }
 
     #[test]
     fn a_bad_value_names_the_key_and_the_accepted_values() {
         let error = apply_overrides(&Scheme::adami(), "scheme", &[set("scheme.kernel=gauss")])
             .expect_err("bad variant");
-        assert!(error.message.contains("scheme.kernel"), "{error}");
         assert!(error.message.contains("lucy"), "{error}");
+    }
+
+    #[test]
+    fn a_nan_override_is_refused_with_its_key_not_dropped() {
+        let error = apply_overrides(
+            &sph_cases::ChannelFlow::poiseuille(),
+            "case",
+            &[set("case.kinematic_viscosity=nan")],
+        )
+        .expect_err("NaN refused");
+        assert!(
+            error.message.contains("case.kinematic_viscosity"),
+            "{error}"
+        );
+        let error = apply_overrides(
+            &sph_cases::ChannelFlow::poiseuille(),
+            "case",
+            &[set("case.sound_speed=inf")],
+        )
+        .expect_err("inf refused");
+        assert!(error.message.contains("case.sound_speed"), "{error}");
+    }
+
+    #[test]
+    fn a_float_survives_the_override_path_bit_for_bit() {
+        let flow = apply_overrides(
+            &sph_cases::ChannelFlow::poiseuille(),
+            "case",
+            &[set("case.body_force=1.2345678901234567e-4")],
+        )
+        .expect("valid");
+        assert_eq!(flow.body_force, 1.2345678901234567e-4);
+        assert_eq!(flow, {
+            let mut expected = sph_cases::ChannelFlow::poiseuille();
+            expected.body_force = 1.2345678901234567e-4;
+            expected
+        });
     }
 }

@@ -65,42 +65,36 @@ impl RunSpec {
 
     /// Checks the input without running: names, keys, values and the case's own validation.
     pub fn check(&self) -> Result<()> {
+        self.prepare().map(|_| ()).map_err(Into::into)
+    }
+
+    /// Reads and checks everything the run needs before anything is written: a scene is read,
+    /// overridden, estimated and built once; a built-in case's parameters and scheme checked.
+    pub fn prepare(&self) -> Result<PreparedRun, UsageError> {
         if is_scene_path(&self.target) {
-            crate::scene::SceneRun::prepare(self)?;
-            return Ok(());
+            return Ok(PreparedRun::Scene(Box::new(
+                crate::scene::SceneRun::prepare(self)?,
+            )));
         }
-        let (case, _) = self.built_in()?;
-        case.validate(self.resolution.unwrap_or(case.info.default_resolution))?;
-        Ok(())
+        let (case, scheme) = self.built_in()?;
+        let resolution = self.resolution.unwrap_or(case.info.default_resolution);
+        case.validate(resolution)?;
+        crate::run_estimate::check_built_in(&self.target, resolution)?;
+        Ok(PreparedRun::BuiltIn {
+            case: Box::new(case),
+            scheme: Box::new(scheme),
+        })
     }
 
     /// Runs the spec (scene file or built-in case); `quiet` silences progress output.
     pub fn execute(&self, quiet: bool) -> Result<RunResult> {
-        self.execute_with(&crate::scene::RunControls {
-            quiet,
-            ..Default::default()
-        })
-    }
-
-    /// Runs the spec with scene run controls (snapshots, checkpoints); a built-in case takes
-    /// none of them.
-    pub fn execute_with(&self, controls: &crate::scene::RunControls) -> Result<RunResult> {
-        if is_scene_path(&self.target) {
-            return crate::scene::SceneRun::prepare(self)?.run(controls);
-        }
-        if !controls.snapshots.is_empty() || controls.checkpoint_every.is_some() {
-            return Err(UsageError::new(
-                "--snapshots / --checkpoint-every",
-                &self.target,
-                "a scene file (built-in cases run inside sph-cases, without hooks)",
-                format!(
-                    "run the scene file instead, e.g. `sph run scenes/{}.toml …`",
-                    self.target
-                ),
-            )
-            .into());
-        }
-        self.run_built_in()
+        self.prepare()?.execute(
+            self,
+            &crate::scene::RunControls {
+                quiet,
+                ..Default::default()
+            },
+        )
     }
 
     /// The scheme before `scheme.*` overrides: the preset asked for, else the case's
@@ -139,24 +133,93 @@ impl RunSpec {
         }
         Ok((case, scheme))
     }
+}
 
-    /// Checks the input and runs a built-in case. Input errors come back as [`UsageError`]
-    /// before anything runs or is written.
-    pub fn run_built_in(&self) -> Result<RunResult> {
-        let (case, scheme) = self.built_in()?;
-        let resolution = self.resolution.unwrap_or(case.info.default_resolution);
-        let run = case.run(resolution, &scheme)?;
-        let summary = RunSummary::from_case_run(
-            &run,
-            &self.target,
-            &self.scheme_label()?,
-            case.parameters(),
-            self.command_line(),
-        );
-        Ok(RunResult {
-            summary,
-            profiles: run.profiles,
-        })
+/// A run whose input has been checked, ready to execute.
+pub enum PreparedRun {
+    /// A scene file, read and built once.
+    Scene(Box<crate::scene::SceneRun>),
+    /// A built-in case with its scheme.
+    BuiltIn {
+        /// The case with its overrides.
+        case: Box<BuiltInCase>,
+        /// The scheme with its overrides.
+        scheme: Box<Scheme>,
+    },
+}
+
+impl PreparedRun {
+    /// Refuses run controls this run cannot honour: snapshot times outside (0, end time],
+    /// and any control on a built-in case (which runs inside `sph-cases`, without hooks).
+    pub fn check_controls(
+        &self,
+        spec: &RunSpec,
+        controls: &crate::scene::RunControls,
+    ) -> Result<(), UsageError> {
+        match self {
+            PreparedRun::Scene(run) => {
+                let end_time = run.scene.end_time;
+                if let Some(&bad) = controls
+                    .snapshots
+                    .iter()
+                    .find(|time| !(time.is_finite() && **time > 0.0 && **time <= end_time))
+                {
+                    return Err(UsageError::new(
+                        "--snapshots",
+                        bad,
+                        format!("times in (0, end_time = {end_time}] s"),
+                        "give snapshot times within the run, e.g. --snapshots 0.1,0.5",
+                    ));
+                }
+                Ok(())
+            }
+            PreparedRun::BuiltIn { .. } => {
+                let given = [
+                    ("--snapshots", !controls.snapshots.is_empty()),
+                    ("--checkpoint-every", controls.checkpoint_every.is_some()),
+                    ("--stop-after", controls.stop_after.is_some()),
+                ];
+                match given.iter().find(|(_, given)| *given) {
+                    Some((flag, _)) => Err(UsageError::new(
+                        flag,
+                        &spec.target,
+                        "a scene file (built-in cases run inside sph-cases, without hooks)",
+                        format!(
+                            "run the scene file instead, e.g. `sph run scenes/{}.toml …`",
+                            spec.target
+                        ),
+                    )),
+                    None => Ok(()),
+                }
+            }
+        }
+    }
+
+    /// Runs it.
+    pub fn execute(
+        &self,
+        spec: &RunSpec,
+        controls: &crate::scene::RunControls,
+    ) -> Result<RunResult> {
+        self.check_controls(spec, controls)?;
+        match self {
+            PreparedRun::Scene(run) => run.run(controls),
+            PreparedRun::BuiltIn { case, scheme } => {
+                let resolution = spec.resolution.unwrap_or(case.info.default_resolution);
+                let run = case.run(resolution, scheme)?;
+                let summary = RunSummary::from_case_run(
+                    &run,
+                    &spec.target,
+                    &spec.scheme_label()?,
+                    case.parameters(),
+                    spec.command_line(),
+                );
+                Ok(RunResult {
+                    summary,
+                    profiles: run.profiles,
+                })
+            }
+        }
     }
 }
 

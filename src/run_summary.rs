@@ -157,6 +157,14 @@ pub struct RunSummary {
     pub command: String,
     /// Version of the tool that wrote it.
     pub tool_version: String,
+    /// The run's token (empty for runs collected from older folders): its checkpoints carry
+    /// the same one, so `sph resume` can tell they belong together.
+    #[serde(default)]
+    pub run_id: String,
+    /// What the tool changed from what the scene wrote (a periodic length rounded to whole
+    /// spacings, …), one sentence each.
+    #[serde(default)]
+    pub adjustments: Vec<String>,
 }
 
 impl RunSummary {
@@ -217,6 +225,8 @@ impl RunSummary {
             scalars: run.scalars.clone(),
             command,
             tool_version: env!("CARGO_PKG_VERSION").to_string(),
+            run_id: String::new(),
+            adjustments: Vec::new(),
         }
     }
 

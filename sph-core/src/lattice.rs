@@ -31,22 +31,101 @@ pub fn cubic_lattice<const D: usize>(
     points
 }
 
-/// Points of a hexagonal (2D) lattice with nearest-neighbour distance chosen so that the area
-/// per particle is `spacing²`: rows `√3/2·a` apart, every other row shifted by a/2.
-pub fn hexagonal_lattice(lower: Vector<2>, upper: Vector<2>, spacing: f64) -> Vec<Vector<2>> {
-    let a = spacing * (2.0 / 3f64.sqrt()).sqrt();
-    let row = a * 3f64.sqrt() / 2.0;
-    let mut points = Vec::new();
-    let rows = ((upper[1] - lower[1]) / row + 1e-9).floor() as usize;
-    let columns = ((upper[0] - lower[0]) / a + 1e-9).floor() as usize;
-    for r in 0..rows {
+/// A hexagonal lattice fitted to a box: its points and the area each stands for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HexagonalLattice {
+    /// The points.
+    pub points: Vec<Vector<2>>,
+    /// Area per point, m² (the fitted cell: column pitch × row pitch).
+    pub area_per_point: f64,
+}
+
+/// Points of a hexagonal (2D) lattice of area per particle ≈ `spacing²` (nearest-neighbour
+/// distance a = Δx·√(2/√3), rows √3/2·a apart, every other row shifted by half a column),
+/// fitted to the box `[lower, upper)`: the row and column counts are the nearest whole
+/// numbers (rows even when `even_rows`, for a periodic vertical axis) and the pitches are
+/// stretched to fill the box exactly, so every face of the box is half a pitch from its
+/// outermost points, as on the square lattice — a wall face then sits where the wall
+/// treatment assumes it, on every side.
+pub fn hexagonal_lattice(
+    lower: Vector<2>,
+    upper: Vector<2>,
+    spacing: f64,
+    even_rows: bool,
+) -> HexagonalLattice {
+    let nominal_column = spacing * (2.0 / 3f64.sqrt()).sqrt();
+    let nominal_row = nominal_column * 3f64.sqrt() / 2.0;
+    let width = upper[0] - lower[0];
+    let height = upper[1] - lower[1];
+    if !(width >= 0.5 * nominal_column && height >= 0.5 * nominal_row) {
+        return HexagonalLattice {
+            points: Vec::new(),
+            area_per_point: spacing * spacing,
+        };
+    }
+    let columns = (width / nominal_column).round().max(1.0);
+    let mut rows = (height / nominal_row).round().max(1.0);
+    if even_rows && rows % 2.0 == 1.0 {
+        rows += if rows * nominal_row < height {
+            1.0
+        } else {
+            -1.0
+        };
+        rows = rows.max(2.0);
+    }
+    let column = width / columns;
+    let row = height / rows;
+    let mut points = Vec::with_capacity((rows * columns) as usize);
+    for r in 0..rows as usize {
         let shift = if r % 2 == 0 { 0.25 } else { 0.75 };
-        for c in 0..columns {
+        for c in 0..columns as usize {
             points.push(Vector::<2>::new(
-                lower[0] + (c as f64 + shift) * a,
+                lower[0] + (c as f64 + shift) * column,
                 lower[1] + (r as f64 + 0.5) * row,
             ));
         }
     }
-    points
+    HexagonalLattice {
+        points,
+        area_per_point: column * row,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_hexagonal_lattice_leaves_half_a_row_at_the_bottom_and_top_faces() {
+        let spacing = 1e-3 / 20.0;
+        let lower = Vector::<2>::new(0.0, 0.0);
+        let upper = Vector::<2>::new(5e-4, 1e-3);
+        let lattice = hexagonal_lattice(lower, upper, spacing, false);
+        let ys: Vec<f64> = lattice.points.iter().map(|point| point[1]).collect();
+        let lowest = ys.iter().copied().fold(f64::INFINITY, f64::min);
+        let highest = ys.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let mut rows: Vec<f64> = ys.clone();
+        rows.sort_by(f64::total_cmp);
+        rows.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+        let pitch = rows[1] - rows[0];
+        assert!((lowest - 0.5 * pitch).abs() < 1e-12 * upper[1]);
+        assert!((upper[1] - highest - 0.5 * pitch).abs() < 1e-12 * upper[1]);
+        // The area per point is the box's area over the points, within 6 % of Δx².
+        let area = 5e-4 * 1e-3 / lattice.points.len() as f64;
+        assert!((lattice.area_per_point - area).abs() < 1e-12 * area);
+        assert!((area / (spacing * spacing) - 1.0).abs() < 0.06);
+    }
+
+    #[test]
+    fn a_hexagonal_lattice_with_even_rows_tiles_a_periodic_box() {
+        let spacing = 0.1;
+        let lattice = hexagonal_lattice(
+            Vector::<2>::new(0.0, 0.0),
+            Vector::<2>::new(1.0, 1.0),
+            spacing,
+            true,
+        );
+        let rows = lattice.points.len() as f64 / (1.0 / (spacing * 1.0746)).round();
+        assert_eq!(rows % 2.0, 0.0, "{rows} rows");
+    }
 }

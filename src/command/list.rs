@@ -16,18 +16,20 @@ pub fn execute() -> Result<ExitCode> {
     let width = cases.iter().map(|case| case.name.len()).max().unwrap_or(0);
     let scheme_width = schemes.iter().map(String::len).max().unwrap_or(0);
     for (case, scheme) in cases.iter().zip(&schemes) {
-        println!(
+        outln!(
             "{:width$}  N = {:>3}  {scheme:scheme_width$}  {}",
-            case.name, case.default_resolution, case.description
+            case.name,
+            case.default_resolution,
+            case.description
         );
     }
-    println!();
-    println!(
+    outln!();
+    outln!(
         "Schemes: lammps, adami, adami-wendland-c2, adami-growing (adjust with --set scheme.<field>=…);"
     );
-    println!(
+    outln!(
         "without --scheme a case runs the recommended scheme listed beside it (the one its gates use)."
     );
-    println!("Scene files: `sph run scenes/couette.toml` (see README, \"The sph tool\").");
+    outln!("Scene files: `sph run scenes/couette.toml` (see README, \"The sph tool\").");
     Ok(ExitCode::SUCCESS)
 }

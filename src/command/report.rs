@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
+use crate::usage_error::UsageError;
 use anyhow::Result;
 use clap::Args;
 use sph_cases::registry::{CaseInfo, catalogue};
@@ -34,7 +35,7 @@ pub struct ReportArgs {
     #[arg(long, value_name = "DIR")]
     pub collect: Option<PathBuf>,
     /// Runs at once on local threads (results do not depend on it; wall times do).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
     pub jobs: usize,
     /// No progress lines.
     #[arg(long)]
@@ -177,7 +178,7 @@ pub fn execute(args: ReportArgs) -> Result<ExitCode> {
         format!("{how} (the {} configuration)", size.name())
     };
     let path = write_report(&groups, &args.out, &how, started.elapsed().as_secs_f64())?;
-    println!(
+    outln!(
         "wrote {} in {:.0} s",
         path.display(),
         started.elapsed().as_secs_f64()
@@ -234,9 +235,26 @@ pub struct CaseGroup {
 
 /// Reads every run folder under `folder`, grouped by case (in order of first appearance).
 pub fn collect(folder: &std::path::Path) -> Result<Vec<CaseGroup>> {
+    let refuse = |what: String| {
+        UsageError::new(
+            "--collect",
+            folder.display(),
+            "a folder holding run folders (each with the summary.json `sph run` wrote)",
+            what,
+        )
+    };
+    if !folder.is_dir() {
+        return Err(refuse("give an existing folder, e.g. a study's --out".to_string()).into());
+    }
     let mut groups: Vec<CaseGroup> = Vec::new();
-    for run_folder in find_run_folders(folder)? {
-        let run = RunResult::read(&run_folder)?;
+    let folders = find_run_folders(folder).map_err(|error| refuse(format!("{error:#}")))?;
+    for run_folder in folders {
+        let run = RunResult::read(&run_folder).map_err(|error| {
+            refuse(format!(
+                "{error:#}; remove or rerun {} (`--force`)",
+                run_folder.display()
+            ))
+        })?;
         match groups
             .iter_mut()
             .find(|group| group.case == run.summary.case)
@@ -249,11 +267,9 @@ pub fn collect(folder: &std::path::Path) -> Result<Vec<CaseGroup>> {
             }),
         }
     }
-    anyhow::ensure!(
-        !groups.is_empty(),
-        "no run folders (with summary.json) under {}",
-        folder.display()
-    );
+    if groups.is_empty() {
+        return Err(refuse("it holds no run folder with a summary.json".to_string()).into());
+    }
     Ok(groups)
 }
 

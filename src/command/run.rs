@@ -9,6 +9,7 @@ use clap::Args;
 
 use crate::overrides::Override;
 use crate::run_folder::RunResult;
+use crate::run_folder_claim::{ClaimMode, RunFolderClaim};
 use crate::run_spec::{RunSpec, is_scene_path};
 use crate::run_summary::RunOutcome;
 
@@ -17,8 +18,8 @@ use crate::run_summary::RunOutcome;
 pub struct RunArgs {
     /// A built-in case (`sph list`) or a scene file ending in `.toml`.
     pub target: String,
-    /// Particles across the characteristic length (channel width, tank width).
-    #[arg(long)]
+    /// Particles across the characteristic length (channel width, tank width), ≥ 4.
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_resolution)]
     pub resolution: Option<usize>,
     /// Scheme preset: lammps | adami | adami-wendland-c2 | adami-growing (default: the case's
     /// recommended scheme, shown by `sph list`; scene files carry their own).
@@ -31,18 +32,21 @@ pub struct RunArgs {
     /// recommended scheme's name).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// No progress output.
+    /// Replace an earlier run's files in the output folder (they are removed first).
+    #[arg(long)]
+    pub force: bool,
+    /// Print nothing but errors (no progress, no result lines).
     #[arg(long)]
     pub quiet: bool,
     /// Particle snapshots (.vtp and LAMMPS dump) at these times, s, comma-separated (scene
     /// files).
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub snapshots: Vec<f64>,
     /// Write DIR/checkpoint.json about every T of simulated time (scene files).
-    #[arg(long, value_name = "T")]
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
     pub checkpoint_every: Option<f64>,
     /// Stop as Ctrl-C does once the simulated time reaches T (checkpoint, then exit 130).
-    #[arg(long, value_name = "T")]
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
     pub stop_after: Option<f64>,
 }
 
@@ -61,9 +65,18 @@ pub fn execute(args: RunArgs) -> Result<ExitCode> {
         out: PathBuf::new(),
     };
     let is_scene = is_scene_path(&spec.target);
+    if is_scene && let Some(scheme) = &spec.scheme_key {
+        return Err(crate::usage_error::UsageError::new(
+            "--scheme",
+            scheme,
+            "no --scheme for a scene file (it runs its own [scheme])",
+            "change the scene's scheme with --set scheme.<key>=…, e.g. --set scheme.kernel=lucy",
+        )
+        .into());
+    }
     let scheme_label = match &spec.scheme_key {
-        // A scene file runs its own scheme; its default folder keeps the name it always had.
-        None if is_scene => "adami".to_string(),
+        // A scene file runs its own scheme: its default folder takes the scheme's name.
+        None if is_scene => scene_scheme_name(&spec),
         _ => spec.scheme_label()?,
     };
     spec.out = args.out.clone().unwrap_or_else(|| {
@@ -105,23 +118,73 @@ pub fn execute(args: RunArgs) -> Result<ExitCode> {
             .into());
         }
     }
-    let controls = crate::scene::RunControls {
+    let mut controls = crate::scene::RunControls {
         snapshots: args.snapshots.clone(),
         checkpoint_every: args.checkpoint_every,
         stop_after: args.stop_after,
         quiet: args.quiet,
+        run_id: String::new(),
     };
-    let result = spec.execute_with(&controls)?;
+    // Every input check (scene, overrides, estimates, controls) before the folder is touched,
+    // then the folder is claimed (created, locked, proven writable) before the first step.
+    let prepared = spec.prepare()?;
+    prepared.check_controls(&spec, &controls)?;
+    let mode = if args.force {
+        ClaimMode::Replace
+    } else {
+        ClaimMode::New
+    };
+    let claim = RunFolderClaim::claim(&spec.out, mode, "--out", &spec.command_line())?;
+    controls.run_id = claim.run_id.clone();
+    let mut result = prepared.execute(&spec, &controls)?;
+    result.summary.run_id = claim.run_id.clone();
     result.write(&spec.out)?;
-    print_result(&result, &spec);
+    if !args.quiet {
+        print_result(&result, &spec);
+    }
     Ok(exit_code(&result))
+}
+
+/// The name of a scene's scheme (`[scheme] name`, or its `--set scheme.name`), `scene` when
+/// the file cannot be read (its run then reports why).
+fn scene_scheme_name(spec: &RunSpec) -> String {
+    if let Some(item) = spec
+        .overrides
+        .iter()
+        .rev()
+        .find(|item| item.key == "scheme.name")
+    {
+        return item.value.trim_matches('"').to_string();
+    }
+    std::fs::read_to_string(&spec.target)
+        .ok()
+        .and_then(|text| toml::from_str::<toml::Table>(&text).ok())
+        .and_then(|table| {
+            table
+                .get("scheme")
+                .and_then(|scheme| scheme.get("name"))
+                .and_then(|name| name.as_str().map(str::to_string))
+        })
+        .unwrap_or_else(|| "scene".to_string())
+        .replace(['/', '\\'], "-")
+}
+
+/// `--resolution`: an integer of at least 4 particles across.
+pub fn parse_resolution(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(value) if value >= 4 => Ok(value),
+        _ => Err(format!(
+            "accepted an integer ≥ 4 (particles across the characteristic length); fix: e.g. \
+             --resolution 20"
+        )),
+    }
 }
 
 /// The exit code of a written run: 0 completed, 1 failed, 130 interrupted.
 pub fn exit_code(result: &RunResult) -> ExitCode {
     match result.summary.outcome {
         RunOutcome::Completed => ExitCode::SUCCESS,
-        RunOutcome::Interrupted { .. } => ExitCode::from(130),
+        RunOutcome::Interrupted { .. } => ExitCode::from(crate::EXIT_INTERRUPTED),
         RunOutcome::Failed { .. } => ExitCode::from(crate::EXIT_RUN_FAILED),
     }
 }
@@ -129,9 +192,9 @@ pub fn exit_code(result: &RunResult) -> ExitCode {
 /// Prints the pre-run summary, the outcome and the checks.
 pub fn print_result(result: &RunResult, spec: &RunSpec) {
     let summary = &result.summary;
-    println!("{}", summary.pre_run_summary);
-    println!("scheme: {}", summary.scheme_description);
-    println!(
+    outln!("{}", summary.pre_run_summary);
+    outln!("scheme: {}", summary.scheme_description);
+    outln!(
         "{} steps to t = {:.6} s in {:.3} s wall ({:.3e} particle-steps/s)",
         summary.steps,
         summary.simulated_time,
@@ -139,17 +202,20 @@ pub fn print_result(result: &RunResult, spec: &RunSpec) {
         summary.particle_steps_per_second
     );
     match summary.outcome.failure() {
-        None => println!("outcome: completed"),
-        Some(reason) => println!("outcome: {reason}"),
+        None => outln!("outcome: completed"),
+        Some(reason) => outln!("outcome: {reason}"),
     }
     for check in &summary.checks {
-        println!(
+        outln!(
             "  {} at t = {}: relative L2 {:.3e}, relative L∞ {:.3e}",
-            check.name, check.time, check.relative_l2, check.relative_linf
+            check.name,
+            check.time,
+            check.relative_l2,
+            check.relative_linf
         );
     }
     for (name, value) in &summary.scalars {
-        println!("  {name} = {value:.6}");
+        outln!("  {name} = {value:.6}");
     }
-    println!("wrote {}", spec.out.display());
+    outln!("wrote {}", spec.out.display());
 }

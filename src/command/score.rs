@@ -50,6 +50,64 @@ pub struct ScoreArgs {
     pub out: Option<PathBuf>,
 }
 
+/// Refuses a profile with no point, a value or coordinate that is not finite, or a
+/// coordinate outside the channel (a profile in other units or of another case).
+fn check_points(
+    file: &std::path::Path,
+    points: &[(f64, f64)],
+    width: f64,
+) -> Result<(), UsageError> {
+    let refuse = |what: String, fix: &str| {
+        UsageError::new(
+            "--profile",
+            file.display(),
+            format!("a profile of finite coordinates in [0, {width}] m and finite velocities"),
+            format!("{what}; {fix}"),
+        )
+    };
+    if points.is_empty() {
+        return Err(refuse("it holds no point".to_string(), "check the file"));
+    }
+    for (index, &(coordinate, value)) in points.iter().enumerate() {
+        if !(coordinate.is_finite() && value.is_finite()) {
+            return Err(refuse(
+                format!("point {} is ({coordinate}, {value})", index + 1),
+                "remove or fix the non-finite rows",
+            ));
+        }
+        let margin = 1e-9 * width;
+        if coordinate < -margin || coordinate > width + margin {
+            return Err(refuse(
+                format!("point {} lies at {coordinate} m", index + 1),
+                "give coordinates in m across the channel (or set case.width)",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Refuses an `--out` that is a folder, or a run's own file in a run folder.
+fn check_score_out(out: &std::path::Path) -> Result<(), UsageError> {
+    let in_run_folder = out
+        .parent()
+        .is_some_and(|folder| folder.join(crate::run_folder_claim::LOCK_FILE).exists());
+    let name = out
+        .file_name()
+        .map(|name| name.to_string_lossy().into_owned());
+    let run_file = name
+        .as_deref()
+        .is_some_and(|name| matches!(name, "summary.json" | "profiles.csv" | "checkpoint.json"));
+    if out.is_dir() || (in_run_folder && run_file) {
+        return Err(UsageError::new(
+            "--out",
+            out.display(),
+            "a CSV file path that is not a folder nor a run's own file",
+            "give a new file name, e.g. --out scores.csv",
+        ));
+    }
+    Ok(())
+}
+
 /// Scores and prints a markdown table.
 pub fn execute(args: ScoreArgs) -> Result<ExitCode> {
     let overrides = args
@@ -67,6 +125,22 @@ pub fn execute(args: ScoreArgs) -> Result<ExitCode> {
         )
         .into());
     };
+    for (flag, value) in [("--time", args.time), ("--time-step", args.time_step)] {
+        if let Some(value) = value
+            && !(value.is_finite() && value > 0.0)
+        {
+            return Err(UsageError::new(
+                flag,
+                value,
+                "a time in s > 0",
+                "give simulated seconds, e.g. 0.1125",
+            )
+            .into());
+        }
+    }
+    if let Some(out) = &args.out {
+        check_score_out(out)?;
+    }
     let reference = flow.reference();
     let text = std::fs::read_to_string(&args.profile).map_err(|error| {
         UsageError::new(
@@ -91,6 +165,7 @@ pub fn execute(args: ScoreArgs) -> Result<ExitCode> {
             let points = read_csv_profile(&text).map_err(|error| {
                 UsageError::message(format!("{}: {error}", args.profile.display()))
             })?;
+            check_points(&args.profile, &points, flow.width)?;
             let norms = score_profile(&points, reference.as_ref(), time)
                 .map_err(|error| UsageError::message(format!("scoring: {error}")))?;
             scores.push((time, points.len(), norms));
@@ -118,6 +193,7 @@ pub fn execute(args: ScoreArgs) -> Result<ExitCode> {
                     continue;
                 }
                 let points = block.profile(0);
+                check_points(&args.profile, &points, flow.width)?;
                 if let Ok(norms) = score_profile(&points, reference.as_ref(), time) {
                     scores.push((time, points.len(), norms));
                 }
@@ -152,7 +228,7 @@ pub fn execute(args: ScoreArgs) -> Result<ExitCode> {
             Cell::Float(norms.linf),
         ]);
     }
-    print!("{}", table.to_markdown());
+    outln!("{}", table.to_markdown().trim_end());
     if let Some(out) = &args.out {
         write_atomic(out, table.to_csv())?;
     }

@@ -14,6 +14,7 @@ use crate::run_spec::shell_quote;
 use crate::scheme_preset::parse_refinement;
 use crate::study::case_section::write_case_section;
 use crate::study::study_plan::{StudyPlan, parse_resolutions};
+use crate::usage_error::UsageError;
 
 /// Arguments of `sph study`.
 #[derive(Debug, Args)]
@@ -27,9 +28,10 @@ pub struct StudyArgs {
     /// own).
     #[arg(long)]
     pub refinement: Option<String>,
-    /// Scheme presets, comma-separated.
-    #[arg(long, default_value = "lammps,adami,adami-wendland-c2,adami-growing")]
-    pub schemes: String,
+    /// Scheme presets, comma-separated (default: lammps,adami,adami-wendland-c2,adami-growing;
+    /// a scene file runs its own scheme and takes none).
+    #[arg(long)]
+    pub schemes: Option<String>,
     /// Override a parameter in every run (as `sph run --set`).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
@@ -40,7 +42,7 @@ pub struct StudyArgs {
     #[arg(long)]
     pub plan: bool,
     /// Runs at once on local threads (results do not depend on it; wall times do).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
     pub jobs: usize,
     /// No progress lines.
     #[arg(long)]
@@ -57,8 +59,21 @@ pub fn plan_from(args: &StudyArgs) -> Result<StudyPlan> {
             .collect::<Result<Vec<_>, _>>()?,
         None => Vec::new(),
     };
+    if let Some(schemes) = &args.schemes
+        && crate::run_spec::is_scene_path(&args.target)
+    {
+        return Err(UsageError::new(
+            "--schemes",
+            schemes,
+            "no --schemes for a scene file (it runs its own [scheme])",
+            "study each variant as its own scene, or vary it with --set scheme.<key>=…",
+        )
+        .into());
+    }
     let presets: Vec<Option<String>> = args
         .schemes
+        .as_deref()
+        .unwrap_or("lammps,adami,adami-wendland-c2,adami-growing")
         .split(',')
         .map(|part| Some(part.trim().to_string()))
         .collect();
@@ -93,7 +108,19 @@ pub fn execute(args: StudyArgs) -> Result<ExitCode> {
             spec.check()?;
         }
         for spec in plan.runs() {
-            println!("{}", spec.command_line());
+            // The plan is the product: a reader that has gone (`| head`) ends it quietly,
+            // any other failure to write it is an error.
+            match crate::standard_output::try_line(format_args!("{}", spec.command_line())) {
+                Ok(()) => {}
+                Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => {
+                    return Ok(ExitCode::SUCCESS);
+                }
+                Err(error) => {
+                    return Err(anyhow::anyhow!(
+                        "writing the plan to standard output: {error}"
+                    ));
+                }
+            }
         }
         eprintln!(
             "then: sph report --collect {} --out {}",
@@ -116,6 +143,6 @@ pub fn execute(args: StudyArgs) -> Result<ExitCode> {
     text.push_str(&write_case_section(&case, &results, &plan.out, "", "##")?);
     let path = plan.out.join("study.md");
     write_atomic(&path, text)?;
-    println!("wrote {}", path.display());
+    outln!("wrote {}", path.display());
     Ok(ExitCode::SUCCESS)
 }

@@ -87,6 +87,9 @@ impl Length {
                 let prefix = &rest[..candidate];
                 let implicit_one = prefix == "dx" || prefix == "support";
                 if let Ok(number) = prefix.parse::<f64>() {
+                    if number.is_nan() {
+                        return Err("NaN is not a length".to_string());
+                    }
                     value = Some(number);
                     end = candidate;
                     break;
@@ -165,6 +168,9 @@ impl<'de> Deserialize<'de> for Length {
                 "expected a length: a number in metres or a string like \"1e-3 + 3 dx\"",
             )
         })? {
+            Raw::Number(value) if value.is_nan() => Err(serde::de::Error::custom(
+                "NaN is not a length: write metres, \"inf\", or e.g. \"1e-3 + 3 dx\"",
+            )),
             Raw::Number(value) => Ok(Length::metres(value)),
             Raw::Text(text) => Length::parse(&text).map_err(|reason| {
                 serde::de::Error::custom(format!(
@@ -198,5 +204,7 @@ mod tests {
         assert_eq!(at("-support"), -(3.0 * spacing));
         assert!(Length::parse("3 dy").is_err());
         assert!(Length::parse("").is_err());
+        assert!(Length::parse("nan").is_err());
+        assert!(Length::parse("1e-3 + nan dx").is_err());
     }
 }

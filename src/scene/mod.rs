@@ -16,7 +16,7 @@ use sph_cases::kernel_dispatch::{KernelVisitor, with_kernel};
 use sph_core::kernel::Kernel;
 
 use crate::checkpoint::Checkpoint;
-use crate::overrides::{Override, apply_overrides};
+use crate::overrides::{Override, accepted_keys, apply_to_document, check_finite, deserialize};
 use crate::run_folder::RunResult;
 use crate::run_spec::RunSpec;
 use crate::usage_error::UsageError;
@@ -33,6 +33,8 @@ pub struct RunControls {
     pub stop_after: Option<f64>,
     /// No progress output.
     pub quiet: bool,
+    /// The run's token (written to its checkpoints and summary).
+    pub run_id: String,
 }
 
 /// A scene file read, checked and ready to run.
@@ -76,28 +78,45 @@ impl SceneRun {
 
     /// Parses, overrides and checks `text` as the scene of `spec`.
     pub fn from_text(spec: &RunSpec, text: String) -> Result<Self, UsageError> {
-        let scene: SceneFile = toml::from_str(&text).map_err(|error| {
+        let parse_error = |error: String| {
             UsageError::message(format!(
                 "scene file {}: {}; fix: see scenes/*.toml and README (\"Scene files\") for the keys",
                 spec.target,
-                error.to_string().trim_end()
+                error.trim_end()
             ))
-        })?;
-        let prefixed: Vec<Override> = spec
+        };
+        // The file as written (serde's messages then carry line numbers), then the overrides
+        // on the TOML document and one deserialisation: no value is lost on the way.
+        let scene: SceneFile = toml::from_str(&text)
+            .map_err(|error: toml::de::Error| parse_error(error.to_string()))?;
+        let document: toml::Table = toml::from_str(&text)
+            .map_err(|error: toml::de::Error| parse_error(error.to_string()))?;
+        let overrides: Vec<(&str, &Override)> = spec
             .overrides
             .iter()
-            .map(|item| Override {
-                key: format!("scene.{}", item.key),
-                value: item.value.clone(),
-            })
+            .map(|item| (item.key.as_str(), item))
             .collect();
-        let scene = apply_overrides(&scene, "scene", &prefixed)
-            .map_err(|error| UsageError::message(error.message.replace("`scene.", "`")))?;
+        let accepted = accepted_keys(&scene, "");
+        let document =
+            apply_to_document::<SceneFile>(document, &accepted, &overrides, str::to_string)?;
+        check_finite(&document, &|path| path.to_string(), &is_length_slot)?;
+        let scene: SceneFile = deserialize(document, &parse_error)?;
         let resolution = spec.resolution.unwrap_or(scene.resolution);
         scene_check::check_file(&scene, resolution)?;
         let spacing = scene.characteristic_length / resolution as f64;
         let smoothing_ratio = scene.scheme.smoothing_ratio.ratio();
         let smoothing_length = smoothing_ratio.at(resolution) * spacing;
+        let support = scene.scheme.kernel.support_factor() * smoothing_length;
+        if let Some(particles) =
+            scene_build::particle_estimate(&scene, length::LengthScale::new(spacing, support))
+        {
+            crate::run_estimate::check_memory(
+                "--resolution",
+                resolution,
+                particles,
+                crate::run_estimate::neighbours_within(scene.dimension, support / spacing),
+            )?;
+        }
         let time_step_scale = match scene.scheme.time_step {
             TimeStepSpec::Adaptive { scale, .. } => scale,
             _ => 1.0,
@@ -151,6 +170,16 @@ impl SceneRun {
     }
 }
 
+/// Whether a dotted path (`fluid[0].upper[1]`) is a coordinate of a box, where `inf` means
+/// "to the domain's edge".
+fn is_length_slot(path: &str) -> bool {
+    let Some(open) = path.rfind('[') else {
+        return false;
+    };
+    let field = path[..open].rsplit('.').next().unwrap_or("");
+    matches!(field, "lower" | "upper" | "bins")
+}
+
 struct Visitor<'a> {
     run: &'a SceneRun,
     action: Action<'a>,
@@ -161,7 +190,15 @@ impl<const D: usize> KernelVisitor<D> for Visitor<'_> {
     fn visit<K: Kernel<D> + 'static>(self, kernel: K) -> Self::Output {
         let built = scene_build::build_scene::<D, K>(&self.run.scene, self.run.spacing, kernel)?;
         match self.action {
-            Action::Check => Ok(None),
+            Action::Check => {
+                crate::run_estimate::check_steps(
+                    built.simulation.particles.len() as f64,
+                    built.summary.time_step,
+                    built.summary.time_step_limit,
+                    self.run.scene.end_time,
+                )?;
+                Ok(None)
+            }
             Action::Run(controls, checkpoint) => {
                 scene_driver::drive(self.run, built, controls, checkpoint).map(Some)
             }

@@ -43,6 +43,8 @@ pub struct BuiltScene<const D: usize, K: Kernel<D>> {
     pub initial_fluid: usize,
     /// The domain.
     pub domain: Domain<D>,
+    /// What the build changed from what the scene wrote, one sentence each.
+    pub adjustments: Vec<String>,
 }
 
 /// A corner from lengths, at `spacing`.
@@ -122,6 +124,7 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
     let lower = corner::<D>(&scene.domain.lower, scale);
     let mut upper = corner::<D>(&scene.domain.upper, scale);
     let mut periodic = [false; D];
+    let mut adjustments = Vec::new();
     for axis in 0..D {
         periodic[axis] = scene.domain.periodic[axis];
         if !(lower[axis].is_finite() && upper[axis].is_finite() && upper[axis] > lower[axis]) {
@@ -138,7 +141,16 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
             let cells = ((upper[axis] - lower[axis]) / spacing)
                 .round()
                 .max(2.0 * support_cells + 1.0);
+            let written = upper[axis] - lower[axis];
             upper[axis] = lower[axis] + cells * spacing;
+            let length = upper[axis] - lower[axis];
+            if (length - written).abs() > 1e-9 * written.abs().max(spacing) {
+                adjustments.push(format!(
+                    "periodic length along axis {axis} (domain.upper[{axis}]) {written:.6e} m \
+                     runs as {length:.6e} m: {cells} whole spacings of Δx = {spacing:.4e} m, at \
+                     least two kernel supports + Δx"
+                ));
+            }
         }
     }
     let domain = Domain {
@@ -153,13 +165,21 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
         }
         (block_lower, block_upper)
     };
-    let fill = |block_lower: Vector<D>, block_upper: Vector<D>| -> Vec<Vector<D>> {
+    // Points of a block and the volume each stands for (Δx^D on the square lattice; on the
+    // hexagonal lattice the rows and columns are fitted to the block, so every block face is
+    // half a row from its first row, and the area per point is the fitted cell's).
+    let fill = |block_lower: Vector<D>, block_upper: Vector<D>| -> (Vec<Vector<D>>, f64) {
         match scene.lattice {
-            LatticeKind::Square => cubic_lattice(block_lower, block_upper, spacing),
+            LatticeKind::Square => (
+                cubic_lattice(block_lower, block_upper, spacing),
+                spacing.powi(D as i32),
+            ),
             LatticeKind::Hexagonal => {
                 let low = Vector::<2>::new(block_lower[0], block_lower[1]);
                 let high = Vector::<2>::new(block_upper[0], block_upper[1]);
-                hexagonal_lattice(low, high, spacing)
+                let lattice = hexagonal_lattice(low, high, spacing, periodic[1]);
+                let points = lattice
+                    .points
                     .into_iter()
                     .map(|point| {
                         let mut vector = Vector::<D>::zeros();
@@ -167,13 +187,13 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
                         vector[1] = point[1];
                         vector
                     })
-                    .collect()
+                    .collect();
+                (points, lattice.area_per_point)
             }
         }
     };
 
     let density = scene.physics.density;
-    let mass = density * spacing.powi(D as i32);
     let body_force = plain::<D>(&scene.physics.body_force);
     let eos = equation_of_state(scene);
     let mut particles = Particles::<D>::new();
@@ -182,7 +202,8 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
         let (block_lower, block_upper) =
             clamp((corner(&block.lower, scale), corner(&block.upper, scale)));
         let velocity = plain::<D>(&block.velocity);
-        let points = fill(block_lower, block_upper);
+        let (points, volume) = fill(block_lower, block_upper);
+        let mass = density * volume;
         if points.is_empty() {
             return Err(UsageError::new(
                 format!("fluid[{index}]"),
@@ -223,7 +244,9 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
             .iter()
             .map(|cutout| region_box(cutout, scale))
             .collect();
-        for position in fill(block_lower, block_upper) {
+        let (points, volume) = fill(block_lower, block_upper);
+        let mass = density * volume;
+        for position in points {
             if cutouts
                 .iter()
                 .any(|(low, high)| inside(&position, low, high))
@@ -234,7 +257,24 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
             block_of.push(index);
         }
     }
-    check_overlap(scene, &particles, &block_of, fluid_count, spacing)?;
+    check_overlap(scene, &particles, &block_of, fluid_count, scale, clamp)?;
+    if let Some(profile) = &scene.output.profile
+        && let Some([bin_lower, bin_upper]) = &profile.bins
+    {
+        let (low, high) = (bin_lower.at(scale), bin_upper.at(scale));
+        let axis = profile.axis;
+        if !(low < high && low >= lower[axis] && high <= upper[axis]) {
+            return Err(UsageError::new(
+                "output.profile.bins",
+                format!("[{low:.4e}, {high:.4e}] m"),
+                format!(
+                    "increasing bounds inside the domain along axis {axis}, [{:.4e}, {:.4e}] m",
+                    lower[axis], upper[axis]
+                ),
+                "bin across the fluid, e.g. bins = [0.0, 1e-3] for a 1 mm channel",
+            ));
+        }
+    }
     check_wall_thickness(scene, scale, kernel.support_radius())?;
 
     let settings = ModelSettings {
@@ -334,40 +374,155 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
         first_step,
         first_limit,
     );
+    let mut summary = summary;
+    check_mach(scene, &mut summary)?;
+    summary.remarks.extend(adjustments.iter().cloned());
     Ok(BuiltScene {
         simulation,
         summary,
         initial_fluid,
         domain,
+        adjustments,
     })
 }
 
-/// Fluid on a wall site: a fluid particle within half a spacing of a wall particle.
+/// Fluid on a wall site: a fluid particle inside a wall block (outside its cutouts), or a
+/// wall particle inside a fluid block. Made on the blocks' boxes, so it holds for every
+/// lattice and costs one pass over the particles per block.
 fn check_overlap<const D: usize>(
     scene: &SceneFile,
     particles: &Particles<D>,
     block_of: &[usize],
     fluid_count: usize,
-    spacing: f64,
+    scale: LengthScale,
+    clamp: impl Fn((Vector<D>, Vector<D>)) -> (Vector<D>, Vector<D>),
 ) -> Result<(), UsageError> {
-    let tolerance = (0.5 * spacing).powi(2);
-    for wall in fluid_count..particles.len() {
-        for fluid in 0..fluid_count {
-            let offset = particles.position[wall] - particles.position[fluid];
-            if offset.norm_squared() < tolerance {
-                let fluid_block = block_of[fluid];
-                let wall_block = block_of[wall];
-                return Err(UsageError::new(
-                    format!("fluid[{fluid_block}]"),
-                    format!("a particle at {:?}", particles.position[fluid].as_slice()),
-                    format!(
-                        "fluid outside every wall block (it overlaps wall[{wall_block}] `{}`)",
-                        scene.wall[wall_block].name
-                    ),
-                    "move the fluid block's bounds to the wall's face, or cut the fluid out of the wall",
-                ));
+    // A point on a block's face belongs to neither side.
+    let margin = 1e-9 * scale.spacing;
+    let strictly_inside = |position: &Vector<D>, lower: &Vector<D>, upper: &Vector<D>| {
+        (0..D).all(|axis| {
+            position[axis] > lower[axis] + margin && position[axis] < upper[axis] - margin
+        })
+    };
+    let walls: Vec<((Vector<D>, Vector<D>), Vec<(Vector<D>, Vector<D>)>)> = scene
+        .wall
+        .iter()
+        .map(|block| {
+            (
+                clamp((corner(&block.lower, scale), corner(&block.upper, scale))),
+                block
+                    .cutouts
+                    .iter()
+                    .map(|cutout| region_box(cutout, scale))
+                    .collect(),
+            )
+        })
+        .collect();
+    let overlap = |fluid_block: usize, wall_block: usize, position: &Vector<D>| {
+        UsageError::new(
+            format!("fluid[{fluid_block}]"),
+            format!("a particle at {:?}", position.as_slice()),
+            format!(
+                "fluid outside every wall block (it overlaps wall[{wall_block}] `{}`)",
+                scene.wall[wall_block].name
+            ),
+            "move the fluid block's bounds to the wall's face, or cut the fluid out of the wall",
+        )
+    };
+    for fluid in 0..fluid_count {
+        let position = &particles.position[fluid];
+        for (wall_block, ((lower, upper), cutouts)) in walls.iter().enumerate() {
+            if strictly_inside(position, lower, upper)
+                && !cutouts
+                    .iter()
+                    .any(|(low, high)| inside(position, low, high))
+            {
+                return Err(overlap(block_of[fluid], wall_block, position));
             }
         }
+    }
+    let fluids: Vec<(Vector<D>, Vector<D>)> = scene
+        .fluid
+        .iter()
+        .map(|block| clamp((corner(&block.lower, scale), corner(&block.upper, scale))))
+        .collect();
+    for wall in fluid_count..particles.len() {
+        let position = &particles.position[wall];
+        for (fluid_block, (lower, upper)) in fluids.iter().enumerate() {
+            if strictly_inside(position, lower, upper) {
+                return Err(overlap(fluid_block, block_of[wall], position));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The flow speed a scene sets up: its reference's speed (a lid, a channel's peak, a
+/// drainage jet), its initial fluid velocities and its wall velocities, whichever is largest.
+fn speed_scale(scene: &SceneFile) -> f64 {
+    let norm = |values: &[f64]| values.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let mut speed: f64 = 0.0;
+    for block in &scene.fluid {
+        speed = speed.max(norm(&block.velocity));
+    }
+    for block in &scene.wall {
+        speed = speed.max(norm(&block.velocity));
+    }
+    if let Some(profile) = &scene.output.profile {
+        match &profile.reference {
+            Some(ReferenceSpec::CouetteStartup { lid_speed, .. }) => {
+                speed = speed.max(lid_speed.abs());
+            }
+            Some(ReferenceSpec::PoiseuilleStartup {
+                width,
+                body_force,
+                kinematic_viscosity,
+            }) => {
+                speed = speed.max((body_force * width * width / (8.0 * kinematic_viscosity)).abs());
+            }
+            None => {}
+        }
+    }
+    if let Some(drainage) = &scene.output.drainage {
+        speed = speed.max(
+            (2.0 * drainage.gravity * drainage.water_height)
+                .abs()
+                .sqrt(),
+        );
+    }
+    speed
+}
+
+/// Weakly compressible SPH holds the density within ≈ Ma² of ρ0: a Mach number of 1 or more
+/// is refused; above 0.3 (density variations ≈ 10 %) it is remarked on as a warning.
+fn check_mach(scene: &SceneFile, summary: &mut PreRunSummary) -> Result<(), UsageError> {
+    let sound_speed = scene.physics.equation_of_state.sound_speed;
+    let speed = speed_scale(scene);
+    if speed <= 0.0 {
+        return Ok(());
+    }
+    let mach = speed / sound_speed;
+    if !summary.mach.is_finite() || mach > summary.mach {
+        summary.mach = mach;
+    }
+    if mach >= 1.0 {
+        return Err(UsageError::new(
+            "physics.equation_of_state.sound_speed",
+            sound_speed,
+            format!(
+                "c0 ≥ 10 × the flow speed {speed:.4e} m/s (Mach {mach:.3e}: weakly compressible \
+                 SPH needs Mach ≪ 1)"
+            ),
+            format!("raise the sound speed, e.g. to {:.3e} m/s", 10.0 * speed),
+        ));
+    }
+    if mach > 0.3 {
+        summary.remarks.push(format!(
+            "warning: Mach {mach:.3} > 0.3: the density may vary by ≈ Ma² = {:.1} %; raise \
+             physics.equation_of_state.sound_speed to ≥ {:.3e} m/s for ≤ 1 %",
+            100.0 * mach * mach,
+            10.0 * speed
+        ));
     }
     Ok(())
 }
@@ -487,4 +642,60 @@ fn pre_run_summary(
         time_step_limit,
         remarks,
     }
+}
+
+/// An estimate of the particles `scene` holds at `scale`, made from its blocks before any is
+/// built (each fluid block, each wall block less its first cutout, clipped to the domain, at
+/// one particle per Δx^D). `None` when the domain is not a finite box (the build refuses it).
+pub fn particle_estimate(scene: &SceneFile, scale: LengthScale) -> Option<f64> {
+    let dimension = scene.dimension;
+    let evaluate = |values: &[Length]| -> Vec<f64> {
+        (0..dimension)
+            .map(|axis| values.get(axis).map_or(0.0, |length| length.at(scale)))
+            .collect()
+    };
+    let lower = evaluate(&scene.domain.lower);
+    let mut upper = evaluate(&scene.domain.upper);
+    if (0..dimension).any(|axis| !(lower[axis].is_finite() && upper[axis].is_finite())) {
+        return None;
+    }
+    // As the build rounds them: at least two supports + Δx along a periodic axis.
+    let support_cells = (scale.support_layers / scale.spacing).round();
+    for axis in 0..dimension {
+        if scene.domain.periodic.get(axis).copied().unwrap_or(false) {
+            let cells = ((upper[axis] - lower[axis]) / scale.spacing)
+                .round()
+                .max(2.0 * support_cells + 1.0);
+            upper[axis] = lower[axis] + cells * scale.spacing;
+        }
+    }
+    let cells = |low: &[f64], high: &[f64]| -> f64 {
+        (0..dimension)
+            .map(|axis| {
+                let extent = high[axis].min(upper[axis]) - low[axis].max(lower[axis]);
+                (extent / scale.spacing).max(0.0)
+            })
+            .product()
+    };
+    let mut total = 0.0;
+    for block in &scene.fluid {
+        total += cells(&evaluate(&block.lower), &evaluate(&block.upper));
+    }
+    for block in &scene.wall {
+        let (low, high) = (evaluate(&block.lower), evaluate(&block.upper));
+        let mut wall = cells(&low, &high);
+        if let Some(inner) = block.cutouts.first() {
+            let clipped = |values: &[f64]| -> Vec<f64> {
+                (0..dimension)
+                    .map(|axis| values[axis].clamp(low[axis], high[axis]))
+                    .collect()
+            };
+            wall -= cells(
+                &clipped(&evaluate(&inner.lower)),
+                &clipped(&evaluate(&inner.upper)),
+            );
+        }
+        total += wall.max(0.0);
+    }
+    Some(total)
 }

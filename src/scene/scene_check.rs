@@ -44,6 +44,13 @@ fn region(
     components(&format!("{key}.upper"), upper, dimension, false)
 }
 
+/// The fewest particles across the characteristic length a scene runs with (as the built-in
+/// cases: fewer leave no particle away from a wall's kernel support).
+pub const MINIMUM_RESOLUTION: usize = 4;
+
+/// The smallest kernel support a scene runs with, in spacings: 8 neighbours on the lattice.
+pub const MINIMUM_SUPPORT_OVER_SPACING: f64 = 1.5;
+
 /// Checks what can be checked without building particles.
 pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError> {
     let dimension = scene.dimension;
@@ -60,12 +67,14 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
         scene.characteristic_length,
         "give the length the resolution divides, in m (channel width, tank width)",
     )?;
-    if resolution == 0 {
+    if resolution < MINIMUM_RESOLUTION {
         return Err(UsageError::new(
             "resolution",
             resolution,
-            "an integer ≥ 1",
-            "give particles across the characteristic length",
+            format!(
+                "≥ {MINIMUM_RESOLUTION} particles across the characteristic length (as the built-in cases)"
+            ),
+            "use at least 4 (10 is the coarsest study level)",
         ));
     }
     positive("end_time", scene.end_time, "give the end time in s")?;
@@ -149,6 +158,26 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
             ratio.at(resolution),
             "give a positive base and reference_resolution",
         )?,
+    }
+    let support_over_spacing =
+        scheme.kernel.support_factor() * scheme.smoothing_ratio.ratio().at(resolution);
+    if support_over_spacing < MINIMUM_SUPPORT_OVER_SPACING {
+        return Err(UsageError::new(
+            "scheme.smoothing_ratio",
+            format!(
+                "{:.4} (support {support_over_spacing:.4} Δx)",
+                scheme.smoothing_ratio.ratio().at(resolution)
+            ),
+            format!(
+                "h/Δx with the kernel support ≥ {MINIMUM_SUPPORT_OVER_SPACING} Δx (≥ 8 lattice \
+                 neighbours; below, the sums see too few particles to mean anything)"
+            ),
+            format!(
+                "h/Δx ≥ {:.3} for {:?} (1.0 for the quintic spline, 1.3 for Lucy)",
+                MINIMUM_SUPPORT_OVER_SPACING / scheme.kernel.support_factor(),
+                scheme.kernel
+            ),
+        ));
     }
     if !(scheme.viscosity_regularisation.is_finite() && scheme.viscosity_regularisation >= 0.0) {
         return Err(UsageError::new(
@@ -264,6 +293,18 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
             drainage.sample_interval,
             "the interval between recorded heads in s",
         )?;
+        if drainage.sample_interval * 3.0 > scene.end_time * (1.0 + 1e-12) {
+            return Err(UsageError::new(
+                "output.drainage.sample_interval",
+                drainage.sample_interval,
+                format!(
+                    "an interval giving at least three heads before end_time = {} s (a fit of \
+                     Torricelli's law needs them)",
+                    scene.end_time
+                ),
+                "e.g. sample_interval = end_time / 100",
+            ));
+        }
     }
     times("output.snapshots", &scene.output.snapshots, scene.end_time)?;
     Ok(())

@@ -30,6 +30,7 @@ use crate::run_summary::{
 };
 use crate::scheme_preset::{refinement_key, refinement_of};
 use crate::snapshot::{lammps_dump, vtk_polydata};
+use crate::usage_error::UsageError;
 
 /// Checkpoints are taken at step counts that are multiples of this (a resumed run restores
 /// the simulation's step count, so it reorders by cell at the same steps).
@@ -114,6 +115,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
         summary,
         initial_fluid,
         domain,
+        adjustments,
     } = built;
     let out = run.spec.out.clone();
     let reference_density = scene.physics.density;
@@ -154,6 +156,15 @@ pub fn drive<const D: usize, K: Kernel<D>>(
     let mut checks: Vec<CheckSummary> = Vec::new();
     let mut next_checkpoint = controls.checkpoint_every;
     if let Some(checkpoint) = checkpoint {
+        check_checkpoint(
+            checkpoint,
+            &simulation.particles,
+            scene.end_time,
+            &profile_times(scene),
+            drainage
+                .as_ref()
+                .map_or(&[][..], |observer| &observer.times[..]),
+        )?;
         let stored = &checkpoint.particles;
         simulation.particles = Particles {
             position: vectors(&stored.position),
@@ -214,9 +225,11 @@ pub fn drive<const D: usize, K: Kernel<D>>(
     let mut outcome = RunOutcome::Completed;
     let mut last_limit = summary.time_step_limit;
     let integrator_choice = scene.scheme.integrator;
+    // A checkpoint taken on the step that reached a stop precedes that stop's outputs, so a
+    // resumed run starts with the stop at its time (it takes no step there, only records).
     let first_stop = stops
         .iter()
-        .position(|&stop| stop - time > 1e-12 * stop.abs().max(1e-300))
+        .position(|&stop| stop - time > -1e-12 * stop.abs().max(1e-300))
         .unwrap_or(stops.len());
 
     let write_checkpoint = |time: f64,
@@ -269,11 +282,10 @@ pub fn drive<const D: usize, K: Kernel<D>>(
                 .map(|d| d.heads.clone())
                 .unwrap_or_default(),
             conserved: drainage.as_ref().is_none_or(|d| d.conserved),
+            run_id: controls.run_id.clone(),
+            digest: String::new(),
         };
-        write_atomic(
-            &out.join(CHECKPOINT_FILE),
-            serde_json::to_string(&checkpoint)? + "\n",
-        )
+        write_atomic(&out.join(CHECKPOINT_FILE), checkpoint.to_json()?)
     };
 
     'stops: for &stop in &stops[first_stop..] {
@@ -348,9 +360,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
                 if let (Some(every), Some(next)) =
                     (controls.checkpoint_every, next_checkpoint.as_mut())
                 {
-                    while *next <= time {
-                        *next += every;
-                    }
+                    *next = next_checkpoint_after(*next, every, time);
                 }
                 write_checkpoint(
                     time,
@@ -406,6 +416,24 @@ pub fn drive<const D: usize, K: Kernel<D>>(
         );
     }
     let _ = last_limit;
+    // A requested check that could not be made is said, never dropped in silence.
+    let mut remarks = summary.remarks.clone();
+    if let Some(spec) = &scene.output.profile
+        && spec.reference.is_some()
+    {
+        for &sample in spec.times.iter().filter(|&&sample| sample <= time) {
+            if !checks.iter().any(|check| check.time == sample) {
+                let remark = format!(
+                    "warning: no check at t = {sample} s: no fluid particle to compare, or a \
+                     reference that is zero at every one (a relative error has no meaning)"
+                );
+                if !controls.quiet {
+                    eprintln!("{remark}");
+                }
+                remarks.push(remark);
+            }
+        }
+    }
     let command = run.spec.command_line();
     let run_summary = RunSummary {
         format: SUMMARY_FORMAT.to_string(),
@@ -434,7 +462,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
             limit: summary.time_step_limit,
         },
         pre_run_summary: summary.to_string(),
-        remarks: summary.remarks.clone(),
+        remarks,
         steps: step,
         simulated_time: time,
         wall_seconds,
@@ -448,11 +476,218 @@ pub fn drive<const D: usize, K: Kernel<D>>(
         scalars,
         command,
         tool_version: env!("CARGO_PKG_VERSION").to_string(),
+        run_id: controls.run_id.clone(),
+        adjustments: adjustments.clone(),
     };
     Ok(RunResult {
         summary: run_summary,
         profiles: profile_rows,
     })
+}
+
+/// The profile sample times of `scene`.
+fn profile_times(scene: &super::scene_file::SceneFile) -> Vec<f64> {
+    scene
+        .output
+        .profile
+        .as_ref()
+        .map(|profile| profile.times.clone())
+        .unwrap_or_default()
+}
+
+/// Refuses a checkpoint that cannot be this scene's state: arrays of different lengths or
+/// dimension, values that are not finite, particles the scene does not hold (ids, kinds,
+/// masses — a resolution or lattice edit changes them), a time outside the run, or samples
+/// missing or doubled for that time. `built` is the scene as built at t = 0.
+fn check_checkpoint<const D: usize>(
+    checkpoint: &Checkpoint,
+    built: &Particles<D>,
+    end_time: f64,
+    profile_times: &[f64],
+    drainage_times: &[f64],
+) -> Result<(), UsageError> {
+    let refuse = |field: &str, what: String| {
+        UsageError::new(
+            format!("checkpoint.{field}"),
+            what,
+            "the state of this scene's run, as the run wrote it",
+            "rerun from the start (`sph run … --force`): this checkpoint does not belong to the \
+             scene it names",
+        )
+    };
+    let stored = &checkpoint.particles;
+    let count = stored.id.len();
+    let lengths = [
+        ("position", stored.position.len()),
+        ("velocity", stored.velocity.len()),
+        ("density", stored.density.len()),
+        ("energy", stored.energy.len()),
+        ("mass", stored.mass.len()),
+        ("kind", stored.kind.len()),
+    ];
+    for (field, length) in lengths {
+        if length != count {
+            return Err(refuse(
+                &format!("particles.{field}"),
+                format!("{length} entries for {count} ids"),
+            ));
+        }
+    }
+    let rows_ok = |rows: &[Vec<f64>]| {
+        rows.iter()
+            .all(|row| row.len() == D && row.iter().all(|value| value.is_finite()))
+    };
+    for (field, rows) in [
+        ("position", &stored.position),
+        ("velocity", &stored.velocity),
+    ] {
+        if !rows_ok(rows) {
+            return Err(refuse(
+                &format!("particles.{field}"),
+                format!("rows that are not {D} finite numbers (the scene is {D}D)"),
+            ));
+        }
+    }
+    let positive = |values: &[f64]| values.iter().all(|value| value.is_finite() && *value > 0.0);
+    if !positive(&stored.density) || !positive(&stored.mass) {
+        return Err(refuse(
+            "particles",
+            "a density or mass that is not a finite number > 0".to_string(),
+        ));
+    }
+    if !stored.energy.iter().all(|value| value.is_finite()) {
+        return Err(refuse(
+            "particles.energy",
+            "a value that is not finite".to_string(),
+        ));
+    }
+    // Ids are the built particles' indices at t = 0; each must be there once, with its
+    // kind and its mass (bit for bit), and only fluid may be missing (removed by a sink).
+    let mut seen = vec![false; built.len()];
+    for k in 0..count {
+        let id = stored.id[k] as usize;
+        let Some(index) = built
+            .id
+            .iter()
+            .position(|&built_id| built_id as usize == id)
+        else {
+            return Err(refuse(
+                "particles.id",
+                format!("id {id}, which the scene does not hold"),
+            ));
+        };
+        if std::mem::replace(&mut seen[index], true) {
+            return Err(refuse("particles.id", format!("id {id} twice")));
+        }
+        if stored.kind[k] != built.kind[index] || stored.mass[k] != built.mass[index] {
+            return Err(refuse(
+                "particles",
+                format!(
+                    "particle {id} with kind {:?} and mass {:e}, where the scene at this \
+                     resolution builds {:?} and {:e}",
+                    stored.kind[k], stored.mass[k], built.kind[index], built.mass[index]
+                ),
+            ));
+        }
+    }
+    let missing_walls = (0..built.len())
+        .filter(|&index| !seen[index] && built.kind[index] != sph_core::ParticleKind::Fluid)
+        .count();
+    let missing_fluid = (0..built.len())
+        .filter(|&index| !seen[index] && built.kind[index] == sph_core::ParticleKind::Fluid)
+        .count();
+    if missing_walls > 0 || missing_fluid != checkpoint.removed {
+        return Err(refuse(
+            "removed",
+            format!(
+                "{} removed, where {missing_fluid} fluid and {missing_walls} wall particles are \
+                 missing",
+                checkpoint.removed
+            ),
+        ));
+    }
+    for (field, rows) in [
+        (
+            "rate_state",
+            checkpoint.rate_state.as_ref().map(|state| &state.velocity),
+        ),
+        (
+            "neighbour_reference",
+            checkpoint.neighbour_reference.as_ref(),
+        ),
+    ] {
+        if let Some(rows) = rows
+            && (rows.len() != count || !rows_ok(rows))
+        {
+            return Err(refuse(
+                field,
+                format!("{} rows for {count} particles", rows.len()),
+            ));
+        }
+    }
+    if let Some(state) = &checkpoint.rate_state
+        && (state.density.len() != count || state.energy.len() != count)
+    {
+        return Err(refuse(
+            "rate_state",
+            format!("arrays that are not {count} long"),
+        ));
+    }
+    let time = checkpoint.time;
+    if !(time.is_finite() && time > 0.0 && time < end_time) || checkpoint.step == 0 {
+        return Err(refuse(
+            "time",
+            format!("t = {time} s at step {}", checkpoint.step),
+        ));
+    }
+    // Samples: exactly those before the checkpoint's time (a sample at its time is taken
+    // after it, by the resumed run).
+    let due = |times: &[f64]| times.iter().filter(|&&sample| sample < time).count();
+    let profiles = profiles_from_csv(&checkpoint.profiles_csv)
+        .map_err(|error| refuse("profiles_csv", error.to_string()))?;
+    let mut recorded: Vec<f64> = profiles
+        .iter()
+        .filter(|row| row.observable != "density")
+        .map(|row| row.time)
+        .collect();
+    recorded.sort_by(f64::total_cmp);
+    recorded.dedup();
+    let expected: Vec<f64> = profile_times
+        .iter()
+        .copied()
+        .filter(|&sample| sample < time)
+        .collect();
+    if recorded != expected {
+        return Err(refuse(
+            "profiles_csv",
+            format!("samples at {recorded:?} s, where t = {time} s has {expected:?} s"),
+        ));
+    }
+    if checkpoint.heads.len() != due(drainage_times) {
+        return Err(refuse(
+            "heads",
+            format!(
+                "{} heads, where t = {time} s has {}",
+                checkpoint.heads.len(),
+                due(drainage_times)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The first checkpoint time after `time` on the grid `next + k·every`, in one step (an
+/// interval below the time's rounding makes every checkpoint step due, never a loop).
+fn next_checkpoint_after(next: f64, every: f64, time: f64) -> f64 {
+    if next > time {
+        return next;
+    }
+    let candidate = next + (((time - next) / every).floor() + 1.0) * every;
+    if candidate > time {
+        candidate
+    } else {
+        time + every
+    }
 }
 
 fn write_snapshot<const D: usize>(
@@ -479,4 +714,137 @@ fn write_snapshot<const D: usize>(
         &folder.join(format!("snapshot-t{time}.dump")),
         lammps_dump(particles, step, lower, upper, periodic),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::overrides::Override;
+    use crate::run_spec::RunSpec;
+    use crate::scene::SceneRun;
+
+    /// The Couette scene at 10 across (dt = 1.25 ms) stopped at its tenth step, with a profile
+    /// sample at 2 ms: the run, its checkpoint and its controls.
+    fn stopped_couette() -> (SceneRun, Checkpoint, RunControls, tempfile::TempDir) {
+        let folder = tempfile::tempdir().expect("temp dir");
+        let set = |key: &str, value: &str| Override {
+            key: key.to_string(),
+            value: value.to_string(),
+        };
+        let spec = RunSpec {
+            target: concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/couette.toml").to_string(),
+            resolution: Some(10),
+            scheme_key: None,
+            overrides: vec![
+                set("end_time", "0.05"),
+                set("output.profile.times", "[0.002, 0.05]"),
+            ],
+            out: folder.path().join("run"),
+        };
+        let run = SceneRun::prepare(&spec).expect("valid scene");
+        let controls = RunControls {
+            stop_after: Some(0.004),
+            quiet: true,
+            run_id: "test".to_string(),
+            ..RunControls::default()
+        };
+        let result = run.run(&controls).expect("runs");
+        assert!(matches!(
+            result.summary.outcome,
+            RunOutcome::Interrupted { .. }
+        ));
+        let path = spec.out.join(CHECKPOINT_FILE);
+        let text = std::fs::read_to_string(&path).expect("checkpoint");
+        let checkpoint = Checkpoint::from_json(&text, &path).expect("as written");
+        let controls = RunControls {
+            stop_after: None,
+            ..controls
+        };
+        (run, checkpoint, controls, folder)
+    }
+
+    fn refusal(
+        run: &SceneRun,
+        controls: &RunControls,
+        checkpoint: &Checkpoint,
+    ) -> Option<UsageError> {
+        match run.resume(controls, checkpoint) {
+            Ok(_) => None,
+            Err(error) => Some(error.downcast::<UsageError>().expect("a usage error")),
+        }
+    }
+
+    #[test]
+    fn an_untouched_checkpoint_resumes_and_every_inconsistent_one_is_refused_by_name() {
+        let (run, checkpoint, controls, _folder) = stopped_couette();
+        let edits: Vec<(&str, Box<dyn Fn(&mut Checkpoint)>)> = vec![
+            (
+                "particles.density",
+                Box::new(|c: &mut Checkpoint| {
+                    c.particles.density.pop();
+                }),
+            ),
+            (
+                "particles.position",
+                Box::new(|c: &mut Checkpoint| c.particles.position[3].push(0.0)),
+            ),
+            (
+                "particles.velocity",
+                Box::new(|c: &mut Checkpoint| c.particles.velocity[0][0] = f64::NAN),
+            ),
+            (
+                "particles.id",
+                Box::new(|c: &mut Checkpoint| c.particles.id[1] = c.particles.id[0]),
+            ),
+            (
+                "mass",
+                Box::new(|c: &mut Checkpoint| {
+                    for mass in &mut c.particles.mass {
+                        *mass *= 100.0 / 121.0;
+                    }
+                }),
+            ),
+            (
+                "checkpoint.time",
+                Box::new(|c: &mut Checkpoint| c.time = 1.0),
+            ),
+            (
+                "checkpoint.profiles_csv",
+                Box::new(|c: &mut Checkpoint| c.time = 0.0015),
+            ),
+            (
+                "checkpoint.removed",
+                Box::new(|c: &mut Checkpoint| c.removed = 3),
+            ),
+            (
+                "checkpoint.rate_state",
+                Box::new(|c: &mut Checkpoint| {
+                    if let Some(state) = &mut c.rate_state {
+                        state.velocity.pop();
+                    }
+                }),
+            ),
+        ];
+        for (name, edit) in &edits {
+            let mut edited = checkpoint.clone();
+            edit(&mut edited);
+            let error = refusal(&run, &controls, &edited)
+                .unwrap_or_else(|| panic!("{name}: an edited checkpoint was taken"));
+            assert!(error.message.contains(name), "{name}: {error}");
+        }
+        assert!(
+            refusal(&run, &controls, &checkpoint).is_none(),
+            "the checkpoint as written resumes"
+        );
+    }
+
+    #[test]
+    fn the_next_checkpoint_time_is_found_in_one_step_for_any_interval() {
+        assert_eq!(next_checkpoint_after(0.5, 0.1, 0.2), 0.5);
+        // Below the time's rounding every checkpoint step is due: no loop, no hang.
+        let next = next_checkpoint_after(1e-300, 1e-300, 1e-3);
+        assert!(next >= 1e-3 && next.is_finite(), "{next}");
+        let next = next_checkpoint_after(0.1, 0.1, 0.35);
+        assert!((next - 0.4).abs() < 1e-12, "{next}");
+    }
 }

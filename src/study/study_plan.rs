@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use crate::run_folder_claim::{ClaimMode, RunFolderClaim};
 use anyhow::Result;
 use rayon::prelude::*;
 use sph_verify::convergence::Refinement;
@@ -160,14 +161,22 @@ impl StudyPlan {
         let total = runs.len();
         let started = Instant::now();
         let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(jobs.max(1))
+            .num_threads(jobs.clamp(1, total.max(1)))
             .build()?;
         let counter = std::sync::atomic::AtomicUsize::new(0);
         let results: Vec<Result<RunResult>> = pool.install(|| {
             runs.par_iter()
                 .with_max_len(1)
                 .map(|spec| {
-                    let result = spec.execute(true)?;
+                    // A study owns its run folders: an earlier study's run is replaced.
+                    let claim = RunFolderClaim::claim(
+                        &spec.out,
+                        ClaimMode::Replace,
+                        "--out",
+                        &spec.command_line(),
+                    )?;
+                    let mut result = spec.execute(true)?;
+                    result.summary.run_id = claim.run_id.clone();
                     result.write(&spec.out)?;
                     let done = counter.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                     if !quiet {

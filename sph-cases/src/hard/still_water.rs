@@ -344,19 +344,23 @@ impl StillWaterRunner<'_> {
         // Hydrostatic start with each particle's volume m/ρ equal to its lattice cell Δx²:
         // with m = ρ0 Δx² instead, the compressed lower rows claim less volume than their
         // spacing gives them.
-        let volume = spacing * spacing;
         let mut particles = Particles::<2>::new();
-        let fluid_positions = if case.hexagonal_start {
-            hexagonal_lattice(
+        let (fluid_positions, volume) = if case.hexagonal_start {
+            let lattice = hexagonal_lattice(
                 Vector::<2>::zeros(),
                 Vector::<2>::new(width, height),
                 spacing,
-            )
+                false,
+            );
+            (lattice.points, lattice.area_per_point)
         } else {
-            cubic_lattice(
-                Vector::<2>::zeros(),
-                Vector::<2>::new(width, height),
-                spacing,
+            (
+                cubic_lattice(
+                    Vector::<2>::zeros(),
+                    Vector::<2>::new(width, height),
+                    spacing,
+                ),
+                spacing * spacing,
             )
         };
         for position in fluid_positions {
@@ -383,8 +387,10 @@ impl StillWaterRunner<'_> {
             1.0,
             wall_density,
         );
+        // The walls are on the square lattice, whatever the fluid's start.
+        let wall_volume = spacing * spacing;
         for k in wall_start..particles.len() {
-            particles.mass[k] = particles.density[k] * volume;
+            particles.mass[k] = particles.density[k] * wall_volume;
         }
         let domain = Domain {
             lower: Vector::<2>::from_element(-wall_depth),
