@@ -504,3 +504,14 @@ fn a_hexagonal_couette_scene_meets_the_square_lattice_gate() {
         }
     }
 }
+
+#[test]
+fn a_moving_wall_that_would_leave_a_bounded_domain_is_refused() {
+    // A lid moving along a non-periodic axis translates out of the box within the run; the
+    // fluid would stay at rest with exit 0.
+    let output = run_short(
+        &tempfile::tempdir().expect("temp dir").path().join("run"),
+        &["--set", "domain.periodic=[false, false]"],
+    );
+    assert_refused(&output, &["wall[1].velocity", "lid", "periodic"]);
+}

@@ -173,10 +173,11 @@ fn scene_scheme_name(spec: &RunSpec) -> String {
 pub fn parse_resolution(text: &str) -> Result<usize, String> {
     match text.trim().parse::<usize>() {
         Ok(value) if value >= 4 => Ok(value),
-        _ => Err(format!(
+        _ => Err(
             "accepted an integer ≥ 4 (particles across the characteristic length); fix: e.g. \
              --resolution 20"
-        )),
+                .to_string(),
+        ),
     }
 }
 

@@ -203,6 +203,15 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
             clamp((corner(&block.lower, scale), corner(&block.upper, scale)));
         let velocity = plain::<D>(&block.velocity);
         let (points, volume) = fill(block_lower, block_upper);
+        if scene.lattice == LatticeKind::Hexagonal && !points.is_empty() {
+            adjustments.push(format!(
+                "fluid[{index}] `{}`: hexagonal lattice fitted to the block, {} sites of \\
+                 {:.4} Δx² each",
+                block.name,
+                points.len(),
+                volume / spacing.powi(D as i32)
+            ));
+        }
         let mass = density * volume;
         if points.is_empty() {
             return Err(UsageError::new(
@@ -239,12 +248,39 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
         let (block_lower, block_upper) =
             clamp((corner(&block.lower, scale), corner(&block.upper, scale)));
         let velocity = plain::<D>(&block.velocity);
+        // A wall moves with its velocity: along a bounded axis it must stay in the domain.
+        for axis in (0..D).filter(|&axis| !periodic[axis] && velocity[axis] != 0.0) {
+            let travel = velocity[axis] * scene.end_time;
+            if block_lower[axis] + travel < lower[axis] || block_upper[axis] + travel > upper[axis]
+            {
+                return Err(UsageError::new(
+                    format!("wall[{index}].velocity"),
+                    format!("{:?} m/s (`{}`)", block.velocity, block.name),
+                    format!(
+                        "a wall that stays in the domain until end_time: along the bounded axis \
+                         {axis} it moves {travel:.4e} m and leaves [{:.4e}, {:.4e}] m",
+                        lower[axis], upper[axis]
+                    ),
+                    "a wall moves with its velocity: make the axis of its motion periodic (a \
+                     sliding lid), or give a velocity that keeps it inside",
+                ));
+            }
+        }
         let cutouts: Vec<(Vector<D>, Vector<D>)> = block
             .cutouts
             .iter()
             .map(|cutout| region_box(cutout, scale))
             .collect();
         let (points, volume) = fill(block_lower, block_upper);
+        if scene.lattice == LatticeKind::Hexagonal && !points.is_empty() {
+            adjustments.push(format!(
+                "wall[{index}] `{}`: hexagonal lattice fitted to the block, {} sites of \\
+                 {:.4} Δx² each",
+                block.name,
+                points.len(),
+                volume / spacing.powi(D as i32)
+            ));
+        }
         let mass = density * volume;
         for position in points {
             if cutouts
@@ -404,7 +440,9 @@ fn check_overlap<const D: usize>(
             position[axis] > lower[axis] + margin && position[axis] < upper[axis] - margin
         })
     };
-    let walls: Vec<((Vector<D>, Vector<D>), Vec<(Vector<D>, Vector<D>)>)> = scene
+    // Each wall block's box and its cutouts.
+    type Boxed<const D: usize> = (Vector<D>, Vector<D>);
+    let walls: Vec<(Boxed<D>, Vec<Boxed<D>>)> = scene
         .wall
         .iter()
         .map(|block| {

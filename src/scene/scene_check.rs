@@ -165,7 +165,7 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
         return Err(UsageError::new(
             "scheme.smoothing_ratio",
             format!(
-                "{:.4} (support {support_over_spacing:.4} Δx)",
+                "{} (support {support_over_spacing} Δx)",
                 scheme.smoothing_ratio.ratio().at(resolution)
             ),
             format!(
@@ -173,9 +173,9 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
                  neighbours; below, the sums see too few particles to mean anything)"
             ),
             format!(
-                "h/Δx ≥ {:.3} for {:?} (1.0 for the quintic spline, 1.3 for Lucy)",
+                "h/Δx ≥ {:.3} for {} (1.0 for the quintic spline, 1.3 for Lucy)",
                 MINIMUM_SUPPORT_OVER_SPACING / scheme.kernel.support_factor(),
-                scheme.kernel
+                scheme.kernel.name()
             ),
         ));
     }

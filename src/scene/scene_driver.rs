@@ -777,7 +777,8 @@ mod tests {
     #[test]
     fn an_untouched_checkpoint_resumes_and_every_inconsistent_one_is_refused_by_name() {
         let (run, checkpoint, controls, _folder) = stopped_couette();
-        let edits: Vec<(&str, Box<dyn Fn(&mut Checkpoint)>)> = vec![
+        type Edit = Box<dyn Fn(&mut Checkpoint)>;
+        let edits: Vec<(&str, Edit)> = vec![
             (
                 "particles.density",
                 Box::new(|c: &mut Checkpoint| {
