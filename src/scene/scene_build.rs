@@ -193,6 +193,15 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
         }
     };
 
+    // What the hexagonal fit did to a block, said in the adjustments.
+    let fit_note = |label: &str, sites: usize, volume: f64| {
+        (scene.lattice == LatticeKind::Hexagonal && sites > 0).then(|| {
+            format!(
+                "{label}: hexagonal lattice fitted to the block, {sites} sites of {:.4} Δx² each",
+                volume / spacing.powi(D as i32)
+            )
+        })
+    };
     let density = scene.physics.density;
     let body_force = plain::<D>(&scene.physics.body_force);
     let eos = equation_of_state(scene);
@@ -203,15 +212,11 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
             clamp((corner(&block.lower, scale), corner(&block.upper, scale)));
         let velocity = plain::<D>(&block.velocity);
         let (points, volume) = fill(block_lower, block_upper);
-        if scene.lattice == LatticeKind::Hexagonal && !points.is_empty() {
-            adjustments.push(format!(
-                "fluid[{index}] `{}`: hexagonal lattice fitted to the block, {} sites of \\
-                 {:.4} Δx² each",
-                block.name,
-                points.len(),
-                volume / spacing.powi(D as i32)
-            ));
-        }
+        adjustments.extend(fit_note(
+            &format!("fluid[{index}] `{}`", block.name),
+            points.len(),
+            volume,
+        ));
         let mass = density * volume;
         if points.is_empty() {
             return Err(UsageError::new(
@@ -272,15 +277,11 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
             .map(|cutout| region_box(cutout, scale))
             .collect();
         let (points, volume) = fill(block_lower, block_upper);
-        if scene.lattice == LatticeKind::Hexagonal && !points.is_empty() {
-            adjustments.push(format!(
-                "wall[{index}] `{}`: hexagonal lattice fitted to the block, {} sites of \\
-                 {:.4} Δx² each",
-                block.name,
-                points.len(),
-                volume / spacing.powi(D as i32)
-            ));
-        }
+        adjustments.extend(fit_note(
+            &format!("wall[{index}] `{}`", block.name),
+            points.len(),
+            volume,
+        ));
         let mass = density * volume;
         for position in points {
             if cutouts
