@@ -20,6 +20,7 @@ mod run_spec;
 mod run_summary;
 mod scene;
 mod scheme_preset;
+mod shipped_scenes;
 mod snapshot;
 mod study;
 mod usage_error;
@@ -61,6 +62,9 @@ pub const EXIT_USAGE: u8 = 2;
 /// Exit code of a run aborted by a second stop request (nothing more written; the last
 /// checkpoint, if any, stays).
 pub const EXIT_ABORTED: u8 = 3;
+/// Exit code of a run that completed with a check outside the bound its scene sets (summary
+/// and profiles written; the failed checks are printed and in `summary.json`).
+pub const EXIT_CHECK_FAILED: u8 = 4;
 /// Exit code of a run stopped cleanly (Ctrl-C, SIGTERM, SIGHUP or `--stop-after`): summary,
 /// profiles so far and checkpoint written; `sph resume` continues it.
 pub const EXIT_INTERRUPTED: u8 = 130;

@@ -30,9 +30,12 @@ pub struct RunSpec {
     pub out: PathBuf,
 }
 
-/// Whether `target` names a scene file rather than a built-in case.
+/// Whether `target` names a scene file rather than a built-in case: a path, or the name of
+/// a shipped scene (`lid-driven-cavity`).
 pub fn is_scene_path(target: &str) -> bool {
-    target.ends_with(".toml") || Path::new(target).is_file()
+    target.ends_with(".toml")
+        || Path::new(target).is_file()
+        || crate::shipped_scenes::scene(target).is_some()
 }
 
 impl RunSpec {

@@ -91,6 +91,29 @@ pub struct CheckSummary {
     pub l2: f64,
     /// Largest absolute error.
     pub linf: f64,
+    /// The scene's bound on one of these norms, when it sets one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gate: Option<GateResult>,
+}
+
+/// A check's bound and whether the error kept within it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GateResult {
+    /// The norm bounded (`relative-l2`, `relative-linf`, `l2`, `linf`).
+    pub norm: String,
+    /// The largest value that passes.
+    pub at_most: f64,
+    /// The norm's value.
+    pub value: f64,
+    /// `value <= at_most` (a NaN error fails).
+    pub passed: bool,
+}
+
+impl CheckSummary {
+    /// Whether a gate failed (a check without a gate never fails).
+    pub fn failed(&self) -> bool {
+        self.gate.as_ref().is_some_and(|gate| !gate.passed)
+    }
 }
 
 /// Everything summary.json holds.
@@ -220,6 +243,7 @@ impl RunSummary {
                     relative_linf: check.error.relative_linf,
                     l2: check.error.l2,
                     linf: check.error.linf,
+                    gate: None,
                 })
                 .collect(),
             scalars: run.scalars.clone(),

@@ -13,7 +13,7 @@ impl<const D: usize> Dimension<D> {
     pub const CHECK: () = assert!(D == 2 || D == 3, "sph-core supports D = 2 and D = 3 only");
 }
 
-/// Volume of the unit ball's normalising factor for kernels: π in 2D, π in 3D (kept for clarity).
+/// π, as the kernels' normalising factors write it.
 pub const PI: f64 = std::f64::consts::PI;
 
 /// Serde for [`Vector`] as a plain array of D numbers.

@@ -261,7 +261,8 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
             let positions = state.position;
             let mass = &state.mass[..positions.len()];
             let self_weight = kernel.value(0.0);
-            self.hit_buffers.prepare();
+            let longest = list.longest_row();
+            self.hit_buffers.prepare(|hits| hits.reserve(longest));
             let hit_buffers = &self.hit_buffers;
             const ROWS: usize = 256;
             fields.density[..n]
@@ -351,7 +352,7 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
                 &mut self.wall_scratch,
             );
             for i in 0..n {
-                if state.kind[i] == ParticleKind::Wall {
+                if state.kind[i].is_wall() {
                     fields.inverse_density[i] = 1.0 / fields.density[i];
                 }
             }

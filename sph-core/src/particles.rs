@@ -2,13 +2,36 @@
 
 use crate::dimension::Vector;
 
-/// Whether a particle is fluid (integrated) or wall (moves with its prescribed velocity).
+/// Whether a particle is fluid (integrated) or wall (prescribed velocity, never accelerated).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum ParticleKind {
     /// A fluid particle: velocity and position follow the momentum equation.
     Fluid,
-    /// A wall particle: velocity is prescribed (zero or a lid speed); never accelerated.
+    /// A wall particle: velocity is prescribed (zero or a lid speed); never accelerated; it
+    /// moves with its velocity.
     Wall,
+    /// A wall particle whose velocity is the wall surface's (a cavity lid, a conveyor belt):
+    /// the fluid's equations see it exactly as a [`ParticleKind::Wall`] with that velocity,
+    /// but it stays where it is.
+    AnchoredWall,
+}
+
+impl ParticleKind {
+    /// Any kind of wall particle.
+    #[inline(always)]
+    pub fn is_wall(self) -> bool {
+        self != ParticleKind::Fluid
+    }
+
+    /// The velocity a drift moves the particle with: its own, or zero for an anchored wall.
+    #[inline(always)]
+    pub fn drift_velocity<const D: usize>(self, velocity: Vector<D>) -> Vector<D> {
+        if self == ParticleKind::AnchoredWall {
+            Vector::<D>::zeros()
+        } else {
+            velocity
+        }
+    }
 }
 
 /// Particle state as a struct of arrays. Pressure is not stored: it is derived from density.

@@ -296,7 +296,7 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>, I: TimeIntegrator<D>> Simulat
             .for_each(|((density, kind), derived_density)| {
                 let derived = match kind {
                     ParticleKind::Fluid => summation,
-                    ParticleKind::Wall => summation || adami,
+                    ParticleKind::Wall | ParticleKind::AnchoredWall => summation || adami,
                 };
                 if derived {
                     *density = *derived_density;

@@ -30,6 +30,25 @@ pub fn execute() -> Result<ExitCode> {
     outln!(
         "without --scheme a case runs the recommended scheme listed beside it (the one its gates use)."
     );
-    outln!("Scene files: `sph run scenes/couette.toml` (see README, \"The sph tool\").");
+    outln!();
+    outln!("Shipped scene files (`sph run <name>` from any folder):");
+    let names: Vec<String> = crate::shipped_scenes::SCENES
+        .iter()
+        .map(
+            |file| match crate::shipped_scenes::scene(crate::shipped_scenes::name(file)) {
+                Some(_) => crate::shipped_scenes::name(file).to_string(),
+                // A built-in case has the name: the scene runs by its path.
+                None => format!("scenes/{}", file.path),
+            },
+        )
+        .collect();
+    let width = names.iter().map(String::len).max().unwrap_or(0);
+    for (file, name) in crate::shipped_scenes::SCENES.iter().zip(&names) {
+        outln!(
+            "{name:width$}  {}",
+            crate::shipped_scenes::description(file)
+        );
+    }
+    outln!("Write your own: see README, \"Scene files\".");
     Ok(ExitCode::SUCCESS)
 }

@@ -181,9 +181,13 @@ pub fn parse_resolution(text: &str) -> Result<usize, String> {
     }
 }
 
-/// The exit code of a written run: 0 completed, 1 failed, 130 interrupted.
+/// The exit code of a written run: 0 completed, 1 failed, 4 completed with a check outside
+/// its bound, 130 interrupted.
 pub fn exit_code(result: &RunResult) -> ExitCode {
     match result.summary.outcome {
+        RunOutcome::Completed if result.summary.checks.iter().any(|c| c.failed()) => {
+            ExitCode::from(crate::EXIT_CHECK_FAILED)
+        }
         RunOutcome::Completed => ExitCode::SUCCESS,
         RunOutcome::Interrupted { .. } => ExitCode::from(crate::EXIT_INTERRUPTED),
         RunOutcome::Failed { .. } => ExitCode::from(crate::EXIT_RUN_FAILED),
@@ -207,8 +211,18 @@ pub fn print_result(result: &RunResult, spec: &RunSpec) {
         Some(reason) => outln!("outcome: {reason}"),
     }
     for check in &summary.checks {
+        let gate = check.gate.as_ref().map_or_else(String::new, |gate| {
+            format!(
+                ": {} ({} {:.3e} {} {:.3e})",
+                if gate.passed { "pass" } else { "FAIL" },
+                gate.norm,
+                gate.value,
+                if gate.passed { "≤" } else { ">" },
+                gate.at_most
+            )
+        });
         outln!(
-            "  {} at t = {}: relative L2 {:.3e}, relative L∞ {:.3e}",
+            "  {} at t = {}: relative L2 {:.3e}, relative L∞ {:.3e}{gate}",
             check.name,
             check.time,
             check.relative_l2,

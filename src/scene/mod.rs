@@ -5,6 +5,7 @@
 
 pub mod length;
 pub mod observation;
+pub mod reference_table;
 pub mod scene_build;
 pub mod scene_check;
 pub mod scene_driver;
@@ -20,7 +21,7 @@ use crate::overrides::{Override, accepted_keys, apply_to_document, check_finite,
 use crate::run_folder::RunResult;
 use crate::run_spec::RunSpec;
 use crate::usage_error::UsageError;
-use scene_file::{SceneFile, TimeStepSpec};
+use scene_file::{ReferenceSpec, SceneFile, TimeStepSpec};
 
 /// Options of a scene run beyond the spec.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -54,6 +55,8 @@ pub struct SceneRun {
     pub smoothing_length: f64,
     /// The scheme as the case crate describes it.
     pub scheme: Scheme,
+    /// The profile's tabulated reference, read from its file.
+    pub reference_table: Option<reference_table::ReferenceTable>,
 }
 
 /// What to do with a built scene.
@@ -65,6 +68,9 @@ enum Action<'a> {
 impl SceneRun {
     /// Reads and checks the scene of `spec` (builds its particles, runs nothing).
     pub fn prepare(spec: &RunSpec) -> Result<Self, UsageError> {
+        if let Some(file) = shipped_scene(spec) {
+            return Self::from_text(spec, file.text.to_string());
+        }
         let text = std::fs::read_to_string(&spec.target).map_err(|error| {
             UsageError::new(
                 "scene file",
@@ -131,6 +137,27 @@ impl SceneRun {
             viscosity_regularisation: scene.scheme.viscosity_regularisation,
             time_step_scale,
         };
+        let reference_table = match scene
+            .output
+            .profile
+            .as_ref()
+            .and_then(|profile| profile.reference.as_ref())
+        {
+            Some(ReferenceSpec::Table {
+                path,
+                coordinate,
+                value,
+                coordinate_scale,
+                value_scale,
+                ..
+            }) => Some(reference_table::ReferenceTable::read(
+                "output.profile.reference",
+                &reference_table::TableSource::of(spec, path, shipped_scene(spec).is_some()),
+                (coordinate, *coordinate_scale),
+                (value, *value_scale),
+            )?),
+            _ => None,
+        };
         let run = Self {
             spec: spec.clone(),
             text,
@@ -139,6 +166,7 @@ impl SceneRun {
             spacing,
             smoothing_length,
             scheme,
+            reference_table,
         };
         match run.dispatch(Action::Check) {
             Ok(_) => Ok(run),
@@ -168,6 +196,12 @@ impl SceneRun {
             _ => with_kernel::<2, _>(kernel, self.smoothing_length, Visitor { run: self, action }),
         }
     }
+}
+
+/// The shipped scene `spec` runs by name (not a file on disk).
+fn shipped_scene(spec: &RunSpec) -> Option<&'static crate::shipped_scenes::ShippedFile> {
+    crate::shipped_scenes::scene(&spec.target)
+        .filter(|_| !std::path::Path::new(&spec.target).is_file())
 }
 
 /// Whether a dotted path (`fluid[0].upper[1]`) is a coordinate of a box, where `inf` means

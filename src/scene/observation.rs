@@ -1,5 +1,5 @@
-//! What a scene records while it runs: a velocity profile across an axis against an analytic
-//! series (channels), or the drainage head against Torricelli with a fitted discharge
+//! What a scene records while it runs: a velocity profile across an axis (of all the fluid or
+//! of a region) against an analytic series (channels) or tabulated data, or the drainage head against Torricelli with a fitted discharge
 //! coefficient (tank) — the same rows and checks the built-in cases produce.
 
 use sph_cases::ProfileRow;
@@ -10,14 +10,15 @@ use sph_verify::binning::bin_profile;
 use sph_verify::norms::ErrorNorms;
 
 use super::length::{Length, LengthScale};
-use super::scene_file::{DrainageOutput, ProfileOutput, ReferenceSpec};
-use crate::run_summary::CheckSummary;
+use super::reference_table::ReferenceTable;
+use super::scene_file::{DrainageOutput, ErrorNorm, ProfileOutput, ReferenceSpec};
+use crate::run_summary::{CheckSummary, GateResult};
 
 const AXIS_NAMES: [&str; 3] = ["x", "y", "z"];
 
-/// The reference a scene names.
-pub fn reference(spec: &ReferenceSpec) -> Box<dyn ProfileReference + Send + Sync> {
-    match *spec {
+/// The analytic reference a scene names (`None` for a table, which is read from its file).
+pub fn reference(spec: &ReferenceSpec) -> Option<Box<dyn ProfileReference + Send + Sync>> {
+    Some(match *spec {
         ReferenceSpec::CouetteStartup {
             width,
             lid_speed,
@@ -36,19 +37,23 @@ pub fn reference(spec: &ReferenceSpec) -> Box<dyn ProfileReference + Send + Sync
             body_force,
             kinematic_viscosity,
         }),
-    }
+        ReferenceSpec::Table { .. } => return None,
+    })
 }
 
 /// Records a velocity profile at its times.
 pub struct ProfileObserver {
     spec: ProfileOutput,
     reference: Option<Box<dyn ProfileReference + Send + Sync>>,
+    table: Option<ReferenceTable>,
     bins: Option<(f64, f64, usize)>,
+    region: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 impl ProfileObserver {
-    /// The observer of `spec` at `scale`; bins are Δx wide.
-    pub fn new(spec: &ProfileOutput, scale: LengthScale) -> Self {
+    /// The observer of `spec` at `scale`; bins are Δx wide; `table` is the spec's tabulated
+    /// reference, read.
+    pub fn new(spec: &ProfileOutput, scale: LengthScale, table: Option<ReferenceTable>) -> Self {
         let bins = spec.bins.as_ref().map(|[lower, upper]: &[Length; 2]| {
             let (lower, upper) = (lower.at(scale), upper.at(scale));
             (
@@ -57,11 +62,55 @@ impl ProfileObserver {
                 ((upper - lower) / scale.spacing).round().max(1.0) as usize,
             )
         });
+        let region = spec.region.as_ref().map(|region| {
+            let at = |values: &[Length]| values.iter().map(|v| v.at(scale)).collect::<Vec<f64>>();
+            (at(&region.lower), at(&region.upper))
+        });
         Self {
             spec: spec.clone(),
-            reference: spec.reference.as_ref().map(reference),
+            reference: spec.reference.as_ref().and_then(reference),
+            table,
             bins,
+            region,
         }
+    }
+
+    /// Whether a position is inside the profile's region (everywhere without one).
+    fn in_region(&self, position: &[f64]) -> bool {
+        self.region.as_ref().is_none_or(|(lower, upper)| {
+            position
+                .iter()
+                .zip(lower.iter().zip(upper))
+                .all(|(x, (low, high))| (*low..=*high).contains(x))
+        })
+    }
+
+    /// The reference at a coordinate and time, if there is one there.
+    fn exact(&self, coordinate: f64, time: f64) -> Option<f64> {
+        match (&self.reference, &self.table) {
+            (Some(reference), _) => Some(reference.value(coordinate, time)),
+            (None, Some(table)) => table.value(coordinate),
+            (None, None) => None,
+        }
+    }
+
+    /// The gate of the scene's bound on these norms at `time`, if it applies then.
+    fn gate(&self, norms: &ErrorNorms, time: f64) -> Option<GateResult> {
+        let bound = self.spec.bound.as_ref()?;
+        (bound.times.is_empty() || bound.times.contains(&time)).then(|| {
+            let value = match bound.norm {
+                ErrorNorm::RelativeL2 => norms.relative_l2,
+                ErrorNorm::RelativeLinf => norms.relative_linf,
+                ErrorNorm::L2 => norms.l2,
+                ErrorNorm::Linf => norms.linf,
+            };
+            GateResult {
+                norm: bound.norm.name().to_string(),
+                at_most: bound.at_most,
+                value,
+                passed: value <= bound.at_most,
+            }
+        })
     }
 
     /// Whether `time` is one of its sample times.
@@ -69,8 +118,9 @@ impl ProfileObserver {
         self.spec.times.contains(&time)
     }
 
-    /// Records the profile at `time`: per fluid particle velocity and density rows, the
-    /// check against the reference, and the binned profile.
+    /// Records the profile at `time`: per fluid particle (in the region) velocity and density
+    /// rows, the check against the reference, and the binned profile. A table is compared at
+    /// its points from the binned profile; points it could not compare are said in `remarks`.
     pub fn record<const D: usize>(
         &self,
         particles: &Particles<D>,
@@ -78,18 +128,21 @@ impl ProfileObserver {
         reference_density: f64,
         rows: &mut Vec<ProfileRow>,
         checks: &mut Vec<CheckSummary>,
+        remarks: &mut Vec<String>,
     ) {
         let name = format!("velocity_{}", AXIS_NAMES[self.spec.component.min(2)]);
         let mut coordinates = Vec::new();
         let mut values = Vec::new();
         let mut references = Vec::new();
         for i in 0..particles.len() {
-            if particles.kind[i] != ParticleKind::Fluid {
+            if particles.kind[i] != ParticleKind::Fluid
+                || !self.in_region(particles.position[i].as_slice())
+            {
                 continue;
             }
             let coordinate = particles.position[i][self.spec.axis];
             let value = particles.velocity[i][self.spec.component];
-            let exact = self.reference.as_ref().map(|r| r.value(coordinate, time));
+            let exact = self.exact(coordinate, time);
             coordinates.push(coordinate);
             values.push(value);
             if let Some(exact) = exact {
@@ -110,9 +163,7 @@ impl ProfileObserver {
                 reference: Some(reference_density),
             });
         }
-        if self.reference.is_some()
-            && let Ok(norms) = ErrorNorms::compute(&values, &references)
-        {
+        let mut check = |norms: ErrorNorms| {
             checks.push(CheckSummary {
                 name: name.clone(),
                 time,
@@ -120,19 +171,47 @@ impl ProfileObserver {
                 relative_linf: norms.relative_linf,
                 l2: norms.l2,
                 linf: norms.linf,
+                gate: self.gate(&norms, time),
             });
+        };
+        if self.reference.is_some()
+            && let Ok(norms) = ErrorNorms::compute(&values, &references)
+        {
+            check(norms);
         }
-        if let Some((lower, upper, count)) = self.bins {
-            for bin in bin_profile(&coordinates, &values, lower, upper, count) {
-                if bin.count > 0 {
-                    rows.push(ProfileRow {
-                        observable: format!("{name}_binned"),
-                        time,
-                        coordinate: Some(bin.centre),
-                        value: bin.mean,
-                        reference: self.reference.as_ref().map(|r| r.value(bin.centre, time)),
-                    });
+        let Some((lower, upper, count)) = self.bins else {
+            return;
+        };
+        let (mut centres, mut means) = (Vec::new(), Vec::new());
+        for bin in bin_profile(&coordinates, &values, lower, upper, count) {
+            if bin.count > 0 {
+                rows.push(ProfileRow {
+                    observable: format!("{name}_binned"),
+                    time,
+                    coordinate: Some(bin.centre),
+                    value: bin.mean,
+                    reference: self.exact(bin.centre, time),
+                });
+                centres.push(bin.centre);
+                means.push(bin.mean);
+            }
+        }
+        if let Some(table) = &self.table {
+            let (pairs, outside) = table.compare(&centres, &means);
+            let (profile, reference): (Vec<f64>, Vec<f64>) = pairs.into_iter().unzip();
+            if outside > 0 {
+                let remark = format!(
+                    "{name}: {outside} of the {} points of {} lie outside the binned \
+                     profile's centres (the walls' values) and are not compared",
+                    table.coordinates.len(),
+                    table.path.display()
+                );
+                if !remarks.contains(&remark) {
+                    remarks.push(remark);
                 }
+            }
+            if let Ok(norms) = ErrorNorms::compute(&profile, &reference) {
+                check(norms);
             }
         }
     }

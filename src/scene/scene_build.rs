@@ -11,7 +11,8 @@ use sph_core::model::{DensityMethod, Model, ModelSettings};
 use sph_core::neighbor_grid::Domain;
 use sph_core::simulation::Simulation;
 use sph_core::terms::{
-    ArtificialViscosity, Continuity, DensityDiffusion, MorrisViscosity, PairTerm, PressureGradient,
+    ArtificialViscosity, BackgroundPressure, Continuity, DensityDiffusion, MorrisViscosity,
+    PairTerm, PressureGradient,
 };
 use sph_core::time_step::{
     TimeStepControl, TimeStepFactors, TimeStepInputs, TimeStepLimit, adaptive_step,
@@ -31,6 +32,7 @@ pub type SceneTerms = (
     Option<MorrisViscosity>,
     Option<ArtificialViscosity>,
     Option<DensityDiffusion>,
+    Option<BackgroundPressure>,
 );
 
 /// A scene built and ready to advance.
@@ -110,6 +112,9 @@ pub fn scene_terms(scene: &SceneFile) -> SceneTerms {
             delta: spec.delta,
             sound_speed: scene.physics.equation_of_state.sound_speed,
         }),
+        scheme
+            .background_pressure
+            .map(|pressure| BackgroundPressure { pressure }),
     )
 }
 
@@ -252,10 +257,19 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
     for (index, block) in scene.wall.iter().enumerate() {
         let (block_lower, block_upper) =
             clamp((corner(&block.lower, scale), corner(&block.upper, scale)));
-        let velocity = plain::<D>(&block.velocity);
-        // A wall moves with its velocity: along a bounded axis it must stay in the domain.
-        for axis in (0..D).filter(|&axis| !periodic[axis] && velocity[axis] != 0.0) {
-            let travel = velocity[axis] * scene.end_time;
+        // A wall moves with its velocity; a surface velocity is seen, not followed.
+        let (velocity, kind) = if block.surface_velocity.is_empty() {
+            (plain::<D>(&block.velocity), ParticleKind::Wall)
+        } else {
+            (
+                plain::<D>(&block.surface_velocity),
+                ParticleKind::AnchoredWall,
+            )
+        };
+        let moving = plain::<D>(&block.velocity);
+        // Along a bounded axis a moving wall must stay in the domain.
+        for axis in (0..D).filter(|&axis| !periodic[axis] && moving[axis] != 0.0) {
+            let travel = moving[axis] * scene.end_time;
             if block_lower[axis] + travel < lower[axis] || block_upper[axis] + travel > upper[axis]
             {
                 return Err(UsageError::new(
@@ -266,8 +280,9 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
                          {axis} it moves {travel:.4e} m and leaves [{:.4e}, {:.4e}] m",
                         lower[axis], upper[axis]
                     ),
-                    "a wall moves with its velocity: make the axis of its motion periodic (a \
-                     sliding lid), or give a velocity that keeps it inside",
+                    "a wall moves with its velocity: for a wall that stays in place while its \
+                     surface moves (a cavity lid, a belt) write `surface_velocity` instead; or \
+                     make the axis of its motion periodic (a sliding lid)",
                 ));
             }
         }
@@ -290,7 +305,7 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
             {
                 continue;
             }
-            particles.push(position, velocity, density, mass, ParticleKind::Wall);
+            particles.push(position, velocity, density, mass, kind);
             block_of.push(index);
         }
     }
@@ -505,7 +520,9 @@ fn speed_scale(scene: &SceneFile) -> f64 {
         speed = speed.max(norm(&block.velocity));
     }
     for block in &scene.wall {
-        speed = speed.max(norm(&block.velocity));
+        speed = speed
+            .max(norm(&block.velocity))
+            .max(norm(&block.surface_velocity));
     }
     if let Some(profile) = &scene.output.profile {
         match &profile.reference {
@@ -519,7 +536,7 @@ fn speed_scale(scene: &SceneFile) -> f64 {
             }) => {
                 speed = speed.max((body_force * width * width / (8.0 * kinematic_viscosity)).abs());
             }
-            None => {}
+            Some(ReferenceSpec::Table { .. }) | None => {}
         }
     }
     if let Some(drainage) = &scene.output.drainage {
@@ -642,7 +659,10 @@ fn pre_run_summary(
                         body_force * width * width / (8.0 * kinematic_viscosity),
                         *width,
                     ),
-                    None => (0.0, scene.characteristic_length),
+                    // Data: the scene's own speed (a lid's) across its length.
+                    Some(ReferenceSpec::Table { .. }) | None => {
+                        (speed_scale(scene), scene.characteristic_length)
+                    }
                 };
                 (
                     speed * width / viscosity,

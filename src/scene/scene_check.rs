@@ -2,7 +2,7 @@
 //! indices, e.g. `fluid[0].upper`), its value, what is accepted and the fix.
 
 use super::length::Length;
-use super::scene_file::{LatticeKind, SceneFile, SmoothingRatioSpec, TimeStepSpec};
+use super::scene_file::{LatticeKind, ReferenceSpec, SceneFile, SmoothingRatioSpec, TimeStepSpec};
 use crate::usage_error::UsageError;
 
 fn positive(key: &str, value: f64, fix: &str) -> Result<(), UsageError> {
@@ -110,6 +110,24 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
         let key = format!("wall[{index}]");
         region(&key, &block.lower, &block.upper, dimension)?;
         components(&format!("{key}.velocity"), &block.velocity, dimension, true)?;
+        components(
+            &format!("{key}.surface_velocity"),
+            &block.surface_velocity,
+            dimension,
+            true,
+        )?;
+        if block.velocity.iter().any(|&v| v != 0.0) && !block.surface_velocity.is_empty() {
+            return Err(UsageError::new(
+                format!("{key}.surface_velocity"),
+                format!(
+                    "{:?} with velocity = {:?} (`{}`)",
+                    block.surface_velocity, block.velocity, block.name
+                ),
+                "one of the two: `velocity` (the wall moves) or `surface_velocity` (it stays, \
+                 its surface moves)",
+                "remove one of them",
+            ));
+        }
         for (cut, cutout) in block.cutouts.iter().enumerate() {
             region(
                 &format!("{key}.cutouts[{cut}]"),
@@ -201,6 +219,13 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
             "δ = 0.1 is usual",
         )?;
     }
+    if let Some(pressure) = scheme.background_pressure {
+        positive(
+            "scheme.background_pressure",
+            pressure,
+            "p_b in Pa, of the order of the flow's pressure swings (e.g. ρU²)",
+        )?;
+    }
     match scheme.time_step {
         TimeStepSpec::Adaptive {
             acoustic,
@@ -270,6 +295,69 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
             ));
         }
         times("output.profile.times", &profile.times, scene.end_time)?;
+        if let Some(inside) = &profile.region {
+            region(
+                "output.profile.region",
+                &inside.lower,
+                &inside.upper,
+                dimension,
+            )?;
+        }
+        if let Some(ReferenceSpec::Table {
+            coordinate_scale,
+            value_scale,
+            ..
+        }) = &profile.reference
+        {
+            if profile.bins.is_none() {
+                return Err(UsageError::new(
+                    "output.profile.bins",
+                    "none",
+                    "bins with a tabulated reference (it is compared with the binned profile at \
+                     the table's points)",
+                    "add bins = [lower, upper] across the profile",
+                ));
+            }
+            for (key, scale) in [
+                ("coordinate_scale", coordinate_scale),
+                ("value_scale", value_scale),
+            ] {
+                if !(scale.is_finite() && *scale != 0.0) {
+                    return Err(UsageError::new(
+                        format!("output.profile.reference.{key}"),
+                        scale,
+                        "a finite, non-zero factor",
+                        "e.g. the length or speed that makes the data dimensional",
+                    ));
+                }
+            }
+        }
+        if let Some(bound) = &profile.bound {
+            if profile.reference.is_none() {
+                return Err(UsageError::new(
+                    "output.profile.bound",
+                    format!("{} at most {}", bound.norm.name(), bound.at_most),
+                    "a bound on the error against a reference",
+                    "add output.profile.reference, or remove the bound",
+                ));
+            }
+            if let Some(time) = bound.times.iter().find(|t| !profile.times.contains(t)) {
+                return Err(UsageError::new(
+                    "output.profile.bound.times",
+                    time,
+                    format!("sample times of the profile: {:?}", profile.times),
+                    "list times from output.profile.times, or omit for all of them",
+                ));
+            }
+            if !(bound.at_most.is_finite() && bound.at_most >= 0.0) {
+                return Err(UsageError::new(
+                    "output.profile.bound.at_most",
+                    bound.at_most,
+                    "a finite number ≥ 0",
+                    "e.g. 0.02 for a 2 % relative error",
+                ));
+            }
+        }
     }
     if let Some(drainage) = &scene.output.drainage {
         positive(

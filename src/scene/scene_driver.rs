@@ -129,8 +129,13 @@ pub fn drive<const D: usize, K: Kernel<D>>(
     };
     let profile = scene.output.profile.as_ref().map(|spec| {
         let support = simulation.model.kernel.support_radius();
-        ProfileObserver::new(spec, LengthScale::new(run.spacing, support))
+        ProfileObserver::new(
+            spec,
+            LengthScale::new(run.spacing, support),
+            run.reference_table.clone(),
+        )
     });
+    let mut observation_remarks: Vec<String> = Vec::new();
     let mut drainage = scene
         .output
         .drainage
@@ -392,6 +397,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
                 reference_density,
                 &mut profile_rows,
                 &mut checks,
+                &mut observation_remarks,
             );
         }
         if let Some(observer) = &mut drainage
@@ -418,6 +424,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
     let _ = last_limit;
     // A requested check that could not be made is said, never dropped in silence.
     let mut remarks = summary.remarks.clone();
+    remarks.extend(observation_remarks);
     if let Some(spec) = &scene.output.profile
         && spec.reference.is_some()
     {

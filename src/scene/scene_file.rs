@@ -116,9 +116,14 @@ pub struct WallBlock {
     pub lower: Vec<Length>,
     /// Upper corner.
     pub upper: Vec<Length>,
-    /// Prescribed velocity, m/s (a moving lid).
+    /// Prescribed velocity, m/s: the wall moves with it (a sliding lid along a periodic
+    /// axis).
     #[serde(default)]
     pub velocity: Vec<f64>,
+    /// Velocity of the wall's surface, m/s: the boundary condition sees it, the wall stays
+    /// where it is (a cavity lid, a conveyor belt). Exclusive with `velocity`.
+    #[serde(default)]
+    pub surface_velocity: Vec<f64>,
     /// Boxes left empty: the first is the space the wall encloses (its thickness is measured
     /// from it), later ones are holes.
     #[serde(default)]
@@ -186,6 +191,10 @@ pub struct SchemeSpec {
     pub artificial_viscosity: Option<ArtificialViscositySpec>,
     /// δ-SPH density diffusion (omit for none).
     pub density_diffusion: Option<DensityDiffusionSpec>,
+    /// A constant background pressure p_b in the pressure gradient, Pa (Morris, Fox & Zhu
+    /// 1997): keeps pressures positive against the tensile instability where the flow's own
+    /// pressure is negative (a vortex core). Only without free surfaces; omit for none.
+    pub background_pressure: Option<f64>,
     /// Time step.
     #[serde(default)]
     pub time_step: TimeStepSpec,
@@ -348,8 +357,53 @@ pub struct ProfileOutput {
     pub component: usize,
     /// Bins of width Δx between these coordinates (LAMMPS `chunk/atom bin/1d`).
     pub bins: Option<[Length; 2]>,
+    /// Only the fluid inside this box (a cavity's centre line: a band one or two spacings
+    /// wide); omit for all the fluid.
+    pub region: Option<Region>,
     /// The reference profile.
     pub reference: Option<ReferenceSpec>,
+    /// The largest error that passes (a gate): `sph run` reports pass or fail per sample
+    /// time and exits with 4 when one fails.
+    pub bound: Option<BoundSpec>,
+}
+
+/// A norm of the error and the largest value that passes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoundSpec {
+    /// Which norm of the error.
+    pub norm: ErrorNorm,
+    /// The largest value that passes.
+    pub at_most: f64,
+    /// The sample times it applies to (e.g. the last, for a steady reference); omit for all.
+    #[serde(default)]
+    pub times: Vec<f64>,
+}
+
+/// A norm of the difference between a profile and its reference.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ErrorNorm {
+    /// ‖e‖₂ / ‖ref‖₂.
+    RelativeL2,
+    /// max |e| / max |ref|.
+    RelativeLinf,
+    /// RMS of e, in the profile's units.
+    L2,
+    /// max |e|, in the profile's units.
+    Linf,
+}
+
+impl ErrorNorm {
+    /// As scene files spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            ErrorNorm::RelativeL2 => "relative-l2",
+            ErrorNorm::RelativeLinf => "relative-linf",
+            ErrorNorm::L2 => "l2",
+            ErrorNorm::Linf => "linf",
+        }
+    }
 }
 
 fn default_axis() -> usize {
@@ -377,6 +431,26 @@ pub enum ReferenceSpec {
         body_force: f64,
         /// ν, m²/s.
         kinematic_viscosity: f64,
+    },
+    /// A steady profile tabulated in a CSV file with a header row (published data): compared
+    /// at the table's points, from the binned profile interpolated linearly (points outside
+    /// the bins' centres are left out, and said).
+    Table {
+        /// The CSV file, relative to the scene file.
+        path: String,
+        /// The column of coordinates.
+        coordinate: String,
+        /// The column of values.
+        value: String,
+        /// Multiplies the coordinates (a length scale for nondimensional data), m.
+        #[serde(default = "default_scale")]
+        coordinate_scale: f64,
+        /// Multiplies the values (a speed scale for nondimensional data).
+        #[serde(default = "default_scale")]
+        value_scale: f64,
+        /// Where the data come from (a citation).
+        #[serde(default)]
+        source: String,
     },
 }
 

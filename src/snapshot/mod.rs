@@ -21,7 +21,7 @@ pub fn three_components<const D: usize>(vector: &sph_core::Vector<D>) -> [f64; 3
 pub fn kind_number(kind: ParticleKind) -> u8 {
     match kind {
         ParticleKind::Fluid => 1,
-        ParticleKind::Wall => 2,
+        ParticleKind::Wall | ParticleKind::AnchoredWall => 2,
     }
 }
 

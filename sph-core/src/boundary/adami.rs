@@ -59,7 +59,7 @@ pub(crate) fn extrapolate_wall_values_with<const D: usize, K: Kernel<D>, N: Neig
             .enumerate()
             .with_min_len(256)
             .for_each(|(i, values)| {
-                if state.kind[i] != ParticleKind::Wall {
+                if !state.kind[i].is_wall() {
                     return;
                 }
                 let mut weight_sum = 0.0;
@@ -92,7 +92,7 @@ pub(crate) fn extrapolate_wall_values_with<const D: usize, K: Kernel<D>, N: Neig
     }
     let eos = settings.equation_of_state;
     for i in 0..n {
-        if state.kind[i] != ParticleKind::Wall {
+        if !state.kind[i].is_wall() {
             continue;
         }
         let values = scratch[i];

@@ -1,7 +1,8 @@
 //! Walls and open boundaries.
 //!
 //! Walls are particles of kind [`crate::ParticleKind::Wall`] that move with their prescribed
-//! velocity (zero, or a lid speed) and are never accelerated. What differs is how they enter
+//! velocity (zero, or a lid speed), or [`crate::ParticleKind::AnchoredWall`] that present
+//! their velocity without moving (a cavity lid); neither is ever accelerated. What differs is how they enter
 //! the fluid's equations:
 //! - [`WallTreatment::FixedParticles`], as LAMMPS `fix sph/stationary`: a wall particle is an
 //!   ordinary SPH particle with its own (continuity or summation) density and Tait pressure,

@@ -40,12 +40,12 @@ impl<const D: usize> TimeIntegrator<D> for KickDriftKick<D> {
             .par_iter_mut()
             .zip(particles.velocity.par_iter_mut())
             .zip(particles.energy.par_iter_mut())
-            .zip(&self.cache.rates)
+            .zip(self.cache.rates.par_iter().zip(&particles.kind))
             .with_min_len(PARTICLES_PER_TASK)
-            .for_each(|(((position, velocity), energy), rate)| {
+            .for_each(|(((position, velocity), energy), (rate, kind))| {
                 *velocity += rate.acceleration * half;
                 *energy += rate.energy_rate * half;
-                *position += *velocity * dt;
+                *position += kind.drift_velocity(*velocity) * dt;
                 if let Some(domain) = &domain {
                     domain.wrap(position);
                 }

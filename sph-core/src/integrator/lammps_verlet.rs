@@ -40,12 +40,12 @@ impl<const D: usize> TimeIntegrator<D> for LammpsVerlet<D> {
             .par_iter_mut()
             .zip(particles.velocity.par_iter_mut())
             .zip(self.extrapolated_velocity.par_iter_mut())
-            .zip(rates)
+            .zip(rates.par_iter().zip(&particles.kind))
             .with_min_len(PARTICLES_PER_TASK)
-            .for_each(|(((position, velocity), extrapolated), rate)| {
+            .for_each(|(((position, velocity), extrapolated), (rate, kind))| {
                 *extrapolated = *velocity + rate.acceleration * dt;
                 *velocity += rate.acceleration * half;
-                *position += *velocity * dt;
+                *position += kind.drift_velocity(*velocity) * dt;
             });
         model.wrap_positions(&mut particles.position);
         model.rates(

@@ -44,11 +44,11 @@ impl<const D: usize> TimeIntegrator<D> for PredictorCorrector<D> {
             .par_iter_mut()
             .zip(predicted.velocity.par_iter_mut())
             .zip(particles.position.par_iter().zip(&particles.velocity))
-            .zip(rates)
+            .zip(rates.par_iter().zip(&particles.kind))
             .with_min_len(PARTICLES_PER_TASK)
             .for_each(
-                |(((position, velocity), (old_position, old_velocity)), rate)| {
-                    *position = old_position + old_velocity * half;
+                |(((position, velocity), (old_position, old_velocity)), (rate, kind))| {
+                    *position = old_position + kind.drift_velocity(*old_velocity) * half;
                     *velocity = old_velocity + rate.acceleration * half;
                 },
             );
@@ -80,13 +80,13 @@ impl<const D: usize> TimeIntegrator<D> for PredictorCorrector<D> {
             .position
             .par_iter_mut()
             .zip(particles.velocity.par_iter_mut())
-            .zip(&self.cache.rates)
+            .zip(self.cache.rates.par_iter().zip(&particles.kind))
             .with_min_len(PARTICLES_PER_TASK)
-            .for_each(|((position, velocity), rate)| {
+            .for_each(|((position, velocity), (rate, kind))| {
                 let old_velocity = *velocity;
                 let new_velocity = old_velocity + rate.acceleration * dt;
                 *velocity = new_velocity;
-                *position += (old_velocity + new_velocity) * half;
+                *position += kind.drift_velocity(old_velocity + new_velocity) * half;
             });
         kick_density_and_energy(particles, &self.cache.rates, dt);
         model.constrain_density(&mut particles.density, &particles.kind);

@@ -159,3 +159,74 @@ fn every_integrator_applies_the_density_floor_before_the_rates_see_the_density()
         assert!(lowest_seen >= 0.6, "{name}: rates saw {lowest_seen}");
     }
 }
+
+/// Positions seen by every rate evaluation, and zero accelerations (walls are never
+/// accelerated; the fluid particle here drifts freely).
+#[derive(Default)]
+struct PositionsSeen {
+    positions: Vec<Vec<Vector<2>>>,
+}
+
+impl RateModel<2> for PositionsSeen {
+    fn rates(&mut self, state: StateView<'_, 2>, rates: &mut Vec<ParticleRate<2>>) {
+        self.positions.push(state.position.to_vec());
+        rates.clear();
+        rates.resize(state.position.len(), ParticleRate::default());
+    }
+}
+
+/// After 10 steps: the final positions and every position a rate evaluation saw, of a
+/// moving wall, an anchored wall and a fluid particle, all at velocity (1, 0.5).
+fn anchored_and_moving<I: TimeIntegrator<2> + Default>() -> (Particles<2>, PositionsSeen) {
+    let mut particles = Particles::<2>::new();
+    let velocity = Vector::<2>::new(1.0, 0.5);
+    for kind in [
+        ParticleKind::Wall,
+        ParticleKind::AnchoredWall,
+        ParticleKind::Fluid,
+    ] {
+        particles.push(Vector::<2>::zeros(), velocity, 1.0, 1.0, kind);
+    }
+    let mut model = PositionsSeen::default();
+    let mut integrator = I::default();
+    for _ in 0..10 {
+        integrator.advance(&mut particles, &mut model, 0.1);
+    }
+    (particles, model)
+}
+
+#[test]
+fn an_anchored_wall_keeps_its_place_and_its_velocity_under_every_integrator() {
+    let runs = [
+        ("kick-drift-kick", anchored_and_moving::<KickDriftKick<2>>()),
+        ("lammps-verlet", anchored_and_moving::<LammpsVerlet<2>>()),
+        (
+            "predictor-corrector",
+            anchored_and_moving::<PredictorCorrector<2>>(),
+        ),
+    ];
+    let velocity = Vector::<2>::new(1.0, 0.5);
+    for (name, (particles, seen)) in runs {
+        assert!(!seen.positions.is_empty(), "{name}: no rate evaluation");
+        for positions in &seen.positions {
+            assert_eq!(
+                positions[1],
+                Vector::<2>::zeros(),
+                "{name}: anchored wall moved"
+            );
+        }
+        assert_eq!(particles.position[1], Vector::<2>::zeros(), "{name}");
+        assert_eq!(
+            particles.velocity[1], velocity,
+            "{name}: anchored wall's velocity"
+        );
+        // The moving wall and the fluid travel 10 × 0.1 s at (1, 0.5) m/s.
+        for k in [0, 2] {
+            assert!(
+                (particles.position[k] - velocity).norm() < 1e-12,
+                "{name}: particle {k} at {:?}",
+                particles.position[k]
+            );
+        }
+    }
+}

@@ -31,8 +31,8 @@ pub trait Kernel<const D: usize>: Copy + Send + Sync + std::fmt::Debug {
     fn name(&self) -> &'static str;
 }
 
-/// Which kernel, as a value (scene files, tables); [`KernelChoice::with_smoothing_length`] is
-/// the bridge to the static types.
+/// Which kernel, as a value (scene files, tables); the case crate's kernel dispatch is the
+/// bridge to the static types.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum KernelChoice {

@@ -286,7 +286,8 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
         recorded.prepare(inputs.pairs.block_count(n));
     }
     let recorded = &*recorded;
-    hit_buffers.prepare();
+    let longest = inputs.list.longest_row();
+    hit_buffers.prepare(|hits| hits.reserve(longest));
     let hit_buffers = &*hit_buffers;
     let fields = inputs.fields.view(n);
     let positions = inputs.state.position;

@@ -58,6 +58,8 @@ pub(crate) struct NeighborList<const D: usize> {
     /// Per-task output of the last build or remap, concatenated into `candidates`.
     chunk_candidates: Vec<Vec<u32>>,
     chunk_counts: Vec<Vec<u32>>,
+    /// The most candidates of any row (what a hit buffer must hold).
+    longest_row: usize,
     /// New index of each old particle during a remap (u32::MAX: removed).
     new_index: Vec<u32>,
     scratch_start: Vec<u32>,
@@ -66,7 +68,7 @@ pub(crate) struct NeighborList<const D: usize> {
 }
 
 impl<const D: usize> NeighborList<D> {
-    /// A list for `domain` and `support_radius`: skin 0.2 × support, less when a periodic
+    /// A list for `domain` and `support_radius`: skin 0.1 × support, less when a periodic
     /// axis is shorter than 2 × (support + skin) (zero skin: rebuilt whenever anything moved).
     pub(crate) fn new(domain: Domain<D>, support_radius: f64) -> Result<Self, ConfigError> {
         let mut skin = SKIN_FRACTION * support_radius;
@@ -103,6 +105,7 @@ impl<const D: usize> NeighborList<D> {
             builds: 0,
             chunk_candidates: Vec::new(),
             chunk_counts: Vec::new(),
+            longest_row: 0,
             new_index: Vec::new(),
             scratch_start: Vec::new(),
             scratch_candidates: Vec::new(),
@@ -119,6 +122,12 @@ impl<const D: usize> NeighborList<D> {
     #[inline(always)]
     pub(crate) fn row(&self, i: usize) -> &[u32] {
         &self.candidates[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+
+    /// The most candidates of any row: a [`HitBuffer`] fitted to it serves every row (and
+    /// every half row) of this list without growing.
+    pub(crate) fn longest_row(&self) -> usize {
+        self.longest_row
     }
 
     /// Builds so far.
@@ -207,6 +216,7 @@ impl<const D: usize> NeighborList<D> {
                 });
             },
         );
+        self.longest_row = longest_row(&self.start);
         self.built_positions.clear();
         self.built_positions.extend_from_slice(positions);
         self.valid = true;
@@ -268,6 +278,7 @@ impl<const D: usize> NeighborList<D> {
                 );
             },
         );
+        self.longest_row = longest_row(&self.start);
         self.scratch_positions.clear();
         self.scratch_positions
             .extend(indices.iter().map(|&k| self.built_positions[k as usize]));
@@ -518,8 +529,10 @@ impl<const D: usize> HitBuffer<D> {
         }
     }
 
+    /// Room for rows of up to `length` candidates (fitted before a pass, so that no thread
+    /// grows its buffer inside one: which thread meets the longest row varies).
     #[inline(always)]
-    fn reserve(&mut self, length: usize) {
+    pub(crate) fn reserve(&mut self, length: usize) {
         if self.index.len() < length {
             self.index.resize(length, 0);
             self.offset.resize(length, Vector::<D>::zeros());
@@ -527,6 +540,15 @@ impl<const D: usize> HitBuffer<D> {
             self.mapped.resize(length, 0.0);
         }
     }
+}
+
+/// The longest row of CSR row starts `start`.
+fn longest_row(start: &[u32]) -> usize {
+    start
+        .windows(2)
+        .map(|pair| (pair[1] - pair[0]) as usize)
+        .max()
+        .unwrap_or(0)
 }
 
 /// Builds CSR arrays (`start`, `candidates`) for `count` particles in parallel: `fill(scratch,

@@ -13,11 +13,16 @@ pub(crate) struct PerThread<T> {
 }
 
 impl<T: Default> PerThread<T> {
-    /// Makes room for the current pool's threads (call before the parallel loop).
-    pub(crate) fn prepare(&mut self) {
+    /// Makes room for the current pool's threads and applies `fit` to every value (call
+    /// before the parallel loop: a value fitted here does not grow inside it, whichever
+    /// thread meets the largest job).
+    pub(crate) fn prepare(&mut self, fit: impl Fn(&mut T)) {
         let threads = rayon::current_num_threads().max(1);
         if self.slots.len() < threads {
             self.slots.resize_with(threads, Default::default);
+        }
+        for slot in &mut self.slots {
+            fit(slot.get_mut().unwrap_or_else(PoisonError::into_inner));
         }
     }
 
