@@ -90,6 +90,9 @@ pub struct Checkpoint {
     pub profiles_csv: String,
     /// Checks so far.
     pub checks: Vec<CheckSummary>,
+    /// timeseries.csv so far (empty without a series).
+    #[serde(default)]
+    pub timeseries_csv: String,
     /// Drainage heads so far.
     pub heads: Vec<f64>,
     /// Drainage particle count conserved so far.

@@ -14,6 +14,8 @@ use crate::run_summary::{RunSummary, SUMMARY_FORMAT};
 pub const SUMMARY_FILE: &str = "summary.json";
 /// File name of a run's profiles.
 pub const PROFILES_FILE: &str = "profiles.csv";
+/// The per-run time series of a scene run that asks for one.
+pub const TIMESERIES_FILE: &str = "timeseries.csv";
 
 /// A finished (or failed) run: its summary and its profiles.
 #[derive(Debug, Clone, PartialEq)]
@@ -22,16 +24,21 @@ pub struct RunResult {
     pub summary: RunSummary,
     /// profiles.csv.
     pub profiles: Vec<ProfileRow>,
+    /// timeseries.csv, when the run records one.
+    pub timeseries: Option<String>,
 }
 
 impl RunResult {
-    /// Writes `profiles.csv` then `summary.json` into `folder` (the summary last, so a folder
+    /// Writes `profiles.csv` (and `timeseries.csv`) then `summary.json` into `folder` (the summary last, so a folder
     /// with a summary is complete).
     pub fn write(&self, folder: &Path) -> Result<()> {
         write_atomic(
             &folder.join(PROFILES_FILE),
             profiles_to_csv(&self.profiles)?,
         )?;
+        if let Some(series) = &self.timeseries {
+            write_atomic(&folder.join(TIMESERIES_FILE), series.clone())?;
+        }
         let json = serde_json::to_string_pretty(&self.summary)?;
         write_atomic(&folder.join(SUMMARY_FILE), json + "\n")?;
         Ok(())
@@ -56,7 +63,12 @@ impl RunResult {
                 .with_context(|| format!("parsing {}", profiles_path.display()))?,
             Err(_) => Vec::new(),
         };
-        Ok(Self { summary, profiles })
+        let timeseries = std::fs::read_to_string(folder.join(TIMESERIES_FILE)).ok();
+        Ok(Self {
+            summary,
+            profiles,
+            timeseries,
+        })
     }
 }
 

@@ -15,9 +15,10 @@ use crate::usage_error::UsageError;
 pub const LOCK_FILE: &str = ".sph-run.lock";
 
 /// What a run's files are: everything the tool writes into a run folder.
-const RUN_FILES: [&str; 4] = [
+const RUN_FILES: [&str; 5] = [
     "summary.json",
     "profiles.csv",
+    "timeseries.csv",
     "checkpoint.json",
     "snapshots",
 ];

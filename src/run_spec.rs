@@ -220,6 +220,7 @@ impl PreparedRun {
                 Ok(RunResult {
                     summary,
                     profiles: run.profiles,
+                    timeseries: None,
                 })
             }
         }

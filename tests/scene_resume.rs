@@ -52,6 +52,12 @@ fn assert_resume_matches(scene: &str, resolution: &str, extra: &[&str], stop_aft
         read(&whole, "profiles.csv") == read(&parts, "profiles.csv"),
         "{scene}: resumed profiles differ from the uninterrupted run"
     );
+    if whole.join("timeseries.csv").exists() {
+        assert!(
+            read(&whole, "timeseries.csv") == read(&parts, "timeseries.csv"),
+            "{scene}: resumed time series differs from the uninterrupted run"
+        );
+    }
     let checks = |folder: &Path| {
         serde_json::from_str::<serde_json::Value>(&read(folder, "summary.json")).expect("JSON")
             ["checks"]
@@ -63,6 +69,25 @@ fn assert_resume_matches(scene: &str, resolution: &str, extra: &[&str], stop_aft
 #[test]
 fn a_resumed_kick_drift_kick_run_ends_where_an_uninterrupted_one_does() {
     assert_resume_matches("scenes/couette.toml", "10", &[], "0.3");
+}
+
+#[test]
+fn a_resumed_run_writes_the_time_series_an_uninterrupted_one_writes() {
+    assert_resume_matches(
+        "scenes/lid-driven-cavity.toml",
+        "10",
+        &[
+            "--set",
+            "end_time=0.5",
+            "--set",
+            "output.profile.times=[0.5]",
+            "--set",
+            "output.profile.bound.times=[0.5]",
+            "--set",
+            "output.profile.bound.at_most=1.0",
+        ],
+        "0.2",
+    );
 }
 
 #[test]

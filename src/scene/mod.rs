@@ -10,6 +10,7 @@ pub mod scene_build;
 pub mod scene_check;
 pub mod scene_driver;
 pub mod scene_file;
+pub mod time_series;
 
 use anyhow::Result;
 use sph_cases::Scheme;

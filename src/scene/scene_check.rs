@@ -395,6 +395,21 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
         }
     }
     times("output.snapshots", &scene.output.snapshots, scene.end_time)?;
+    if let Some(series) = &scene.output.series {
+        positive(
+            "output.series.every",
+            series.every,
+            "the interval between rows in s, e.g. end_time / 100",
+        )?;
+        if series.every * 1e7 < scene.end_time {
+            return Err(UsageError::new(
+                "output.series.every",
+                series.every,
+                format!("at most 1e7 rows over end_time = {} s", scene.end_time),
+                "e.g. every = end_time / 1000",
+            ));
+        }
+    }
     Ok(())
 }
 

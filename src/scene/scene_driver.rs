@@ -18,6 +18,7 @@ use sph_core::{Particles, Vector};
 use super::length::LengthScale;
 use super::observation::{DrainageObserver, ProfileObserver};
 use super::scene_build::BuiltScene;
+use super::time_series::{SeriesRecorder, limit_name};
 use super::{RunControls, SceneRun};
 use crate::atomic_write::write_atomic;
 use crate::checkpoint::{
@@ -136,6 +137,11 @@ pub fn drive<const D: usize, K: Kernel<D>>(
         )
     });
     let mut observation_remarks: Vec<String> = Vec::new();
+    let mut series = scene
+        .output
+        .series
+        .as_ref()
+        .map(|spec| SeriesRecorder::new(spec.every));
     let mut drainage = scene
         .output
         .drainage
@@ -220,6 +226,29 @@ pub fn drive<const D: usize, K: Kernel<D>>(
             observer.heads = checkpoint.heads.clone();
             observer.conserved = checkpoint.conserved;
         }
+        if let Some(spec) = &scene.output.series {
+            series = Some(
+                SeriesRecorder::from_csv(spec.every, &checkpoint.timeseries_csv).ok_or_else(
+                    || {
+                        UsageError::new(
+                            "checkpoint.timeseries_csv",
+                            "unreadable rows",
+                            "the rows the run wrote",
+                            "resume from an unedited checkpoint, or rerun with --force",
+                        )
+                    },
+                )?,
+            );
+        }
+    } else if let Some(recorder) = &mut series {
+        recorder.record(
+            &simulation.particles,
+            reference_density,
+            0.0,
+            0,
+            (0.0, limit_name(summary.time_step_limit)),
+            0,
+        );
     }
     if !controls.quiet {
         eprintln!("{summary}");
@@ -229,6 +258,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
     let started = Instant::now();
     let mut outcome = RunOutcome::Completed;
     let mut last_limit = summary.time_step_limit;
+    let mut last_dt = 0.0;
     let integrator_choice = scene.scheme.integrator;
     // A checkpoint taken on the step that reached a stop precedes that stop's outputs, so a
     // resumed run starts with the stop at its time (it takes no step there, only records).
@@ -248,6 +278,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
                             profile_rows: &[ProfileRow],
                             checks: &[CheckSummary],
                             drainage: &Option<DrainageObserver>,
+                            series: &Option<SeriesRecorder>,
                             wall_seconds: f64|
      -> Result<()> {
         let checkpoint = Checkpoint {
@@ -281,6 +312,10 @@ pub fn drive<const D: usize, K: Kernel<D>>(
             rate_state,
             neighbour_reference: neighbour_reference.map(rows),
             profiles_csv: profiles_to_csv(profile_rows)?,
+            timeseries_csv: series
+                .as_ref()
+                .map(|recorder| recorder.to_csv(D))
+                .unwrap_or_default(),
             checks: checks.to_vec(),
             heads: drainage
                 .as_ref()
@@ -336,6 +371,21 @@ pub fn drive<const D: usize, K: Kernel<D>>(
                 time = stop;
             }
             last_limit = limit;
+            last_dt = dt;
+            let removed = removed_before + simulation.removed().count;
+            if let Some(recorder) = &mut series
+                && (result.is_err() || recorder.due(time))
+            {
+                // A failed step's state is recorded too: what the run reached when it stopped.
+                recorder.record(
+                    &simulation.particles,
+                    reference_density,
+                    time,
+                    step,
+                    (dt, limit_name(limit)),
+                    removed,
+                );
+            }
             if let Err(mut error) = result {
                 error.step = step;
                 error.time = time;
@@ -345,7 +395,6 @@ pub fn drive<const D: usize, K: Kernel<D>>(
                 };
                 break 'stops;
             }
-            let removed = removed_before + simulation.removed().count;
             if let Some(observer) = &mut drainage {
                 observer.after_step(&simulation.particles, removed);
             }
@@ -379,6 +428,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
                     &profile_rows,
                     &checks,
                     &drainage,
+                    &series,
                     wall_before + started.elapsed().as_secs_f64(),
                 )?;
                 if stopping {
@@ -410,6 +460,20 @@ pub fn drive<const D: usize, K: Kernel<D>>(
         }
     }
     progress.finish();
+    // The state the run ends in closes the series (a row of its own unless one was taken at
+    // the last step; after the last checkpoint, so a resumed run adds it the same way).
+    if let Some(recorder) = &mut series
+        && recorder.rows.last().is_none_or(|row| row.step != step)
+    {
+        recorder.record(
+            &simulation.particles,
+            reference_density,
+            time,
+            step,
+            (last_dt, limit_name(last_limit)),
+            removed_before + simulation.removed().count,
+        );
+    }
     let wall_seconds = wall_before + started.elapsed().as_secs_f64();
     let removed = removed_before + simulation.removed().count;
     let mut scalars = Vec::new();
@@ -489,6 +553,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
     Ok(RunResult {
         summary: run_summary,
         profiles: profile_rows,
+        timeseries: series.map(|recorder| recorder.to_csv(D)),
     })
 }
 

@@ -341,6 +341,18 @@ pub struct OutputSpec {
     /// Times of particle snapshots (`.vtp` and LAMMPS dump), s.
     #[serde(default)]
     pub snapshots: Vec<f64>,
+    /// The fluid's state over time (`timeseries.csv`).
+    pub series: Option<SeriesOutput>,
+}
+
+/// A time series of the fluid's kinetic energy, momentum, largest density deviation and
+/// particle counts, with the step and what set it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeriesOutput {
+    /// A row at the first step on or after every multiple of this, s (steps are never
+    /// shortened for it).
+    pub every: f64,
 }
 
 /// A velocity profile across `axis`.

@@ -162,6 +162,12 @@ pub fn write_case_section(
             link("work-precision.svg")
         ));
     }
+    if let Some(gates) = gates_table(runs) {
+        text.push_str(&format!("{sub} Gates\n\n"));
+        write_atomic(&file("gates.csv"), gates.to_csv())?;
+        text.push_str(&demote(&gates.to_markdown()));
+        text.push('\n');
+    }
     let failed = failed_runs_markdown(runs);
     if failed.is_empty() {
         text.push_str("Every run completed.\n\n");
@@ -225,6 +231,43 @@ fn parameters_table(parameters: &serde_json::Value) -> Option<Table> {
         table.push_row(vec![Cell::Text(key), cell]);
     }
     Some(table)
+}
+
+/// Every bounded check of every run (the scene's `bound`): the norm, its value, the bound
+/// and whether it held; `None` when no run has one.
+fn gates_table(runs: &[RunResult]) -> Option<Table> {
+    let mut table = Table::new(
+        "Bounded checks",
+        &[
+            "scheme",
+            "resolution",
+            "check",
+            "t [s]",
+            "norm",
+            "value",
+            "at most",
+            "result",
+        ],
+    );
+    for run in runs {
+        let summary = &run.summary;
+        for check in &summary.checks {
+            let Some(gate) = &check.gate else {
+                continue;
+            };
+            table.push_row(vec![
+                Cell::Text(summary.scheme.name.clone()),
+                Cell::from(summary.resolution),
+                Cell::Text(check.name.clone()),
+                Cell::Float(check.time),
+                Cell::Text(gate.norm.clone()),
+                Cell::Float(gate.value),
+                Cell::Float(gate.at_most),
+                Cell::Text(if gate.passed { "pass" } else { "FAIL" }.to_string()),
+            ]);
+        }
+    }
+    (!table.rows.is_empty()).then_some(table)
 }
 
 /// Discharge coefficient and fit residuals per run (tank drainage), `None` without any.

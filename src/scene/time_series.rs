@@ -1,0 +1,228 @@
+//! A scene run's time series (`timeseries.csv`, as LAMMPS `thermo` or DualSPHysics
+//! `Run.csv`): the state of the fluid at the first step on or after every multiple of an
+//! interval. Sampling never shortens a step, so asking for it does not change the run.
+
+use sph_core::time_step::TimeStepLimit;
+use sph_core::{ParticleKind, Particles};
+
+/// One row: when, the step that got there, and the fluid's state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeriesRow {
+    /// Time, s.
+    pub time: f64,
+    /// Steps taken.
+    pub step: u64,
+    /// The last step's length, s (0 before the first).
+    pub dt: f64,
+    /// What set it.
+    pub limit: String,
+    /// Σ ½ m |v|² over the fluid, J (per unit depth in 2D).
+    pub kinetic_energy: f64,
+    /// Σ m v over the fluid, kg m/s, per axis.
+    pub momentum: Vec<f64>,
+    /// The largest |ρ/ρ0 − 1| over the fluid.
+    pub density_deviation: f64,
+    /// Fluid particles in the domain.
+    pub fluid_particles: usize,
+    /// Fluid particles removed by sinks so far.
+    pub removed_particles: usize,
+}
+
+/// Records rows at multiples of `every`.
+#[derive(Debug, Clone)]
+pub struct SeriesRecorder {
+    every: f64,
+    /// The next sample time, s.
+    pub next: f64,
+    /// Rows so far.
+    pub rows: Vec<SeriesRow>,
+}
+
+/// The kebab-case name of a step limit, as the outputs write it.
+pub fn limit_name(limit: TimeStepLimit) -> &'static str {
+    match limit {
+        TimeStepLimit::Fixed => "fixed",
+        TimeStepLimit::Acoustic => "acoustic",
+        TimeStepLimit::Viscous => "viscous",
+        TimeStepLimit::Force => "force",
+        TimeStepLimit::OutputTime => "output-time",
+    }
+}
+
+impl SeriesRecorder {
+    /// A recorder sampling every `every` seconds, from t = 0.
+    pub fn new(every: f64) -> Self {
+        Self {
+            every,
+            next: 0.0,
+            rows: Vec::new(),
+        }
+    }
+
+    /// Whether a row is due at `time`.
+    pub fn due(&self, time: f64) -> bool {
+        time >= self.next * (1.0 - 1e-12)
+    }
+
+    /// Records the state at `time` after `step` steps (the last of length `dt`, set by
+    /// `limit`), and moves the next sample past `time`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record<const D: usize>(
+        &mut self,
+        particles: &Particles<D>,
+        reference_density: f64,
+        time: f64,
+        step: u64,
+        (dt, limit): (f64, &str),
+        removed_particles: usize,
+    ) {
+        let mut kinetic_energy = 0.0;
+        let mut momentum = vec![0.0; D];
+        let mut density_deviation: f64 = 0.0;
+        let mut fluid_particles = 0;
+        for k in (0..particles.len()).filter(|&k| particles.kind[k] == ParticleKind::Fluid) {
+            let (mass, velocity) = (particles.mass[k], particles.velocity[k]);
+            kinetic_energy += 0.5 * mass * velocity.norm_squared();
+            for (axis, total) in momentum.iter_mut().enumerate() {
+                *total += mass * velocity[axis];
+            }
+            let deviation = (particles.density[k] / reference_density - 1.0).abs();
+            // A NaN density is kept, not dropped by `max`.
+            density_deviation = if deviation.is_nan() {
+                f64::NAN
+            } else {
+                density_deviation.max(deviation)
+            };
+            fluid_particles += 1;
+        }
+        self.rows.push(SeriesRow {
+            time,
+            step,
+            dt,
+            limit: limit.to_string(),
+            kinetic_energy,
+            momentum,
+            density_deviation,
+            fluid_particles,
+            removed_particles,
+        });
+        while self.next <= time * (1.0 + 1e-12) {
+            self.next += self.every;
+        }
+    }
+
+    /// The rows as CSV with a header (floats at full precision).
+    pub fn to_csv(&self, dimension: usize) -> String {
+        let axes = ["x", "y", "z"];
+        let mut text = String::from("time,step,dt,dt_limit,kinetic_energy");
+        for axis in &axes[..dimension] {
+            text.push_str(&format!(",momentum_{axis}"));
+        }
+        text.push_str(",max_density_deviation,fluid_particles,removed_particles\n");
+        for row in &self.rows {
+            // `{:?}`: the shortest text that reads back to the same bits, in exponent form
+            // for very small or large values.
+            text.push_str(&format!(
+                "{:?},{},{:?},{},{:?}",
+                row.time, row.step, row.dt, row.limit, row.kinetic_energy
+            ));
+            for value in &row.momentum {
+                text.push_str(&format!(",{value:?}"));
+            }
+            text.push_str(&format!(
+                ",{:?},{},{}\n",
+                row.density_deviation, row.fluid_particles, row.removed_particles
+            ));
+        }
+        text
+    }
+
+    /// Rows read back from [`SeriesRecorder::to_csv`] (a checkpoint's copy), with the next
+    /// sample time after the last of them.
+    pub fn from_csv(every: f64, text: &str) -> Option<Self> {
+        let mut recorder = Self::new(every);
+        for line in text.lines().skip(1) {
+            let fields: Vec<&str> = line.split(',').collect();
+            if fields.len() < 8 {
+                return None;
+            }
+            let number = |k: usize| fields[k].parse::<f64>().ok();
+            let momentum_end = fields.len() - 3;
+            recorder.rows.push(SeriesRow {
+                time: number(0)?,
+                step: fields[1].parse().ok()?,
+                dt: number(2)?,
+                limit: fields[3].to_string(),
+                kinetic_energy: number(4)?,
+                momentum: (5..momentum_end)
+                    .map(number)
+                    .collect::<Option<Vec<f64>>>()?,
+                density_deviation: number(momentum_end)?,
+                fluid_particles: fields[momentum_end + 1].parse().ok()?,
+                removed_particles: fields[momentum_end + 2].parse().ok()?,
+            });
+        }
+        if let Some(last) = recorder.rows.last().map(|row| row.time) {
+            while recorder.next <= last * (1.0 + 1e-12) {
+                recorder.next += every;
+            }
+        }
+        Some(recorder)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sph_core::Vector;
+
+    fn two_fluid_and_a_wall() -> Particles<2> {
+        let mut particles = Particles::<2>::new();
+        let at = Vector::<2>::zeros();
+        particles.push(
+            at,
+            Vector::<2>::new(1.0, 0.0),
+            1010.0,
+            2.0,
+            ParticleKind::Fluid,
+        );
+        particles.push(
+            at,
+            Vector::<2>::new(0.0, -2.0),
+            990.0,
+            1.0,
+            ParticleKind::Fluid,
+        );
+        particles.push(
+            at,
+            Vector::<2>::new(5.0, 5.0),
+            1000.0,
+            9.0,
+            ParticleKind::Wall,
+        );
+        particles
+    }
+
+    #[test]
+    fn a_row_sums_the_fluid_alone_and_the_csv_reads_back() {
+        let particles = two_fluid_and_a_wall();
+        let mut recorder = SeriesRecorder::new(0.1);
+        assert!(recorder.due(0.0));
+        recorder.record(&particles, 1000.0, 0.0, 0, (0.0, "acoustic"), 0);
+        assert!(!recorder.due(0.05) && recorder.due(0.1));
+        recorder.record(&particles, 1000.0, 0.13, 7, (0.02, "viscous"), 3);
+        // The next sample is the first multiple of 0.1 past 0.13.
+        assert!(!recorder.due(0.19) && recorder.due(0.2));
+        let row = &recorder.rows[0];
+        // ½·2·1² + ½·1·2² = 3; momentum (2, −2); |990/1000 − 1| = |1010/1000 − 1| = 0.01.
+        assert_eq!(row.kinetic_energy, 3.0);
+        assert_eq!(row.momentum, vec![2.0, -2.0]);
+        assert!((row.density_deviation - 0.01).abs() < 1e-15);
+        assert_eq!(row.fluid_particles, 2);
+        let text = recorder.to_csv(2);
+        assert!(text.starts_with("time,step,dt,dt_limit,kinetic_energy,momentum_x,momentum_y,"));
+        let back = SeriesRecorder::from_csv(0.1, &text).expect("reads back");
+        assert_eq!(back.rows, recorder.rows);
+        assert_eq!(back.next, recorder.next);
+    }
+}
