@@ -2,12 +2,10 @@
 //! between walls at y = 0 and y = width, periodic in x (and in z for the 3D slab).
 
 use sph_core::equation_of_state::{EquationOfState, Tait};
-use sph_core::kernel::Kernel;
 use sph_core::lattice::cubic_lattice;
-use sph_core::model::{DensityMethod, Model, ModelSettings};
+use sph_core::model::{DensityMethod, ModelSettings};
 use sph_core::neighbor_grid::Domain;
-use sph_core::simulation::Simulation;
-use sph_core::terms::{Continuity, MorrisViscosity, PairTerm, PressureGradient};
+use sph_core::terms::MorrisViscosity;
 use sph_core::time_step::{TimeStepControl, TimeStepFactors};
 use sph_core::{ConfigError, ParticleKind, Particles, Vector};
 use sph_verify::ProfileReference;
@@ -15,10 +13,11 @@ use sph_verify::analytic::{CouetteStartup, PoiseuilleStartup};
 use sph_verify::binning::bin_profile;
 use sph_verify::norms::ErrorNorms;
 
-use crate::kernel_dispatch::{KernelVisitor, with_kernel};
 use crate::run::{CaseRun, CheckResult, ProfileRow, run_through_samples};
 use crate::scheme::Scheme;
+use crate::stepper::FlowSetup;
 use crate::summary::PreRunSummary;
+use crate::term_sets::FlowTermChoice;
 
 /// What drives the channel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -200,15 +199,12 @@ impl ChannelFlow {
         scheme.validate(resolution)?;
         let spacing = self.width / resolution as f64;
         let smoothing_length = scheme.smoothing_ratio.at(resolution) * spacing;
-        with_kernel::<D, _>(
-            scheme.kernel,
-            smoothing_length,
-            ChannelRunner {
-                case: self,
-                resolution,
-                scheme,
-            },
-        )
+        ChannelRunner {
+            case: self,
+            resolution,
+            scheme,
+        }
+        .run::<D>(smoothing_length)
     }
 }
 
@@ -218,33 +214,13 @@ struct ChannelRunner<'a> {
     scheme: &'a Scheme,
 }
 
-impl<const D: usize> KernelVisitor<D> for ChannelRunner<'_> {
-    type Output = Result<CaseRun, ConfigError>;
-    fn visit<K: Kernel<D> + 'static>(self, kernel: K) -> Self::Output {
-        let viscosity = MorrisViscosity {
-            dynamic_viscosity: self.case.density * self.case.kinematic_viscosity,
-            regularisation: self.scheme.viscosity_regularisation,
-        };
-        match self.scheme.density_method {
-            DensityMethod::Continuity => {
-                self.run_with((Continuity, PressureGradient, viscosity), kernel)
-            }
-            DensityMethod::Summation => self.run_with((PressureGradient, viscosity), kernel),
-        }
-    }
-}
-
 impl ChannelRunner<'_> {
-    fn run_with<const D: usize, K: Kernel<D>, T: PairTerm<D>>(
-        self,
-        terms: T,
-        kernel: K,
-    ) -> Result<CaseRun, ConfigError> {
+    fn run<const D: usize>(self, smoothing_length: f64) -> Result<CaseRun, ConfigError> {
         let case = self.case;
         let scheme = self.scheme;
         let resolution = self.resolution;
         let spacing = case.width / resolution as f64;
-        let support = kernel.support_radius();
+        let support = scheme.kernel.support_factor() * smoothing_length;
         let support_cells = (support / spacing - 1e-9).ceil() as usize;
         let wall_layers = if scheme.is_lammps() {
             4.max(support_cells)
@@ -324,8 +300,15 @@ impl ChannelRunner<'_> {
             heat_capacity: 1.0,
             density_floor: None,
         };
-        let mut model = Model::new(kernel, terms, settings, domain)?;
-        let neighbours = model.mean_neighbour_count(&particles.position, &particles.kind);
+        let viscosity = MorrisViscosity {
+            dynamic_viscosity: case.density * case.kinematic_viscosity,
+            regularisation: scheme.viscosity_regularisation,
+        };
+        let terms = FlowTermChoice {
+            continuity: scheme.density_method == DensityMethod::Continuity,
+            viscosity: Some(viscosity),
+            ..FlowTermChoice::default()
+        };
         let time_step = if scheme.is_lammps() {
             // The LAMMPS deck: dt = 0.15 Δx²/ν, rounded so 0.0225 s is a whole number of steps.
             let per_output = (0.0225 / (0.15 * spacing * spacing / case.kinematic_viscosity))
@@ -337,14 +320,24 @@ impl ChannelRunner<'_> {
         };
         let fluid_particles = particles.fluid_count();
         let wall_particles = particles.wall_count();
-        let mut simulation =
-            Simulation::new(particles, model, scheme.integrator.build::<D>(), time_step);
+        let mut simulation = FlowSetup {
+            kernel: scheme.kernel,
+            smoothing_length,
+            terms: terms.terms(),
+            settings,
+            domain,
+            particles,
+            integrator: scheme.integrator,
+            time_step,
+        }
+        .build()?;
+        let neighbours = simulation.mean_neighbour_count();
         let mut containment_lower = Vector::<D>::from_element(f64::NEG_INFINITY);
         let mut containment_upper = Vector::<D>::from_element(f64::INFINITY);
         // Through a wall = half a spacing past the first row of wall particles.
         containment_lower[1] = -spacing;
         containment_upper[1] = case.width + spacing;
-        simulation.checks.containment = Some((containment_lower, containment_upper));
+        simulation.checks_mut().containment = Some((containment_lower, containment_upper));
         let (time_step_value, time_step_limit) = simulation.proposed_step();
 
         let reference_speed = case.reference_speed();
@@ -381,12 +374,12 @@ impl ChannelRunner<'_> {
         let mut profiles = Vec::new();
         let mut checks = Vec::new();
         let result = run_through_samples(
-            &mut simulation,
+            simulation.as_mut(),
             &case.sample_times,
             |_| {},
             |simulation, k| {
                 let time = case.sample_times[k];
-                let particles = &simulation.particles;
+                let particles = simulation.particles();
                 let mut coordinates = Vec::new();
                 let mut values = Vec::new();
                 let mut references = Vec::new();
@@ -443,7 +436,7 @@ impl ChannelRunner<'_> {
             scheme: scheme.clone(),
             resolution,
             spacing,
-            smoothing_length: simulation.model.kernel.smoothing_length(),
+            smoothing_length: simulation.smoothing_length(),
             summary,
             steps: result.steps,
             simulated_time: simulation.time(),

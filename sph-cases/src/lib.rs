@@ -12,11 +12,15 @@ pub mod kernel_dispatch;
 pub mod registry;
 pub mod run;
 pub mod scheme;
+pub mod stepper;
 pub mod summary;
 pub mod tank_drainage;
+pub mod term_sets;
 
 pub use channel::{ChannelDrive, ChannelFlow};
 pub use run::{CaseRun, CheckResult, Outcome, ProfileRow};
 pub use scheme::Scheme;
+pub use stepper::{FlowSetup, SimulationSetup, ThermalSetup};
 pub use summary::PreRunSummary;
 pub use tank_drainage::TankDrainage;
+pub use term_sets::{FlowTermChoice, FlowTerms, ThermalTermChoice, ThermalTerms};

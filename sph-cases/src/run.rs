@@ -3,10 +3,7 @@
 use std::time::Instant;
 
 use sph_core::StepError;
-use sph_core::integrator::TimeIntegrator;
-use sph_core::kernel::Kernel;
-use sph_core::simulation::Simulation;
-use sph_core::terms::PairTerm;
+use sph_core::simulation::Stepper;
 use sph_verify::norms::ErrorNorms;
 
 use crate::scheme::Scheme;
@@ -147,24 +144,19 @@ pub struct LoopResult {
 
 /// Advances `simulation` through `sample_times`, calling `on_sample(simulation, k)` at each
 /// and `on_step(simulation)` after every step; stops at the first step failure.
-pub fn run_through_samples<const D: usize, K, T, I>(
-    simulation: &mut Simulation<D, K, T, I>,
+pub fn run_through_samples<const D: usize, S: Stepper<D> + ?Sized>(
+    simulation: &mut S,
     sample_times: &[f64],
-    mut on_step: impl FnMut(&Simulation<D, K, T, I>),
-    mut on_sample: impl FnMut(&Simulation<D, K, T, I>, usize),
-) -> LoopResult
-where
-    K: Kernel<D>,
-    T: PairTerm<D>,
-    I: TimeIntegrator<D>,
-{
+    mut on_step: impl FnMut(&S),
+    mut on_sample: impl FnMut(&S, usize),
+) -> LoopResult {
     let start = Instant::now();
     let first_step = simulation.steps();
     let mut particle_steps = 0.0;
     let mut outcome = Outcome::Completed;
     'samples: for (k, &time) in sample_times.iter().enumerate() {
         while time - simulation.time() > 1e-12 * time.abs().max(1e-300) {
-            particle_steps += simulation.particles.len() as f64;
+            particle_steps += simulation.particles().len() as f64;
             if let Err(error) = simulation.step_until(time) {
                 outcome = Outcome::Failed(error);
                 break 'samples;

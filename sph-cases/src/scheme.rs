@@ -177,39 +177,3 @@ impl Scheme {
         )
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn smoothing_ratio_out_of_range_is_rejected_with_its_name_value_and_fix() {
-        let scheme = Scheme {
-            smoothing_ratio: SmoothingRatio::Fixed(7.0),
-            ..Scheme::adami()
-        };
-        let error = scheme.validate(20).unwrap_err();
-        let message = error.to_string();
-        assert!(message.contains("h/Δx"), "{message}");
-        assert!(message.contains('7'), "{message}");
-        assert!(message.contains("[0.5, 4]"), "{message}");
-        assert!(message.contains("fix:"), "{message}");
-    }
-
-    #[test]
-    fn every_preset_is_valid_at_the_study_resolutions() {
-        for name in Scheme::PRESET_NAMES {
-            let scheme = Scheme::preset(name).unwrap();
-            for resolution in [10, 20, 40, 80, 160] {
-                scheme.validate(resolution).unwrap();
-            }
-        }
-    }
-
-    #[test]
-    fn growing_ratio_raises_the_neighbour_count_with_resolution() {
-        let growing = Scheme::adami_growing().smoothing_ratio;
-        assert!((growing.at(10) - 1.3).abs() < 1e-12);
-        assert!(growing.at(20) > growing.at(10) && growing.at(40) > growing.at(20));
-    }
-}

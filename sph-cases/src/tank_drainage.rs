@@ -17,20 +17,20 @@
 
 use sph_core::boundary::{Sink, WallTreatment};
 use sph_core::equation_of_state::{EquationOfState, Tait};
-use sph_core::kernel::Kernel;
 use sph_core::lattice::cubic_lattice;
-use sph_core::model::{DensityMethod, Model, ModelSettings};
+use sph_core::model::{DensityMethod, ModelSettings};
 use sph_core::neighbor_grid::Domain;
-use sph_core::simulation::Simulation;
-use sph_core::terms::{Continuity, DensityDiffusion, MorrisViscosity, PairTerm, PressureGradient};
+use sph_core::terms::{DensityDiffusion, MorrisViscosity};
 use sph_core::time_step::{TimeStepControl, TimeStepFactors};
 use sph_core::{ConfigError, ParticleKind, Particles, Vector};
 use sph_verify::analytic::Torricelli;
 
-use crate::kernel_dispatch::{KernelVisitor, with_kernel};
 use crate::run::{CaseRun, ProfileRow, run_through_samples};
 use crate::scheme::Scheme;
+use crate::stepper::FlowSetup;
 use crate::summary::PreRunSummary;
+use crate::term_sets::FlowTermChoice;
+use crate::term_sets::FlowTerms;
 
 /// The drainage set-up. `Default` is the paper's tank with the LAMMPS peer's water column.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -155,15 +155,12 @@ impl TankDrainage {
         scheme.validate(resolution)?;
         let spacing = self.tank_width / resolution as f64;
         let smoothing_length = scheme.smoothing_ratio.at(resolution) * spacing;
-        with_kernel::<2, _>(
-            scheme.kernel,
-            smoothing_length,
-            TankRunner {
-                case: self,
-                resolution,
-                scheme,
-            },
-        )
+        TankRunner {
+            case: self,
+            resolution,
+            scheme,
+        }
+        .run(smoothing_length)
     }
 }
 
@@ -173,9 +170,8 @@ struct TankRunner<'a> {
     scheme: &'a Scheme,
 }
 
-impl KernelVisitor<2> for TankRunner<'_> {
-    type Output = Result<CaseRun, ConfigError>;
-    fn visit<K: Kernel<2> + 'static>(self, kernel: K) -> Self::Output {
+impl TankRunner<'_> {
+    fn run(self, smoothing_length: f64) -> Result<CaseRun, ConfigError> {
         let viscosity = MorrisViscosity {
             dynamic_viscosity: self.case.density * self.case.kinematic_viscosity,
             regularisation: self.scheme.viscosity_regularisation.max(1e-4),
@@ -185,25 +181,21 @@ impl KernelVisitor<2> for TankRunner<'_> {
             delta: self.case.density_diffusion,
             sound_speed: self.case.sound_speed,
         });
-        match self.scheme.density_method {
-            DensityMethod::Continuity => {
-                self.run_with((Continuity, PressureGradient, viscosity, diffusion), kernel)
-            }
-            DensityMethod::Summation => self.run_with((PressureGradient, viscosity), kernel),
-        }
+        let continuity = self.scheme.density_method == DensityMethod::Continuity;
+        let terms = FlowTermChoice {
+            continuity,
+            viscosity: Some(viscosity),
+            density_diffusion: diffusion.filter(|_| continuity),
+            ..FlowTermChoice::default()
+        };
+        self.run_with(terms.terms(), smoothing_length)
     }
-}
 
-impl TankRunner<'_> {
-    fn run_with<K: Kernel<2>, T: PairTerm<2>>(
-        self,
-        terms: T,
-        kernel: K,
-    ) -> Result<CaseRun, ConfigError> {
+    fn run_with(self, terms: FlowTerms<2>, smoothing_length: f64) -> Result<CaseRun, ConfigError> {
         let case = self.case;
         let scheme = self.scheme;
         let spacing = case.tank_width / self.resolution as f64;
-        let support = kernel.support_radius();
+        let support = scheme.kernel.support_factor() * smoothing_length;
         let wall_layers = ((support / spacing) - 1e-9).ceil().max(3.0);
         let wall_depth = wall_layers * spacing;
         let width = case.tank_width;
@@ -272,23 +264,29 @@ impl TankRunner<'_> {
             heat_capacity: 1.0,
             density_floor: None,
         };
-        let mut model = Model::new(kernel, terms, settings, domain)?;
-        let neighbours = model.mean_neighbour_count(&particles.position, &particles.kind);
         let initial_fluid = particles.fluid_count();
         let wall_particles = particles.wall_count();
-        let mut simulation = Simulation::new(
+        let mut simulation = FlowSetup {
+            kernel: scheme.kernel,
+            smoothing_length,
+            terms,
+            settings,
+            domain,
             particles,
-            model,
-            scheme.integrator.build::<2>(),
-            TimeStepControl::Adaptive(TimeStepFactors::default().scaled(scheme.time_step_scale)),
-        );
+            integrator: scheme.integrator,
+            time_step: TimeStepControl::Adaptive(
+                TimeStepFactors::default().scaled(scheme.time_step_scale),
+            ),
+        }
+        .build()?;
+        let neighbours = simulation.mean_neighbour_count();
         // Outlets: past the outer face of the right wall, or fallen below the bottom wall's top
         // outside the tank (the jet leaving the end of the hole passage).
-        simulation.sinks.push(Sink {
+        simulation.sinks_mut().push(Sink {
             lower: Vector::<2>::new(outlet, f64::NEG_INFINITY),
             upper: Vector::<2>::from_element(f64::INFINITY),
         });
-        simulation.sinks.push(Sink {
+        simulation.sinks_mut().push(Sink {
             lower: Vector::<2>::new(width - spacing, f64::NEG_INFINITY),
             upper: Vector::<2>::new(f64::INFINITY, -0.5 * spacing),
         });
@@ -296,7 +294,7 @@ impl TankRunner<'_> {
         // wall layers is counted at the end (`penetrated_particles`), not a stop: thin films in
         // the drained tank sink up to a spacing into the floor (a one-sided kernel supports
         // about half their weight when their own pressure is zero).
-        simulation.checks.containment = Some((
+        simulation.checks_mut().containment = Some((
             Vector::<2>::from_element(-wall_depth),
             Vector::<2>::from_element(f64::INFINITY),
         ));
@@ -333,16 +331,16 @@ impl TankRunner<'_> {
                 .count()
         };
         let result = run_through_samples(
-            &mut simulation,
+            simulation.as_mut(),
             &times,
             |simulation| {
                 // Particle count: fluid left plus fluid removed equals the start, every step.
-                conserved &= simulation.particles.fluid_count() + simulation.removed().count
+                conserved &= simulation.particles().fluid_count() + simulation.removed().count
                     == initial_fluid;
             },
             |simulation, _| {
                 let volume_height =
-                    in_tank(&simulation.particles) as f64 * spacing * spacing / width;
+                    in_tank(simulation.particles()) as f64 * spacing * spacing / width;
                 heads.push(volume_height - 0.5 * case.hole_height);
             },
         );
@@ -409,7 +407,7 @@ impl TankRunner<'_> {
             }
         }
         // Water left hanging: fluid in the tank above the pool surface (volume height) + 2Δx.
-        let particles = &simulation.particles;
+        let particles = simulation.particles();
         let pool_surface = in_tank(particles) as f64 * spacing * spacing / width;
         let stuck = (0..particles.len())
             .filter(|&k| {
@@ -437,7 +435,7 @@ impl TankRunner<'_> {
             scheme: scheme.clone(),
             resolution: self.resolution,
             spacing,
-            smoothing_length: simulation.model.kernel.smoothing_length(),
+            smoothing_length: simulation.smoothing_length(),
             summary,
             steps: result.steps,
             simulated_time: simulation.time(),

@@ -67,7 +67,7 @@ pub struct ModelSettings<const D: usize> {
 pub struct Model<const D: usize, K: Kernel<D>, T: PairTerm<D>> {
     /// The smoothing kernel.
     pub kernel: K,
-    /// The pair terms, composed at compile time.
+    /// The pair terms (a tuple: see [`crate::terms`]).
     pub terms: T,
     /// Everything else.
     pub settings: ModelSettings<D>,

@@ -13,7 +13,7 @@ use crate::integrator::{AnyIntegrator, RateModel, TimeIntegrator};
 use crate::kernel::Kernel;
 use crate::model::Model;
 use crate::particles::{GatherScratch, ParticleKind, Particles};
-use crate::terms::PairTerm;
+use crate::terms::{PairTerm, ParticleRate};
 use crate::time_step::{TimeStepControl, TimeStepInputs, TimeStepLimit, adaptive_step};
 
 /// Checks made after every step.
@@ -362,6 +362,129 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>, I: TimeIntegrator<D>> Simulat
             Some(error) => Err(error),
             None => Ok(()),
         }
+    }
+}
+
+/// A [`Simulation`] whose kernel, terms and integrator are chosen at run time, seen through
+/// one vtable: what a driver needs to advance, observe, checkpoint and resume it. A call costs
+/// one indirect jump per step, and the pair loops are compiled once, where the simulation is
+/// boxed, not in every crate that drives one.
+pub trait Stepper<const D: usize>: Send {
+    /// The particles.
+    fn particles(&self) -> &Particles<D>;
+    /// The particles, to change from outside (a resumed state, a shifting step); call
+    /// [`Stepper::invalidate_rates`] after changing them.
+    fn particles_mut(&mut self) -> &mut Particles<D>;
+    /// How the step is chosen.
+    fn time_step(&self) -> TimeStepControl;
+    /// Sets how the step is chosen.
+    fn set_time_step(&mut self, control: TimeStepControl);
+    /// The checks made after every step.
+    fn checks_mut(&mut self) -> &mut StepChecks<D>;
+    /// The outlets.
+    fn sinks_mut(&mut self) -> &mut Vec<Sink<D>>;
+    /// See [`Simulation::proposed_step`].
+    fn proposed_step(&self) -> (f64, TimeStepLimit);
+    /// See [`Simulation::step_until`].
+    fn step_until(&mut self, limit_time: f64) -> Result<StepReport, StepError>;
+    /// Simulated time, s.
+    fn time(&self) -> f64;
+    /// Steps taken.
+    fn steps(&self) -> u64;
+    /// See [`Simulation::continue_from`].
+    fn continue_from(&mut self, time: f64, steps: u64);
+    /// Fluid removed by sinks.
+    fn removed(&self) -> RemovedFluid;
+    /// The kernel's support radius, m.
+    fn support_radius(&self) -> f64;
+    /// The smoothing length h, m.
+    fn smoothing_length(&self) -> f64;
+    /// The integrator's cached rates (empty when it keeps none).
+    fn last_rates(&self) -> &[ParticleRate<D>];
+    /// Forgets the integrator's cached rates.
+    fn invalidate_rates(&mut self);
+    /// Evaluates and caches the rates at the current state with a step of zero length (it
+    /// changes no particle).
+    fn reevaluate_rates(&mut self);
+    /// The positions the neighbour list was built at, if it is built.
+    fn neighbour_list_reference(&self) -> Option<&[Vector<D>]>;
+    /// Rebuilds the neighbour list at `positions`.
+    fn rebuild_neighbour_list(&mut self, positions: &[Vector<D>]);
+    /// Mean neighbours per fluid particle at the current positions.
+    fn mean_neighbour_count(&mut self) -> f64;
+    /// The pair terms' names.
+    fn term_names(&self) -> Vec<&'static str>;
+}
+
+impl<const D: usize, K: Kernel<D>, T: PairTerm<D>, I: TimeIntegrator<D>> Stepper<D>
+    for Simulation<D, K, T, I>
+{
+    fn particles(&self) -> &Particles<D> {
+        &self.particles
+    }
+    fn particles_mut(&mut self) -> &mut Particles<D> {
+        &mut self.particles
+    }
+    fn time_step(&self) -> TimeStepControl {
+        self.time_step
+    }
+    fn set_time_step(&mut self, control: TimeStepControl) {
+        self.time_step = control;
+    }
+    fn checks_mut(&mut self) -> &mut StepChecks<D> {
+        &mut self.checks
+    }
+    fn sinks_mut(&mut self) -> &mut Vec<Sink<D>> {
+        &mut self.sinks
+    }
+    fn proposed_step(&self) -> (f64, TimeStepLimit) {
+        Simulation::proposed_step(self)
+    }
+    fn step_until(&mut self, limit_time: f64) -> Result<StepReport, StepError> {
+        Simulation::step_until(self, limit_time)
+    }
+    fn time(&self) -> f64 {
+        self.time
+    }
+    fn steps(&self) -> u64 {
+        self.step
+    }
+    fn continue_from(&mut self, time: f64, steps: u64) {
+        Simulation::continue_from(self, time, steps);
+    }
+    fn removed(&self) -> RemovedFluid {
+        self.removed
+    }
+    fn support_radius(&self) -> f64 {
+        self.model.kernel.support_radius()
+    }
+    fn smoothing_length(&self) -> f64 {
+        self.model.kernel.smoothing_length()
+    }
+    fn last_rates(&self) -> &[ParticleRate<D>] {
+        self.integrator.last_rates()
+    }
+    fn invalidate_rates(&mut self) {
+        self.integrator.invalidate();
+    }
+    fn reevaluate_rates(&mut self) {
+        self.integrator
+            .advance(&mut self.particles, &mut self.model, 0.0);
+    }
+    fn neighbour_list_reference(&self) -> Option<&[Vector<D>]> {
+        self.model.neighbour_list_reference()
+    }
+    fn rebuild_neighbour_list(&mut self, positions: &[Vector<D>]) {
+        self.model.rebuild_neighbour_list(positions);
+    }
+    fn mean_neighbour_count(&mut self) -> f64 {
+        self.model
+            .mean_neighbour_count(&self.particles.position, &self.particles.kind)
+    }
+    fn term_names(&self) -> Vec<&'static str> {
+        let mut names = Vec::new();
+        self.model.terms.names(&mut names);
+        names
     }
 }
 

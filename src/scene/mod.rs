@@ -1,6 +1,6 @@
 //! Scene files (TOML): a new scene described without recompiling — domain and periodic axes,
 //! fluid and wall blocks, sinks, lattice, physics, scheme, checks and outputs. Only the terms a
-//! scene names are built ([`scene_build::SceneTerms`]). [`SceneRun`] reads, checks and runs
+//! scene names are built ([`sph_cases::FlowTerms`]). [`SceneRun`] reads, checks and runs
 //! one, with progress, snapshots, checkpoints, Ctrl-C and resume.
 
 pub mod length;
@@ -14,8 +14,6 @@ pub mod time_series;
 
 use anyhow::Result;
 use sph_cases::Scheme;
-use sph_cases::kernel_dispatch::{KernelVisitor, with_kernel};
-use sph_core::kernel::Kernel;
 
 use crate::checkpoint::Checkpoint;
 use crate::overrides::{Override, accepted_keys, apply_to_document, check_finite, deserialize};
@@ -191,10 +189,28 @@ impl SceneRun {
     }
 
     fn dispatch(&self, action: Action<'_>) -> Result<Option<RunResult>> {
-        let kernel = self.scene.scheme.kernel;
         match self.scene.dimension {
-            3 => with_kernel::<3, _>(kernel, self.smoothing_length, Visitor { run: self, action }),
-            _ => with_kernel::<2, _>(kernel, self.smoothing_length, Visitor { run: self, action }),
+            3 => self.act::<3>(action),
+            _ => self.act::<2>(action),
+        }
+    }
+
+    fn act<const D: usize>(&self, action: Action<'_>) -> Result<Option<RunResult>> {
+        let built =
+            scene_build::build_scene::<D>(&self.scene, self.spacing, self.smoothing_length)?;
+        match action {
+            Action::Check => {
+                crate::run_estimate::check_steps(
+                    built.simulation.particles().len() as f64,
+                    built.summary.time_step,
+                    built.summary.time_step_limit,
+                    self.scene.end_time,
+                )?;
+                Ok(None)
+            }
+            Action::Run(controls, checkpoint) => {
+                scene_driver::drive(self, built, controls, checkpoint).map(Some)
+            }
         }
     }
 }
@@ -213,30 +229,4 @@ fn is_length_slot(path: &str) -> bool {
     };
     let field = path[..open].rsplit('.').next().unwrap_or("");
     matches!(field, "lower" | "upper" | "bins")
-}
-
-struct Visitor<'a> {
-    run: &'a SceneRun,
-    action: Action<'a>,
-}
-
-impl<const D: usize> KernelVisitor<D> for Visitor<'_> {
-    type Output = Result<Option<RunResult>>;
-    fn visit<K: Kernel<D> + 'static>(self, kernel: K) -> Self::Output {
-        let built = scene_build::build_scene::<D, K>(&self.run.scene, self.run.spacing, kernel)?;
-        match self.action {
-            Action::Check => {
-                crate::run_estimate::check_steps(
-                    built.simulation.particles.len() as f64,
-                    built.summary.time_step,
-                    built.summary.time_step_limit,
-                    self.run.scene.end_time,
-                )?;
-                Ok(None)
-            }
-            Action::Run(controls, checkpoint) => {
-                scene_driver::drive(self.run, built, controls, checkpoint).map(Some)
-            }
-        }
-    }
 }

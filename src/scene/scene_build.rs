@@ -3,16 +3,14 @@
 //! with the checks that need particles (empty fluid, fluid in a wall, wall thinner than the
 //! kernel support, a fixed step above the stability limit).
 
-use sph_cases::PreRunSummary;
+use sph_cases::{FlowSetup, FlowTermChoice, FlowTerms, PreRunSummary};
 use sph_core::equation_of_state::{EquationOfState, Linear, Tait};
-use sph_core::kernel::Kernel;
 use sph_core::lattice::{cubic_lattice, hexagonal_lattice};
-use sph_core::model::{DensityMethod, Model, ModelSettings};
+use sph_core::model::{DensityMethod, ModelSettings};
 use sph_core::neighbor_grid::Domain;
-use sph_core::simulation::Simulation;
+use sph_core::simulation::Stepper;
 use sph_core::terms::{
-    ArtificialViscosity, BackgroundPressure, Continuity, DensityDiffusion, MorrisViscosity,
-    PairTerm, PressureGradient,
+    ArtificialViscosity, BackgroundPressure, DensityDiffusion, MorrisViscosity, PairTerm,
 };
 use sph_core::time_step::{
     TimeStepControl, TimeStepFactors, TimeStepInputs, TimeStepLimit, adaptive_step,
@@ -25,20 +23,10 @@ use super::scene_file::{
 };
 use crate::usage_error::UsageError;
 
-/// The pair terms a scene can name; the ones it does not name are `None` and add nothing.
-pub type SceneTerms = (
-    Option<Continuity>,
-    PressureGradient,
-    Option<MorrisViscosity>,
-    Option<ArtificialViscosity>,
-    Option<DensityDiffusion>,
-    Option<BackgroundPressure>,
-);
-
 /// A scene built and ready to advance.
-pub struct BuiltScene<const D: usize, K: Kernel<D>> {
+pub struct BuiltScene<const D: usize> {
     /// The simulation at t = 0.
-    pub simulation: Simulation<D, K, SceneTerms>,
+    pub simulation: Box<dyn Stepper<D>>,
     /// The pre-run summary.
     pub summary: PreRunSummary,
     /// Fluid particles at the start.
@@ -91,41 +79,43 @@ pub fn equation_of_state(scene: &SceneFile) -> EquationOfState {
     }
 }
 
-/// The terms the scene names.
-pub fn scene_terms(scene: &SceneFile) -> SceneTerms {
+/// The terms the scene names; the ones it does not name are `None` and add nothing.
+pub fn scene_terms<const D: usize>(scene: &SceneFile) -> FlowTerms<D> {
     let scheme = &scene.scheme;
-    (
-        (scheme.density_method == DensityMethod::Continuity).then_some(Continuity),
-        PressureGradient,
-        scene
+    FlowTermChoice {
+        continuity: scheme.density_method == DensityMethod::Continuity,
+        viscosity: scene
             .physics
             .kinematic_viscosity
             .map(|viscosity| MorrisViscosity {
                 dynamic_viscosity: scene.physics.density * viscosity,
                 regularisation: scheme.viscosity_regularisation,
             }),
-        scheme.artificial_viscosity.map(|spec| ArtificialViscosity {
+        artificial_viscosity: scheme.artificial_viscosity.map(|spec| ArtificialViscosity {
             alpha: spec.alpha,
             epsilon: spec.epsilon,
         }),
-        scheme.density_diffusion.map(|spec| DensityDiffusion {
+        density_diffusion: scheme.density_diffusion.map(|spec| DensityDiffusion {
             delta: spec.delta,
             sound_speed: scene.physics.equation_of_state.sound_speed,
         }),
-        scheme
+        hydrostatic_density_diffusion: None,
+        background_pressure: scheme
             .background_pressure
             .map(|pressure| BackgroundPressure { pressure }),
-    )
+    }
+    .terms()
 }
 
-/// Builds `scene` at `spacing` with `kernel`.
-pub fn build_scene<const D: usize, K: Kernel<D>>(
+/// Builds `scene` at `spacing` with its kernel at `smoothing_length`.
+pub fn build_scene<const D: usize>(
     scene: &SceneFile,
     spacing: f64,
-    kernel: K,
-) -> Result<BuiltScene<D, K>, UsageError> {
+    smoothing_length: f64,
+) -> Result<BuiltScene<D>, UsageError> {
+    let support_radius = scene.scheme.kernel.support_factor() * smoothing_length;
     // Domain: periodic lengths rounded to whole spacings.
-    let scale = LengthScale::new(spacing, kernel.support_radius());
+    let scale = LengthScale::new(spacing, support_radius);
     let lower = corner::<D>(&scene.domain.lower, scale);
     let mut upper = corner::<D>(&scene.domain.upper, scale);
     let mut periodic = [false; D];
@@ -142,7 +132,7 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
         }
         if periodic[axis] {
             // Whole spacings, and at least 2 supports + Δx so minimum images are unique.
-            let support_cells = (kernel.support_radius() / spacing - 1e-9).ceil();
+            let support_cells = (support_radius / spacing - 1e-9).ceil();
             let cells = ((upper[axis] - lower[axis]) / spacing)
                 .round()
                 .max(2.0 * support_cells + 1.0);
@@ -327,7 +317,7 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
             ));
         }
     }
-    check_wall_thickness(scene, scale, kernel.support_radius())?;
+    check_wall_thickness(scene, scale, support_radius)?;
 
     let settings = ModelSettings {
         equation_of_state: eos,
@@ -338,10 +328,22 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
         heat_capacity: 1.0,
         density_floor: None,
     };
-    let terms = scene_terms(scene);
+    let terms = scene_terms::<D>(scene);
     let diffusivity = PairTerm::<D>::diffusivity(&terms, density);
-    let mut model = Model::new(kernel, terms, settings, domain)?;
-    let neighbours = model.mean_neighbour_count(&particles.position, &particles.kind);
+    let mut simulation = FlowSetup {
+        kernel: scene.scheme.kernel,
+        smoothing_length,
+        terms,
+        settings,
+        domain,
+        particles,
+        integrator: scene.scheme.integrator,
+        // Set below, once the step is checked against the stability limit.
+        time_step: TimeStepControl::Fixed(f64::NAN),
+    }
+    .build()?;
+    let neighbours = simulation.mean_neighbour_count();
+    let particles = simulation.particles();
     let time_step = match scene.scheme.time_step {
         TimeStepSpec::Adaptive {
             acoustic,
@@ -374,7 +376,7 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
         .fold(0.0, f64::max);
     let (limit_step, limit) = adaptive_step(
         TimeStepInputs {
-            smoothing_length: kernel.smoothing_length(),
+            smoothing_length,
             sound_speed,
             max_speed,
             diffusivity,
@@ -394,22 +396,18 @@ pub fn build_scene<const D: usize, K: Kernel<D>>(
     }
     let initial_fluid = particles.fluid_count();
     let wall_particles = particles.wall_count();
-    let mut simulation = Simulation::new(
-        particles,
-        model,
-        scene.scheme.integrator.build::<D>(),
-        time_step,
-    );
-    simulation.checks.density_ratio_band = match scene.checks.density_ratio_band.as_slice() {
+    simulation.set_time_step(time_step);
+    let checks = simulation.checks_mut();
+    checks.density_ratio_band = match scene.checks.density_ratio_band.as_slice() {
         [low, high] => Some((*low, *high)),
         _ => None,
     };
-    simulation.checks.containment = scene
+    checks.containment = scene
         .checks
         .containment
         .as_ref()
         .map(|region| region_box::<D>(region, scale));
-    simulation.sinks = scene
+    *simulation.sinks_mut() = scene
         .sink
         .iter()
         .map(|region| {
@@ -686,7 +684,7 @@ fn pre_run_summary(
             _ => (f64::NAN, f64::NAN, None, None, Vec::new()),
         };
     let mut terms = Vec::new();
-    PairTerm::<2>::names(&scene_terms(scene), &mut terms);
+    PairTerm::<2>::names(&scene_terms::<2>(scene), &mut terms);
     remarks.push(format!("scene terms: {}", terms.join(", ")));
     PreRunSummary {
         case: scene.name.clone(),

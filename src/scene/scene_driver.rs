@@ -9,8 +9,7 @@ use std::time::Instant;
 
 use anyhow::Result;
 use sph_cases::ProfileRow;
-use sph_core::integrator::{IntegratorChoice, TimeIntegrator};
-use sph_core::kernel::Kernel;
+use sph_core::integrator::IntegratorChoice;
 use sph_core::terms::ParticleRate;
 use sph_core::time_step::{TimeStepControl, TimeStepLimit};
 use sph_core::{Particles, Vector};
@@ -104,9 +103,9 @@ fn rate_state<const D: usize>(
 }
 
 /// Runs `built` to the scene's end time (or from `checkpoint`).
-pub fn drive<const D: usize, K: Kernel<D>>(
+pub fn drive<const D: usize>(
     run: &SceneRun,
-    built: BuiltScene<D, K>,
+    built: BuiltScene<D>,
     controls: &RunControls,
     checkpoint: Option<&Checkpoint>,
 ) -> Result<RunResult> {
@@ -120,7 +119,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
     } = built;
     let out = run.spec.out.clone();
     let reference_density = scene.physics.density;
-    let real_control = simulation.time_step;
+    let real_control = simulation.time_step();
     let snapshot_times: Vec<f64> = {
         let mut times = scene.output.snapshots.clone();
         times.extend(controls.snapshots.iter().copied());
@@ -129,7 +128,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
         times
     };
     let profile = scene.output.profile.as_ref().map(|spec| {
-        let support = simulation.model.kernel.support_radius();
+        let support = simulation.support_radius();
         ProfileObserver::new(
             spec,
             LengthScale::new(run.spacing, support),
@@ -169,7 +168,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
     if let Some(checkpoint) = checkpoint {
         check_checkpoint(
             checkpoint,
-            &simulation.particles,
+            simulation.particles(),
             scene.end_time,
             &profile_times(scene),
             drainage
@@ -177,7 +176,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
                 .map_or(&[][..], |observer| &observer.times[..]),
         )?;
         let stored = &checkpoint.particles;
-        simulation.particles = Particles {
+        *simulation.particles_mut() = Particles {
             position: vectors(&stored.position),
             velocity: vectors(&stored.velocity),
             density: stored.density.clone(),
@@ -187,31 +186,25 @@ pub fn drive<const D: usize, K: Kernel<D>>(
             id: stored.id.clone(),
         };
         if let Some(reference) = &checkpoint.neighbour_reference {
-            simulation
-                .model
-                .rebuild_neighbour_list(&vectors::<D>(reference));
+            simulation.rebuild_neighbour_list(&vectors::<D>(reference));
         }
         match &checkpoint.rate_state {
             Some(state) => {
                 // Re-evaluate the cached rates at the state they were taken at, with a step of
                 // zero length (it changes nothing), then put the final state back.
-                let particles = &mut simulation.particles;
+                let particles = simulation.particles_mut();
                 let final_velocity =
                     std::mem::replace(&mut particles.velocity, vectors(&state.velocity));
                 let final_density =
                     std::mem::replace(&mut particles.density, state.density.clone());
                 let final_energy = std::mem::replace(&mut particles.energy, state.energy.clone());
-                simulation.integrator.advance(
-                    &mut simulation.particles,
-                    &mut simulation.model,
-                    0.0,
-                );
-                let particles = &mut simulation.particles;
+                simulation.reevaluate_rates();
+                let particles = simulation.particles_mut();
                 particles.velocity = final_velocity;
                 particles.density = final_density;
                 particles.energy = final_energy;
             }
-            None => simulation.integrator.invalidate(),
+            None => simulation.invalidate_rates(),
         }
         time = checkpoint.time;
         step = checkpoint.step;
@@ -242,7 +235,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
         }
     } else if let Some(recorder) = &mut series {
         recorder.record(
-            &simulation.particles,
+            simulation.particles(),
             reference_density,
             0.0,
             0,
@@ -333,7 +326,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
             let stopping = crate::interrupt::interrupted()
                 || controls.stop_after.is_some_and(|limit| time >= limit);
             // Choose the step as Simulation::step_until does.
-            simulation.time_step = real_control;
+            simulation.set_time_step(real_control);
             let (mut dt, mut limit) = simulation.proposed_step();
             let remaining = stop - time;
             if remaining <= dt * (1.0 + 1e-9) {
@@ -345,26 +338,26 @@ pub fn drive<const D: usize, K: Kernel<D>>(
             let checkpoint_due = next_checkpoint.is_some_and(|next| time + dt >= next);
             let pre = ((step + 1).is_multiple_of(CHECKPOINT_STEP_MULTIPLE)
                 && (checkpoint_due || stopping)
-                && simulation.integrator.last_rates().len() == simulation.particles.len())
+                && simulation.last_rates().len() == simulation.particles().len())
             .then(|| PreStep {
                 index_of_id: simulation
-                    .particles
+                    .particles()
                     .id
                     .iter()
                     .enumerate()
                     .map(|(index, &id)| (id, index))
                     .collect(),
-                velocity: simulation.particles.velocity.clone(),
-                density: simulation.particles.density.clone(),
-                energy: simulation.particles.energy.clone(),
-                rates: simulation.integrator.last_rates().to_vec(),
+                velocity: simulation.particles().velocity.clone(),
+                density: simulation.particles().density.clone(),
+                energy: simulation.particles().energy.clone(),
+                rates: simulation.last_rates().to_vec(),
                 dt,
             });
             let removed_at_start = simulation.removed().count;
-            particle_steps += simulation.particles.len() as f64;
-            simulation.time_step = TimeStepControl::Fixed(dt);
+            particle_steps += simulation.particles().len() as f64;
+            simulation.set_time_step(TimeStepControl::Fixed(dt));
             let result = simulation.step_until(f64::INFINITY);
-            simulation.time_step = real_control;
+            simulation.set_time_step(real_control);
             step += 1;
             time += dt;
             if (stop - time).abs() <= 1e-12 * dt.abs().max(f64::MIN_POSITIVE) {
@@ -378,7 +371,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
             {
                 // A failed step's state is recorded too: what the run reached when it stopped.
                 recorder.record(
-                    &simulation.particles,
+                    simulation.particles(),
                     reference_density,
                     time,
                     step,
@@ -396,13 +389,13 @@ pub fn drive<const D: usize, K: Kernel<D>>(
                 break 'stops;
             }
             if let Some(observer) = &mut drainage {
-                observer.after_step(&simulation.particles, removed);
+                observer.after_step(simulation.particles(), removed);
             }
             progress.update(time, step);
             // A checkpoint needs the rate state and a step with no particle removed.
             let mut pending_state = match pre {
                 Some(pre) if simulation.removed().count == removed_at_start => {
-                    rate_state(integrator_choice, &pre, &simulation.particles)
+                    rate_state(integrator_choice, &pre, simulation.particles())
                 }
                 _ => None,
             };
@@ -422,8 +415,8 @@ pub fn drive<const D: usize, K: Kernel<D>>(
                     particle_steps,
                     removed,
                     next_checkpoint,
-                    &simulation.particles,
-                    simulation.model.neighbour_list_reference(),
+                    simulation.particles(),
+                    simulation.neighbour_list_reference(),
                     pending_state.take(),
                     &profile_rows,
                     &checks,
@@ -442,7 +435,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
             && observer.samples_at(stop)
         {
             observer.record(
-                &simulation.particles,
+                simulation.particles(),
                 stop,
                 reference_density,
                 &mut profile_rows,
@@ -453,10 +446,10 @@ pub fn drive<const D: usize, K: Kernel<D>>(
         if let Some(observer) = &mut drainage
             && observer.samples_at(stop)
         {
-            observer.record(&simulation.particles);
+            observer.record(simulation.particles());
         }
         if snapshot_times.contains(&stop) {
-            write_snapshot(&out, &simulation.particles, &domain, stop, step)?;
+            write_snapshot(&out, simulation.particles(), &domain, stop, step)?;
         }
     }
     progress.finish();
@@ -466,7 +459,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
         && recorder.rows.last().is_none_or(|row| row.step != step)
     {
         recorder.record(
-            &simulation.particles,
+            simulation.particles(),
             reference_density,
             time,
             step,
@@ -479,7 +472,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
     let mut scalars = Vec::new();
     if let Some(observer) = &drainage {
         observer.finish(
-            &simulation.particles,
+            simulation.particles(),
             removed,
             &mut profile_rows,
             &mut scalars,
@@ -518,7 +511,7 @@ pub fn drive<const D: usize, K: Kernel<D>>(
         refinement: refinement_key(refinement_of(&run.scheme)).to_string(),
         resolution: run.resolution,
         spacing: run.spacing,
-        smoothing_length: simulation.model.kernel.smoothing_length(),
+        smoothing_length: simulation.smoothing_length(),
         particles: ParticleCounts {
             fluid: summary.fluid_particles,
             wall: summary.wall_particles,

@@ -85,22 +85,20 @@
 
 use sph_core::boundary::WallTreatment;
 use sph_core::equation_of_state::{EquationOfState, Tait};
-use sph_core::kernel::Kernel;
 use sph_core::lattice::cubic_lattice;
-use sph_core::model::{DensityMethod, Model, ModelSettings};
+use sph_core::model::{DensityMethod, ModelSettings};
 use sph_core::neighbor_grid::Domain;
-use sph_core::simulation::Simulation;
-use sph_core::terms::{
-    ArtificialViscosity, Continuity, HydrostaticDensityDiffusion, PairTerm, PressureGradient,
-};
+use sph_core::terms::{ArtificialViscosity, HydrostaticDensityDiffusion};
 use sph_core::time_step::{TimeStepControl, TimeStepFactors};
 use sph_core::{ConfigError, ParticleKind, Particles, Vector};
 
 use super::{RunParts, push_tank_walls, wall_layers};
-use crate::kernel_dispatch::{KernelVisitor, with_kernel};
 use crate::run::{CaseRun, ProfileRow, run_through_samples};
 use crate::scheme::Scheme;
+use crate::stepper::FlowSetup;
 use crate::summary::PreRunSummary;
+use crate::term_sets::FlowTermChoice;
+use crate::term_sets::FlowTerms;
 
 /// The experimental surge-front data (CSV with its sources in the header comments).
 pub const SURGE_FRONT_DATA: &str = include_str!("../../data/dam_break_surge_front.csv");
@@ -315,16 +313,13 @@ impl DamBreak {
         self.validate(resolution)?;
         let spacing = self.column_width / resolution as f64;
         let smoothing_length = scheme.smoothing_ratio.at(resolution) * spacing;
-        with_kernel::<2, _>(
-            scheme.kernel,
-            smoothing_length,
-            DamBreakRunner {
-                case: self,
-                resolution,
-                scheme,
-                observer,
-            },
-        )
+        DamBreakRunner {
+            case: self,
+            resolution,
+            scheme,
+            observer,
+        }
+        .run(smoothing_length)
     }
 }
 
@@ -335,9 +330,8 @@ struct DamBreakRunner<'a> {
     observer: &'a mut dyn FnMut(f64, &Particles<2>),
 }
 
-impl KernelVisitor<2> for DamBreakRunner<'_> {
-    type Output = Result<CaseRun, ConfigError>;
-    fn visit<K: Kernel<2> + 'static>(self, kernel: K) -> Self::Output {
+impl DamBreakRunner<'_> {
+    fn run(self, smoothing_length: f64) -> Result<CaseRun, ConfigError> {
         let viscosity = ArtificialViscosity {
             alpha: self.case.artificial_viscosity,
             epsilon: 0.01,
@@ -348,28 +342,27 @@ impl KernelVisitor<2> for DamBreakRunner<'_> {
                 sound_speed: self.case.sound_speed(),
                 gravity: Vector::<2>::new(0.0, -self.case.gravity),
             });
-        match self.scheme.density_method {
-            DensityMethod::Continuity => {
-                self.run_with((Continuity, PressureGradient, viscosity, diffusion), kernel)
-            }
-            DensityMethod::Summation => self.run_with((PressureGradient, viscosity), kernel),
-        }
+        let continuity = self.scheme.density_method == DensityMethod::Continuity;
+        let terms = FlowTermChoice {
+            continuity,
+            artificial_viscosity: Some(viscosity),
+            hydrostatic_density_diffusion: diffusion.filter(|_| continuity),
+            ..FlowTermChoice::default()
+        };
+        self.run_with(terms.terms(), smoothing_length)
     }
-}
 
-impl DamBreakRunner<'_> {
-    fn run_with<K: Kernel<2>, T: PairTerm<2>>(
-        self,
-        terms: T,
-        kernel: K,
-    ) -> Result<CaseRun, ConfigError> {
+    fn run_with(self, terms: FlowTerms<2>, smoothing_length: f64) -> Result<CaseRun, ConfigError> {
         let case = self.case;
         let scheme = self.scheme;
         let a = case.column_width;
         let spacing = a / self.resolution as f64;
         let tank_length = case.tank_length_units * a;
         let wall_height = case.wall_height_units * a;
-        let layers = wall_layers(kernel.support_radius(), spacing);
+        let layers = wall_layers(
+            self.scheme.kernel.support_factor() * smoothing_length,
+            spacing,
+        );
         let wall_depth = layers as f64 * spacing;
         let tait = Tait {
             reference_density: case.density,
@@ -441,18 +434,24 @@ impl DamBreakRunner<'_> {
                 .then_some(case.density),
         };
         let floored = settings.density_floor.is_some();
-        let mut model = Model::new(kernel, terms, settings, domain)?;
-        let neighbours = model.mean_neighbour_count(&particles.position, &particles.kind);
         let fluid_particles = particles.fluid_count();
         let wall_particles = particles.wall_count();
-        let mut simulation = Simulation::new(
+        let mut simulation = FlowSetup {
+            kernel: scheme.kernel,
+            smoothing_length,
+            terms,
+            settings,
+            domain,
             particles,
-            model,
-            scheme.integrator.build::<2>(),
-            TimeStepControl::Adaptive(TimeStepFactors::default().scaled(scheme.time_step_scale)),
-        );
+            integrator: scheme.integrator,
+            time_step: TimeStepControl::Adaptive(
+                TimeStepFactors::default().scaled(scheme.time_step_scale),
+            ),
+        }
+        .build()?;
+        let neighbours = simulation.mean_neighbour_count();
         // Through a wall: past the first row of wall particles (the top is open).
-        simulation.checks.containment = Some((
+        simulation.checks_mut().containment = Some((
             Vector::<2>::from_element(-0.5 * spacing),
             Vector::<2>::new(tank_length + 0.5 * spacing, f64::INFINITY),
         ));
@@ -509,13 +508,13 @@ impl DamBreakRunner<'_> {
                 one.push((time, front));
             }
         };
-        record(0.0, &simulation.particles);
+        record(0.0, simulation.particles());
         let observer = self.observer;
         let result = run_through_samples(
-            &mut simulation,
+            simulation.as_mut(),
             &times,
-            |simulation| observer(simulation.time(), &simulation.particles),
-            |simulation, k| record(times[k] / time_unit, &simulation.particles),
+            |simulation| observer(simulation.time(), simulation.particles()),
+            |simulation, k| record(times[k] / time_unit, simulation.particles()),
         );
         let [tongue_series, rightmost_series] = series;
         let gated_series = match case.front_definition {
@@ -588,7 +587,7 @@ impl DamBreakRunner<'_> {
             }
             scalars.push((format!("{prefix}worst_relative_error"), worst_overall));
         }
-        let particles = &simulation.particles;
+        let particles = simulation.particles();
         let inside_walls = (0..particles.len())
             .filter(|&k| {
                 let position = particles.position[k];
@@ -634,7 +633,7 @@ impl DamBreakRunner<'_> {
             dimension: 2,
             resolution: self.resolution,
             spacing,
-            smoothing_length: simulation.model.kernel.smoothing_length(),
+            smoothing_length: simulation.smoothing_length(),
             summary,
             simulated_time: simulation.time(),
             profiles,

@@ -5,22 +5,22 @@
 //! Laplacian of Cleary & Monaghan (1999) and its time integration alone.
 
 use sph_core::equation_of_state::{EquationOfState, Linear};
-use sph_core::kernel::Kernel;
 use sph_core::lattice::cubic_lattice;
-use sph_core::model::{DensityMethod, Model, ModelSettings};
+use sph_core::model::{DensityMethod, ModelSettings};
 use sph_core::neighbor_grid::Domain;
-use sph_core::simulation::Simulation;
-use sph_core::terms::{Continuity, PairTerm, RegularisedHeatConduction};
+use sph_core::terms::RegularisedHeatConduction;
 use sph_core::time_step::{TimeStepControl, TimeStepLimit};
 use sph_core::{ConfigError, ParticleKind, Particles, Vector};
 use sph_verify::analytic::HeatConduction as ErfStep;
 use sph_verify::norms::ErrorNorms;
 
 use super::RunParts;
-use crate::kernel_dispatch::{KernelVisitor, with_kernel};
 use crate::run::{CaseRun, CheckResult, ProfileRow, run_through_samples};
 use crate::scheme::Scheme;
+use crate::stepper::ThermalSetup;
 use crate::summary::PreRunSummary;
+use crate::term_sets::ThermalTermChoice;
+use crate::term_sets::ThermalTerms;
 
 /// The slab: periodic along x with length L, hot for L/4 < x < 3L/4, periodic along y.
 /// `Default`: L = 1 m of water (ρ0 = 1000 kg/m³, c_v = 4186 J/(kg K)) with the diffusivity
@@ -122,15 +122,12 @@ impl HeatConductionSlab {
         self.validate(resolution)?;
         let spacing = self.length / resolution as f64;
         let smoothing_length = scheme.smoothing_ratio.at(resolution) * spacing;
-        with_kernel::<2, _>(
-            scheme.kernel,
-            smoothing_length,
-            SlabRunner {
-                case: self,
-                resolution,
-                scheme,
-            },
-        )
+        SlabRunner {
+            case: self,
+            resolution,
+            scheme,
+        }
+        .run(smoothing_length)
     }
 }
 
@@ -140,31 +137,26 @@ struct SlabRunner<'a> {
     scheme: &'a Scheme,
 }
 
-impl KernelVisitor<2> for SlabRunner<'_> {
-    type Output = Result<CaseRun, ConfigError>;
-    fn visit<K: Kernel<2> + 'static>(self, kernel: K) -> Self::Output {
+impl SlabRunner<'_> {
+    fn run(self, smoothing_length: f64) -> Result<CaseRun, ConfigError> {
         let conduction = RegularisedHeatConduction {
             conductivity: self.case.conductivity(),
             heat_capacity: self.case.heat_capacity,
             regularisation: self.case.regularisation,
         };
-        match self.scheme.density_method {
-            DensityMethod::Continuity => self.run_with((Continuity, conduction), kernel),
-            DensityMethod::Summation => self.run_with((conduction,), kernel),
-        }
+        let terms = ThermalTermChoice {
+            continuity: self.scheme.density_method == DensityMethod::Continuity,
+            heat_conduction: Some(conduction),
+            ..ThermalTermChoice::default()
+        };
+        self.run_with(terms.terms(), smoothing_length)
     }
-}
 
-impl SlabRunner<'_> {
-    fn run_with<K: Kernel<2>, T: PairTerm<2>>(
-        self,
-        terms: T,
-        kernel: K,
-    ) -> Result<CaseRun, ConfigError> {
+    fn run_with(self, terms: ThermalTerms, smoothing_length: f64) -> Result<CaseRun, ConfigError> {
         let case = self.case;
         let scheme = self.scheme;
         let spacing = case.length / self.resolution as f64;
-        let support = kernel.support_radius();
+        let support = self.scheme.kernel.support_factor() * smoothing_length;
         let rows = ((2.0 * support / spacing).ceil() as usize + 1).max(4);
         let domain = Domain {
             lower: Vector::<2>::zeros(),
@@ -197,21 +189,25 @@ impl SlabRunner<'_> {
             heat_capacity: case.heat_capacity,
             density_floor: None,
         };
-        let mut model = Model::new(kernel, terms, settings, domain)?;
-        let neighbours = model.mean_neighbour_count(&particles.position, &particles.kind);
         let end_time = case.end_time();
-        let h = kernel.smoothing_length();
+        let h = smoothing_length;
         let limit = case.step_factor * scheme.time_step_scale * h * h / case.diffusivity;
         let steps_per_quarter = (0.25 * end_time / limit).ceil().max(1.0);
         let time_step = 0.25 * end_time / steps_per_quarter;
         let fluid_particles = particles.len();
-        let mut simulation = Simulation::new(
+        let mut simulation = ThermalSetup {
+            kernel: scheme.kernel,
+            smoothing_length,
+            terms,
+            settings,
+            domain,
             particles,
-            model,
-            scheme.integrator.build::<2>(),
-            TimeStepControl::Fixed(time_step),
-        );
-        simulation.checks.density_ratio_band = None;
+            integrator: scheme.integrator,
+            time_step: TimeStepControl::Fixed(time_step),
+        }
+        .build()?;
+        let neighbours = simulation.mean_neighbour_count();
+        simulation.checks_mut().density_ratio_band = None;
         let summary = PreRunSummary {
             case: "heat-conduction".into(),
             reynolds: 0.0,
@@ -236,12 +232,12 @@ impl SlabRunner<'_> {
         let mut scalars = Vec::new();
         let jump = case.hot_temperature - case.cold_temperature;
         let result = run_through_samples(
-            &mut simulation,
+            simulation.as_mut(),
             &times,
             |_| {},
             |simulation, k| {
                 let time = times[k];
-                let particles = &simulation.particles;
+                let particles = simulation.particles();
                 let zone = 6.0 * (case.diffusivity * time).sqrt();
                 let mut values = Vec::new();
                 let mut references = Vec::new();

@@ -53,7 +53,7 @@ use sph_core::lattice::cubic_lattice;
 use sph_core::model::{DensityMethod, Model, ModelSettings};
 use sph_core::neighbor_grid::{Domain, NeighborGrid};
 use sph_core::simulation::Simulation;
-use sph_core::terms::{Continuity, MorrisViscosity, PairTerm, PressureGradient};
+use sph_core::terms::{MorrisViscosity, PairTerm};
 use sph_core::time_step::{TimeStepControl, TimeStepFactors};
 use sph_core::{ConfigError, ParticleKind, Particles, Vector};
 use sph_verify::ProfileReference;
@@ -67,6 +67,7 @@ use crate::kernel_dispatch::{KernelVisitor, with_kernel};
 use crate::run::{CaseRun, CheckResult, LoopResult, Outcome, ProfileRow};
 use crate::scheme::Scheme;
 use crate::summary::PreRunSummary;
+use crate::term_sets::FlowTermChoice;
 
 /// The channel. `Default`: L = 1 mm of water, ν = 1e-6 m²/s, centre speed 0.1 m/s (Re = 100),
 /// c0 = 1 m/s (Mach 0.1), for 5 diffusion times L²/ν.
@@ -233,21 +234,15 @@ impl KernelVisitor<2> for ChannelRunner<'_> {
             case.sound_speed,
             case.background_pressure_factor * case.density * case.sound_speed.powi(2),
         );
-        match self.scheme.density_method {
-            DensityMethod::Continuity => self.run_with(
-                (
-                    Continuity,
-                    PressureGradient,
-                    viscosity,
-                    diffusion,
-                    background,
-                ),
-                kernel,
-            ),
-            DensityMethod::Summation => {
-                self.run_with((PressureGradient, viscosity, background), kernel)
-            }
-        }
+        let continuity = self.scheme.density_method == DensityMethod::Continuity;
+        let terms = FlowTermChoice {
+            continuity,
+            viscosity: Some(viscosity),
+            density_diffusion: diffusion.filter(|_| continuity),
+            background_pressure: background,
+            ..FlowTermChoice::default()
+        };
+        self.run_with(terms.terms(), kernel)
     }
 }
 

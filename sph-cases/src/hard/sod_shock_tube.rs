@@ -18,9 +18,7 @@ use sph_core::kernel::Kernel;
 use sph_core::model::{DensityMethod, Model, ModelSettings};
 use sph_core::neighbor_grid::Domain;
 use sph_core::simulation::{Simulation, evaluate_rates};
-use sph_core::terms::{
-    ArtificialViscosity, Continuity, EnergyEquation, PairTerm, PressureGradient,
-};
+use sph_core::terms::{ArtificialViscosity, EnergyEquation, PairTerm};
 use sph_core::time_step::{TimeStepControl, TimeStepFactors};
 use sph_core::{ConfigError, ParticleKind, Particles, StepError, Vector};
 use sph_verify::analytic::SodShockTube;
@@ -31,6 +29,7 @@ use crate::kernel_dispatch::{KernelVisitor, with_kernel};
 use crate::run::{CaseRun, CheckResult, ProfileRow};
 use crate::scheme::Scheme;
 use crate::summary::PreRunSummary;
+use crate::term_sets::ThermalTermChoice;
 
 /// The shock-tube set-up. `Default`: Sod (1978), γ = 1.4, t = 0.2, α = 1, ε = 0.01.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -122,18 +121,18 @@ impl KernelVisitor<2> for SodRunner<'_> {
         let energy = EnergyEquation {
             artificial_viscosity: Some(viscosity),
         };
-        match self
+        let density_method = self
             .case
             .density_method
-            .unwrap_or(self.scheme.density_method)
-        {
-            DensityMethod::Continuity => {
-                self.run_with((Continuity, PressureGradient, viscosity, energy), kernel)
-            }
-            DensityMethod::Summation => {
-                self.run_with((PressureGradient, viscosity, energy), kernel)
-            }
-        }
+            .unwrap_or(self.scheme.density_method);
+        let terms = ThermalTermChoice {
+            continuity: density_method == DensityMethod::Continuity,
+            pressure_gradient: true,
+            artificial_viscosity: Some(viscosity),
+            energy: Some(energy),
+            heat_conduction: None,
+        };
+        self.run_with(terms.terms(), kernel)
     }
 }
 

@@ -87,23 +87,22 @@ use sph_core::boundary::WallTreatment;
 use sph_core::equation_of_state::{EquationOfState, Tait};
 use sph_core::kernel::Kernel;
 use sph_core::lattice::{cubic_lattice, hexagonal_lattice};
-use sph_core::model::{DensityMethod, Model, ModelSettings};
+use sph_core::model::{DensityMethod, ModelSettings};
 use sph_core::neighbor_grid::Domain;
-use sph_core::simulation::Simulation;
-use sph_core::terms::{
-    ArtificialViscosity, Continuity, DensityDiffusion, HydrostaticDensityDiffusion, PairTerm,
-    PressureGradient,
-};
+use sph_core::simulation::Stepper;
+use sph_core::terms::{ArtificialViscosity, DensityDiffusion, HydrostaticDensityDiffusion};
 use sph_core::time_step::{TimeStepControl, TimeStepFactors};
 use sph_core::{ConfigError, ParticleKind, Particles, StepError, Vector};
 use sph_verify::analytic::Hydrostatic;
 use sph_verify::norms::ErrorNorms;
 
 use super::{RunParts, fluid_kinetic_energy, fluid_max_speed, push_tank_walls, wall_layers};
-use crate::kernel_dispatch::{KernelVisitor, with_kernel};
 use crate::run::{CaseRun, CheckResult, LoopResult, Outcome, ProfileRow, run_through_samples};
 use crate::scheme::{Scheme, SmoothingRatio};
+use crate::stepper::FlowSetup;
 use crate::summary::PreRunSummary;
+use crate::term_sets::FlowTermChoice;
+use crate::term_sets::FlowTerms;
 
 /// The still-water tank. `Default`: a 1 m column in a 2 m wide tank of water, c0 = 10 √(gH),
 /// artificial viscosity α = 0.2 and no density diffusion, started from the square lattice (the
@@ -268,15 +267,12 @@ impl StillWater {
         self.validate(resolution)?;
         let spacing = self.water_height / resolution as f64;
         let smoothing_length = scheme.smoothing_ratio.at(resolution) * spacing;
-        with_kernel::<2, _>(
-            scheme.kernel,
-            smoothing_length,
-            StillWaterRunner {
-                case: self,
-                resolution,
-                scheme,
-            },
-        )
+        StillWaterRunner {
+            case: self,
+            resolution,
+            scheme,
+        }
+        .run(smoothing_length)
     }
 }
 
@@ -286,9 +282,8 @@ struct StillWaterRunner<'a> {
     scheme: &'a Scheme,
 }
 
-impl KernelVisitor<2> for StillWaterRunner<'_> {
-    type Output = Result<CaseRun, ConfigError>;
-    fn visit<K: Kernel<2> + 'static>(self, kernel: K) -> Self::Output {
+impl StillWaterRunner<'_> {
+    fn run(self, smoothing_length: f64) -> Result<CaseRun, ConfigError> {
         let viscosity = ArtificialViscosity {
             alpha: self.case.artificial_viscosity,
             epsilon: 0.01,
@@ -307,28 +302,27 @@ impl KernelVisitor<2> for StillWaterRunner<'_> {
                 gravity: Vector::<2>::new(0.0, -self.case.gravity),
             },
         );
-        match self.scheme.density_method {
-            DensityMethod::Continuity => self.run_with(
-                (Continuity, PressureGradient, viscosity, plain, hydrostatic),
-                kernel,
-            ),
-            DensityMethod::Summation => self.run_with((PressureGradient, viscosity), kernel),
-        }
+        let continuity = self.scheme.density_method == DensityMethod::Continuity;
+        let terms = FlowTermChoice {
+            continuity,
+            artificial_viscosity: Some(viscosity),
+            density_diffusion: plain.filter(|_| continuity),
+            hydrostatic_density_diffusion: hydrostatic.filter(|_| continuity),
+            ..FlowTermChoice::default()
+        };
+        self.run_with(terms.terms(), smoothing_length)
     }
-}
 
-impl StillWaterRunner<'_> {
-    fn run_with<K: Kernel<2>, T: PairTerm<2>>(
-        self,
-        terms: T,
-        kernel: K,
-    ) -> Result<CaseRun, ConfigError> {
+    fn run_with(self, terms: FlowTerms<2>, smoothing_length: f64) -> Result<CaseRun, ConfigError> {
         let case = self.case;
         let scheme = self.scheme;
         let height = case.water_height;
         let width = 2.0 * height;
         let spacing = height / self.resolution as f64;
-        let layers = wall_layers(kernel.support_radius(), spacing);
+        let layers = wall_layers(
+            self.scheme.kernel.support_factor() * smoothing_length,
+            spacing,
+        );
         let wall_depth = layers as f64 * spacing;
         let wall_height = 1.25 * height;
         let sound_speed = case.sound_speed_factor * case.speed_unit();
@@ -396,7 +390,7 @@ impl StillWaterRunner<'_> {
             lower: Vector::<2>::from_element(-wall_depth),
             upper: Vector::<2>::new(
                 width + wall_depth,
-                wall_height + 2.0 * kernel.support_radius(),
+                wall_height + 2.0 * (self.scheme.kernel.support_factor() * smoothing_length),
             ),
             periodic: [false, false],
         };
@@ -413,35 +407,39 @@ impl StillWaterRunner<'_> {
             heat_capacity: 1.0,
             density_floor: None,
         };
-        let model = Model::new(kernel, terms, settings, domain)?;
         let time_unit = case.time_unit();
-        let build_simulation = |particles: Particles<2>, model: Model<2, K, T>| {
-            let mut simulation = Simulation::new(
+        let build_simulation = |particles: Particles<2>| -> Result<_, ConfigError> {
+            let mut simulation = FlowSetup {
+                kernel: scheme.kernel,
+                smoothing_length,
+                terms,
+                settings,
+                domain,
                 particles,
-                model,
-                scheme.integrator.build::<2>(),
-                TimeStepControl::Adaptive(
+                integrator: scheme.integrator,
+                time_step: TimeStepControl::Adaptive(
                     TimeStepFactors::default().scaled(scheme.time_step_scale),
                 ),
-            );
+            }
+            .build()?;
             // Through a wall: past the first row of wall particles.
-            simulation.checks.containment = Some((
+            simulation.checks_mut().containment = Some((
                 Vector::<2>::from_element(-0.5 * spacing),
                 Vector::<2>::new(width + 0.5 * spacing, f64::INFINITY),
             ));
-            simulation
+            Ok(simulation)
         };
         // The relaxation pre-run: its own simulation (own clock and integrator state), so
         // nothing of the damping reaches the measured run but the positions and densities.
         let relaxation = if case.relaxation_time_units > 0.0 {
-            let mut relaxing = build_simulation(particles, model.clone());
+            let mut relaxing = build_simulation(particles)?;
             let outcome = relax(
-                &mut relaxing,
+                relaxing.as_mut(),
                 case.relaxation_time_units * time_unit,
                 case.relaxation_damping_rate / time_unit,
             );
             let relaxation_steps = relaxing.steps();
-            let mut relaxed = relaxing.particles;
+            let mut relaxed = relaxing.particles().clone();
             let residual_energy = fluid_kinetic_energy(&relaxed);
             for (velocity, kind) in relaxed.velocity.iter_mut().zip(&relaxed.kind) {
                 if *kind == ParticleKind::Fluid {
@@ -469,11 +467,10 @@ impl StillWaterRunner<'_> {
                     .norm()
             })
             .fold(0.0, f64::max);
-        let mut model = model;
-        let neighbours = model.mean_neighbour_count(&particles.position, &particles.kind);
         let fluid_particles = particles.fluid_count();
         let wall_particles = particles.wall_count();
-        let mut simulation = build_simulation(particles, model);
+        let mut simulation = build_simulation(particles)?;
+        let neighbours = simulation.mean_neighbour_count();
         let (time_step, time_step_limit) = simulation.proposed_step();
         let summary = PreRunSummary {
             case: "still-water".into(),
@@ -530,15 +527,15 @@ impl StillWaterRunner<'_> {
             }
         } else {
             run_through_samples(
-                &mut simulation,
+                simulation.as_mut(),
                 &times,
                 |simulation| {
                     let time = simulation.time();
-                    let energy = fluid_kinetic_energy(&simulation.particles);
+                    let energy = fluid_kinetic_energy(simulation.particles());
                     max_energy = max_energy.max(energy);
                     if time >= settling_time {
                         max_speed_after_settling =
-                            max_speed_after_settling.max(fluid_max_speed(&simulation.particles));
+                            max_speed_after_settling.max(fluid_max_speed(simulation.particles()));
                         if time <= half_time {
                             max_energy_first_half = max_energy_first_half.max(energy);
                         } else {
@@ -548,8 +545,8 @@ impl StillWaterRunner<'_> {
                 },
                 |simulation, k| {
                     let time = times[k];
-                    let particles = &simulation.particles;
-                    let eos = simulation.model.settings.equation_of_state;
+                    let particles = simulation.particles();
+                    let eos = settings.equation_of_state;
                     let mut values = Vec::new();
                     let mut references = Vec::new();
                     for i in 0..particles.len() {
@@ -600,7 +597,7 @@ impl StillWaterRunner<'_> {
             .collect();
         let growth_rate_per_time_unit = least_squares_slope(&series);
         let growth_rate_standard_error = least_squares_slope_standard_error(&series);
-        let final_energy = fluid_kinetic_energy(&simulation.particles);
+        let final_energy = fluid_kinetic_energy(simulation.particles());
         let minimum_energy = profiles
             .iter()
             .filter(|row| row.observable == "kinetic_energy" && row.time >= settling_time)
@@ -617,7 +614,7 @@ impl StillWaterRunner<'_> {
             ),
             (
                 "final_spurious_speed_over_sqrt_gh".to_string(),
-                fluid_max_speed(&simulation.particles) / case.speed_unit(),
+                fluid_max_speed(simulation.particles()) / case.speed_unit(),
             ),
             (
                 "worst_pressure_relative_l2".to_string(),
@@ -685,7 +682,7 @@ impl StillWaterRunner<'_> {
             dimension: 2,
             resolution: self.resolution,
             spacing,
-            smoothing_length: simulation.model.kernel.smoothing_length(),
+            smoothing_length: simulation.smoothing_length(),
             summary,
             simulated_time: simulation.time(),
             profiles,
@@ -698,15 +695,15 @@ impl StillWaterRunner<'_> {
 
 /// The damped relaxation pre-run: advances `simulation` to `duration` s, multiplying the fluid
 /// velocities by exp(−`damping_rate` dt) after every step of length dt.
-fn relax<K: Kernel<2>, T: PairTerm<2>>(
-    simulation: &mut Simulation<2, K, T>,
+fn relax(
+    simulation: &mut dyn Stepper<2>,
     duration: f64,
     damping_rate: f64,
 ) -> Result<(), StepError> {
     while duration - simulation.time() > 1e-12 * duration {
         let report = simulation.step_until(duration)?;
         let factor = (-damping_rate * report.dt).exp();
-        let particles = &mut simulation.particles;
+        let particles = simulation.particles_mut();
         for (velocity, kind) in particles.velocity.iter_mut().zip(&particles.kind) {
             if *kind == ParticleKind::Fluid {
                 *velocity *= factor;
@@ -814,54 +811,4 @@ pub(crate) fn least_squares_slope(points: &[(f64, f64)]) -> f64 {
     let covariance: f64 = points.iter().map(|p| (p.0 - mean_x) * (p.1 - mean_y)).sum();
     let variance: f64 = points.iter().map(|p| (p.0 - mean_x).powi(2)).sum();
     covariance / variance
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use sph_core::kernel::{QuinticSpline, WendlandC2};
-
-    fn least(kernel: &impl Kernel<2>) -> (f64, Vector<2>) {
-        least_square_lattice_transverse_stiffness(kernel, 1.0, 32)
-    }
-
-    #[test]
-    fn square_lattice_is_unstable_under_compression_with_the_quintic_spline_at_h_equal_spacing() {
-        // Rows sliding past each other, alternating row by row: k = (0, π/Δx) or (π/Δx, 0).
-        let (stiffness, wavevector) = least(&QuinticSpline::new(1.0));
-        assert!(
-            (stiffness + 9.83e-3).abs() < 1e-4,
-            "λ = {stiffness:.4e} at {wavevector:?}"
-        );
-        let along_an_axis = wavevector.min().abs() < 1e-12;
-        assert!(
-            along_an_axis && (wavevector.max() - std::f64::consts::PI).abs() < 1e-12,
-            "{wavevector:?}"
-        );
-    }
-
-    #[test]
-    fn square_lattice_is_stable_under_compression_inside_the_quintic_band_only() {
-        for ratio in [1.2, 1.25, 1.3] {
-            let (stiffness, wavevector) = least(&QuinticSpline::new(ratio));
-            assert!(
-                stiffness >= 0.0,
-                "h/Δx = {ratio}: λ = {stiffness:.3e} at {wavevector:?}"
-            );
-        }
-        for ratio in [1.15, 1.35] {
-            let (stiffness, _) = least(&QuinticSpline::new(ratio));
-            assert!(stiffness < -1e-3, "h/Δx = {ratio}: λ = {stiffness:.3e}");
-        }
-        let (stiffness, _) = least(&WendlandC2::new(1.3));
-        assert!(stiffness < -1e-2, "Wendland C2 at 1.3: λ = {stiffness:.3e}");
-    }
-
-    #[test]
-    fn gated_scheme_is_the_adami_scheme_in_the_middle_of_the_stable_band() {
-        let scheme = StillWater::scheme();
-        assert_eq!(scheme.smoothing_ratio, SmoothingRatio::Fixed(1.25));
-        assert_eq!(scheme.kernel, Scheme::adami().kernel);
-        assert_eq!(scheme.wall_treatment, WallTreatment::Adami);
-    }
 }

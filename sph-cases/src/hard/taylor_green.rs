@@ -17,7 +17,7 @@ use sph_core::lattice::cubic_lattice;
 use sph_core::model::{DensityMethod, Model, ModelSettings};
 use sph_core::neighbor_grid::Domain;
 use sph_core::simulation::Simulation;
-use sph_core::terms::{Continuity, MorrisViscosity, PairTerm, PressureGradient};
+use sph_core::terms::{MorrisViscosity, PairTerm};
 use sph_core::time_step::{TimeStepControl, TimeStepFactors};
 use sph_core::{ConfigError, ParticleKind, Particles, Vector};
 use sph_verify::analytic::TaylorGreen;
@@ -31,6 +31,7 @@ use crate::kernel_dispatch::{KernelVisitor, with_kernel};
 use crate::run::{CaseRun, CheckResult, LoopResult, Outcome, ProfileRow};
 use crate::scheme::Scheme;
 use crate::summary::PreRunSummary;
+use crate::term_sets::FlowTermChoice;
 
 /// Where the particles start.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -214,21 +215,15 @@ impl KernelVisitor<2> for VortexRunner<'_> {
             case.sound_speed_factor * case.velocity_scale,
             case.background_pressure_factor * case.density * case.velocity_scale.powi(2),
         );
-        match self.scheme.density_method {
-            DensityMethod::Continuity => self.run_with(
-                (
-                    Continuity,
-                    PressureGradient,
-                    viscosity,
-                    diffusion,
-                    background,
-                ),
-                kernel,
-            ),
-            DensityMethod::Summation => {
-                self.run_with((PressureGradient, viscosity, background), kernel)
-            }
-        }
+        let continuity = self.scheme.density_method == DensityMethod::Continuity;
+        let terms = FlowTermChoice {
+            continuity,
+            viscosity: Some(viscosity),
+            density_diffusion: diffusion.filter(|_| continuity),
+            background_pressure: background,
+            ..FlowTermChoice::default()
+        };
+        self.run_with(terms.terms(), kernel)
     }
 }
 

@@ -1,8 +1,10 @@
 //! Physics terms: small pure functions of a precomputed pair context, composed per scene.
 //!
 //! A scene's pair terms are a tuple, e.g. `(Continuity, PressureGradient, MorrisViscosity)`;
-//! the tuple's [`PairTerm`] impl calls each member in turn, so a term a scene does not name is
-//! not in its loop at all (monomorphised away, not skipped at run time).
+//! the tuple's [`PairTerm`] impl calls each member in turn. A member may be an `Option`, off at
+//! run time: the cases and scene files run with two fixed tuples of such terms (isothermal
+//! flow, and flow with internal energy), so the pair loops are compiled once per kernel and
+//! dimension for each, whatever terms a run switches on.
 
 mod artificial_viscosity;
 mod background_pressure;
@@ -256,8 +258,8 @@ impl<const D: usize> PairTerm<D> for () {
     fn names(&self, _out: &mut Vec<&'static str>) {}
 }
 
-/// A term switched at run time (scene files): `None` adds nothing. Costs one predictable
-/// branch per pair; compile-time scenes use the plain term instead.
+/// A term switched at run time: `None` adds nothing. Costs one predictable branch per pair; a
+/// tuple fixed at compile time uses the plain term instead.
 impl<const D: usize, T: PairTerm<D>> PairTerm<D> for Option<T> {
     const CHANGES_ENERGY: bool = T::CHANGES_ENERGY;
     #[inline(always)]
