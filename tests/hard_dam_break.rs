@@ -1,4 +1,4 @@
-//! Gates for the dam break (issue 7) at 20 particles across the column, against the
+//! Gates for the dam break at 20 particles across the column, against the
 //! experimental surge front of Martin & Moyce (1952) and Koshizuka & Oka (1996).
 
 use std::sync::OnceLock;
@@ -108,7 +108,7 @@ fn martin_moyce_within_ten_percent_past_the_gate_release() {
 }
 
 #[test]
-#[ignore = "issue 7 bound NOT met: the front leads by 15-17.5 % (N = 20) over the data range; see sph_cases::hard::dam_break"]
+#[ignore = "bound not met: the front leads by 15-17.5 % (N = 20) over the data range; see sph_cases::hard::dam_break"]
 fn surge_front_within_ten_percent_of_every_experiment() {
     for dataset in DATASETS {
         let (worst, points) = worst("", dataset);

@@ -1,4 +1,4 @@
-//! Gates for the heat-conduction slab (issue 7) against the erf solution at three resolutions.
+//! Gates for the heat-conduction slab against the erf solution at three resolutions.
 
 use std::sync::OnceLock;
 

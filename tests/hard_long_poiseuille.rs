@@ -1,4 +1,4 @@
-//! Gates for Poiseuille flow at Re = 100 over three diffusion times (issue 7), 10 across, with
+//! Gates for Poiseuille flow at Re = 100 over three diffusion times, 10 across, with
 //! the plain scheme (`Scheme::adami()`, no density diffusion, shifting, background pressure or
 //! density re-initialisation).
 //!

@@ -1,4 +1,4 @@
-//! Gates for Sod's shock tube (issue 7) against the exact Riemann solution at t = 0.2.
+//! Gates for Sod's shock tube against the exact Riemann solution at t = 0.2.
 
 use std::sync::OnceLock;
 

@@ -1,4 +1,4 @@
-//! Gates for the still-water tank (issue 7) at 15 particles across H, both wall treatments,
+//! Gates for the still-water tank at 15 particles across H, both wall treatments,
 //! with the case's gated scheme (`StillWater::scheme()`: quintic spline at h = 1.25 Δx, where
 //! the square lattice is stable under compression) and its defaults (no density diffusion).
 

@@ -1,4 +1,4 @@
-//! Gates for the Taylor–Green vortex (issue 7) at 50 × 50 particles, Re = 100, to t = 2 L/U.
+//! Gates for the Taylor–Green vortex at 50 × 50 particles, Re = 100, to t = 2 L/U.
 
 use std::sync::OnceLock;
 

@@ -1,4 +1,4 @@
-//! Gates for the time-step sweep (issue 7): the largest stable step multiple per integrator.
+//! Gates for the time-step sweep: the largest stable step multiple per integrator.
 
 use std::sync::OnceLock;
 

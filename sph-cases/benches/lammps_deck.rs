@@ -1,10 +1,10 @@
-//! The peer-equivalent configuration of issue 5 as a criterion bench: the LAMMPS SPH deck's
+//! The LAMMPS-equivalent configuration as a criterion bench: the LAMMPS SPH deck's
 //! 2D Poiseuille channel at 80 particles across (Lucy kernel, support 2.6 Δx, continuity
 //! density, Tait, Morris viscosity, 4 layers of fixed wall particles, the LAMMPS `fix sph`
 //! integrator, dt = 0.15 Δx²/ν) — the built-in `poiseuille` case with `Scheme::lammps()`,
 //! which `tests/scene_matches_case.rs` holds bit for bit equal to
-//! `scenes/lammps-poiseuille-80.toml`. LAMMPS runs it on one core of this kind of machine at
-//! 5–7 million particle-steps per second (`../shared/notes/lammps-sph-measured.md`).
+//! `scenes/lammps-poiseuille-80.toml` (`docs/performance.md` compares it with LAMMPS run on the
+//! same machine).
 //!
 //! One iteration is the case run to its first sample time, t = 0.0225 s (960 steps, 3520
 //! particles); the time counted is the case's own time loop (`CaseRun::wall_seconds`: the

@@ -15,7 +15,6 @@ use sph_verify::norms::ErrorNorms;
 
 use crate::run::{CaseRun, CheckResult, ProfileRow, run_through_samples};
 use crate::scheme::Scheme;
-use crate::stepper::FlowSetup;
 use crate::summary::PreRunSummary;
 use crate::term_sets::FlowTermChoice;
 
@@ -320,17 +319,16 @@ impl ChannelRunner<'_> {
         };
         let fluid_particles = particles.fluid_count();
         let wall_particles = particles.wall_count();
-        let mut simulation = FlowSetup {
-            kernel: scheme.kernel,
-            smoothing_length,
-            terms: terms.terms(),
-            settings,
-            domain,
-            particles,
-            integrator: scheme.integrator,
-            time_step,
-        }
-        .build()?;
+        let mut simulation = scheme
+            .setup(
+                smoothing_length,
+                terms.terms(),
+                settings,
+                domain,
+                particles,
+                time_step,
+            )
+            .build()?;
         let neighbours = simulation.mean_neighbour_count();
         let mut containment_lower = Vector::<D>::from_element(f64::NEG_INFINITY);
         let mut containment_upper = Vector::<D>::from_element(f64::INFINITY);

@@ -1,28 +1,70 @@
-//! Run-time kernel choice → statically dispatched kernel type.
+//! A run-time kernel choice as one value: [`AnyKernel`] matches on the choice at every
+//! evaluation. The pair loops of the shipped kernels are compiled for their own types
+//! ([`crate::stepper`]); this serves the rest, and the case code that evaluates the kernel
+//! outside the solver (shifting, measurements).
 
 use sph_core::kernel::{
     CubicSpline, Kernel, KernelChoice, Lucy, QuinticSpline, WendlandC2, WendlandC4,
 };
 
-/// Something generic over the kernel type, called once with the chosen kernel.
-pub trait KernelVisitor<const D: usize> {
-    /// What the visit returns.
-    type Output;
-    /// Runs with the concrete kernel.
-    fn visit<K: Kernel<D> + 'static>(self, kernel: K) -> Self::Output;
+/// Any of the kernels as one value, for case code that evaluates the kernel outside the
+/// solver's pair loops (particle shifting, measurements): one match per evaluation, compiled
+/// once instead of once per kernel. The values are the chosen kernel's, bit for bit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AnyKernel<const D: usize> {
+    /// Lucy quartic.
+    Lucy(Lucy<D>),
+    /// Cubic B-spline.
+    CubicSpline(CubicSpline<D>),
+    /// Wendland C2.
+    WendlandC2(WendlandC2<D>),
+    /// Wendland C4.
+    WendlandC4(WendlandC4<D>),
+    /// Quintic spline.
+    QuinticSpline(QuinticSpline<D>),
 }
 
-/// Builds the kernel `choice` with `smoothing_length` and hands it to `visitor`.
-pub fn with_kernel<const D: usize, V: KernelVisitor<D>>(
-    choice: KernelChoice,
-    smoothing_length: f64,
-    visitor: V,
-) -> V::Output {
-    match choice {
-        KernelChoice::Lucy => visitor.visit(Lucy::<D>::new(smoothing_length)),
-        KernelChoice::CubicSpline => visitor.visit(CubicSpline::<D>::new(smoothing_length)),
-        KernelChoice::WendlandC2 => visitor.visit(WendlandC2::<D>::new(smoothing_length)),
-        KernelChoice::WendlandC4 => visitor.visit(WendlandC4::<D>::new(smoothing_length)),
-        KernelChoice::QuinticSpline => visitor.visit(QuinticSpline::<D>::new(smoothing_length)),
+impl<const D: usize> AnyKernel<D> {
+    /// The kernel `choice` with `smoothing_length`.
+    pub fn new(choice: KernelChoice, smoothing_length: f64) -> Self {
+        match choice {
+            KernelChoice::Lucy => Self::Lucy(Lucy::new(smoothing_length)),
+            KernelChoice::CubicSpline => Self::CubicSpline(CubicSpline::new(smoothing_length)),
+            KernelChoice::WendlandC2 => Self::WendlandC2(WendlandC2::new(smoothing_length)),
+            KernelChoice::WendlandC4 => Self::WendlandC4(WendlandC4::new(smoothing_length)),
+            KernelChoice::QuinticSpline => {
+                Self::QuinticSpline(QuinticSpline::new(smoothing_length))
+            }
+        }
+    }
+}
+
+macro_rules! each_kernel {
+    ($value:expr, $kernel:ident => $body:expr) => {
+        match $value {
+            AnyKernel::Lucy($kernel) => $body,
+            AnyKernel::CubicSpline($kernel) => $body,
+            AnyKernel::WendlandC2($kernel) => $body,
+            AnyKernel::WendlandC4($kernel) => $body,
+            AnyKernel::QuinticSpline($kernel) => $body,
+        }
+    };
+}
+
+impl<const D: usize> Kernel<D> for AnyKernel<D> {
+    fn smoothing_length(&self) -> f64 {
+        each_kernel!(self, kernel => kernel.smoothing_length())
+    }
+    fn support_radius(&self) -> f64 {
+        each_kernel!(self, kernel => kernel.support_radius())
+    }
+    fn value(&self, distance: f64) -> f64 {
+        each_kernel!(self, kernel => kernel.value(distance))
+    }
+    fn gradient_factor(&self, distance: f64) -> f64 {
+        each_kernel!(self, kernel => kernel.gradient_factor(distance))
+    }
+    fn name(&self) -> &'static str {
+        each_kernel!(self, kernel => Kernel::<D>::name(kernel))
     }
 }

@@ -5,6 +5,9 @@
 //! integrator), runs to its sample times and returns a [`run::CaseRun`]: the pre-run summary,
 //! the outcome (completed, or the [`sph_core::StepError`] that stopped it), profiles against
 //! the reference, and each check's error norms.
+//!
+//! Every case and every scene file runs on a simulation boxed by [`stepper`] over one of the
+//! two [`term_sets`]: the pair loops are compiled there once, for every case.
 
 pub mod channel;
 pub mod hard;

@@ -2,10 +2,15 @@
 //! viscosity regularisation and time-step factor.
 
 use sph_core::ConfigError;
+use sph_core::Particles;
 use sph_core::boundary::WallTreatment;
 use sph_core::integrator::IntegratorChoice;
 use sph_core::kernel::KernelChoice;
-use sph_core::model::DensityMethod;
+use sph_core::model::{DensityMethod, ModelSettings};
+use sph_core::neighbor_grid::Domain;
+use sph_core::time_step::{TimeStepControl, TimeStepFactors};
+
+use crate::stepper::SimulationSetup;
 
 /// How h/Δx changes with resolution in a study.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -61,6 +66,54 @@ pub struct Scheme {
 }
 
 impl Scheme {
+    /// The simulation of `terms` with this scheme's kernel (at `smoothing_length`) and
+    /// integrator, ready to [`SimulationSetup::build`].
+    pub fn setup<const D: usize, T>(
+        &self,
+        smoothing_length: f64,
+        terms: T,
+        settings: ModelSettings<D>,
+        domain: Domain<D>,
+        particles: Particles<D>,
+        time_step: TimeStepControl,
+    ) -> SimulationSetup<D, T> {
+        SimulationSetup {
+            kernel: self.kernel,
+            smoothing_length,
+            terms,
+            settings,
+            domain,
+            particles,
+            integrator: self.integrator,
+            time_step,
+        }
+    }
+
+    /// [`Scheme::setup`] with [`Scheme::adaptive_time_step`].
+    pub fn adaptive_setup<const D: usize, T>(
+        &self,
+        smoothing_length: f64,
+        terms: T,
+        settings: ModelSettings<D>,
+        domain: Domain<D>,
+        particles: Particles<D>,
+    ) -> SimulationSetup<D, T> {
+        let time_step = self.adaptive_time_step();
+        self.setup(
+            smoothing_length,
+            terms,
+            settings,
+            domain,
+            particles,
+            time_step,
+        )
+    }
+
+    /// The adaptive step with the default factors scaled by [`Scheme::time_step_scale`].
+    pub fn adaptive_time_step(&self) -> TimeStepControl {
+        TimeStepControl::Adaptive(TimeStepFactors::default().scaled(self.time_step_scale))
+    }
+
     /// LAMMPS `pair_style sph/taitwater/morris` with `fix sph` and `fix sph/stationary` walls:
     /// Lucy kernel with support 2.6 Δx, continuity density, η = 0, fixed wall particles.
     pub fn lammps() -> Self {

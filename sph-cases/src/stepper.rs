@@ -1,18 +1,21 @@
 //! A simulation with its kernel chosen at run time, boxed as a [`Stepper`]: the pair loops
-//! are compiled here, once per kernel and dimension for each term set ([`FlowTerms`],
-//! [`ThermalTerms`]), and every case and the scene runner drive them through the box.
+//! are compiled here and nowhere else — for isothermal flow ([`FlowTerms`]) once per shipped
+//! kernel and dimension, for flows with internal energy ([`ThermalTerms`]) once — and every
+//! case and the scene runner drive them through the box.
+
+use std::any::Any;
 
 use sph_core::ConfigError;
 use sph_core::Particles;
 use sph_core::integrator::IntegratorChoice;
-use sph_core::kernel::{Kernel, KernelChoice};
+use sph_core::kernel::{Kernel, KernelChoice, Lucy, QuinticSpline, WendlandC2};
 use sph_core::model::{Model, ModelSettings};
 use sph_core::neighbor_grid::Domain;
 use sph_core::simulation::{Simulation, Stepper};
 use sph_core::terms::PairTerm;
 use sph_core::time_step::TimeStepControl;
 
-use crate::kernel_dispatch::{KernelVisitor, with_kernel};
+use crate::kernel_dispatch::AnyKernel;
 use crate::term_sets::{FlowTerms, ThermalTerms};
 
 /// An isothermal flow's simulation.
@@ -42,27 +45,66 @@ pub struct SimulationSetup<const D: usize, T> {
     pub time_step: TimeStepControl,
 }
 
-impl<const D: usize, T: PairTerm<D> + 'static> SimulationSetup<D, T> {
-    /// The simulation, boxed.
+impl<const D: usize> FlowSetup<D> {
+    /// The simulation, boxed. The kernels of the shipped scenes and presets (Lucy, Wendland
+    /// C2, quintic spline) have pair loops compiled for them; the cubic spline and Wendland
+    /// C4 run through [`AnyKernel`] (the same values, a match per kernel evaluation).
     pub fn build(self) -> Result<Box<dyn Stepper<D>>, ConfigError> {
-        with_kernel::<D, _>(self.kernel, self.smoothing_length, Build { setup: self })
+        // A generic caller in another crate would compile (and optimise) the pair loops again:
+        // hand the set-up to the function of its dimension, compiled here once.
+        let setup: Box<dyn Any> = Box::new(self);
+        let built: Box<dyn Any> = match setup.downcast::<FlowSetup<2>>() {
+            Ok(setup) => Box::new(build_flow_2d(*setup)?),
+            Err(setup) => match setup.downcast::<FlowSetup<3>>() {
+                Ok(setup) => Box::new(build_flow_3d(*setup)?),
+                Err(_) => unreachable!("a dimension other than 2 or 3 does not compile"),
+            },
+        };
+        Ok(*built
+            .downcast::<Box<dyn Stepper<D>>>()
+            .expect("the simulation of the set-up's dimension"))
     }
 }
 
-struct Build<const D: usize, T> {
+impl ThermalSetup<2> {
+    /// The simulation, boxed; every kernel runs through [`AnyKernel`] (the flows with internal
+    /// energy are small: one set of pair loops serves them all).
+    pub fn build(self) -> Result<Box<dyn Stepper<2>>, ConfigError> {
+        let kernel = AnyKernel::<2>::new(self.kernel, self.smoothing_length);
+        boxed(self, kernel)
+    }
+}
+
+fn build_flow_2d(setup: FlowSetup<2>) -> Result<Box<dyn Stepper<2>>, ConfigError> {
+    build_flow(setup)
+}
+
+fn build_flow_3d(setup: FlowSetup<3>) -> Result<Box<dyn Stepper<3>>, ConfigError> {
+    build_flow(setup)
+}
+
+fn build_flow<const D: usize>(setup: FlowSetup<D>) -> Result<Box<dyn Stepper<D>>, ConfigError> {
+    let h = setup.smoothing_length;
+    match setup.kernel {
+        KernelChoice::Lucy => boxed(setup, Lucy::<D>::new(h)),
+        KernelChoice::WendlandC2 => boxed(setup, WendlandC2::<D>::new(h)),
+        KernelChoice::QuinticSpline => boxed(setup, QuinticSpline::<D>::new(h)),
+        KernelChoice::CubicSpline | KernelChoice::WendlandC4 => {
+            let kernel = AnyKernel::<D>::new(setup.kernel, h);
+            boxed(setup, kernel)
+        }
+    }
+}
+
+fn boxed<const D: usize, K: Kernel<D> + 'static, T: PairTerm<D> + 'static>(
     setup: SimulationSetup<D, T>,
-}
-
-impl<const D: usize, T: PairTerm<D> + 'static> KernelVisitor<D> for Build<D, T> {
-    type Output = Result<Box<dyn Stepper<D>>, ConfigError>;
-    fn visit<K: Kernel<D> + 'static>(self, kernel: K) -> Self::Output {
-        let setup = self.setup;
-        let model = Model::new(kernel, setup.terms, setup.settings, setup.domain)?;
-        Ok(Box::new(Simulation::new(
-            setup.particles,
-            model,
-            setup.integrator.build::<D>(),
-            setup.time_step,
-        )))
-    }
+    kernel: K,
+) -> Result<Box<dyn Stepper<D>>, ConfigError> {
+    let model = Model::new(kernel, setup.terms, setup.settings, setup.domain)?;
+    Ok(Box::new(Simulation::new(
+        setup.particles,
+        model,
+        setup.integrator.build::<D>(),
+        setup.time_step,
+    )))
 }

@@ -21,13 +21,11 @@ use sph_core::lattice::cubic_lattice;
 use sph_core::model::{DensityMethod, ModelSettings};
 use sph_core::neighbor_grid::Domain;
 use sph_core::terms::{DensityDiffusion, MorrisViscosity};
-use sph_core::time_step::{TimeStepControl, TimeStepFactors};
 use sph_core::{ConfigError, ParticleKind, Particles, Vector};
 use sph_verify::analytic::Torricelli;
 
 use crate::run::{CaseRun, ProfileRow, run_through_samples};
 use crate::scheme::Scheme;
-use crate::stepper::FlowSetup;
 use crate::summary::PreRunSummary;
 use crate::term_sets::FlowTermChoice;
 use crate::term_sets::FlowTerms;
@@ -266,19 +264,9 @@ impl TankRunner<'_> {
         };
         let initial_fluid = particles.fluid_count();
         let wall_particles = particles.wall_count();
-        let mut simulation = FlowSetup {
-            kernel: scheme.kernel,
-            smoothing_length,
-            terms,
-            settings,
-            domain,
-            particles,
-            integrator: scheme.integrator,
-            time_step: TimeStepControl::Adaptive(
-                TimeStepFactors::default().scaled(scheme.time_step_scale),
-            ),
-        }
-        .build()?;
+        let mut simulation = scheme
+            .adaptive_setup(smoothing_length, terms, settings, domain, particles)
+            .build()?;
         let neighbours = simulation.mean_neighbour_count();
         // Outlets: past the outer face of the right wall, or fallen below the bottom wall's top
         // outside the tank (the jet leaving the end of the hole passage).

@@ -406,6 +406,9 @@ pub trait Stepper<const D: usize>: Send {
     /// Evaluates and caches the rates at the current state with a step of zero length (it
     /// changes no particle).
     fn reevaluate_rates(&mut self);
+    /// The rates at the current state, without advancing or caching them (the model's
+    /// per-particle fields, such as an ideal gas's sound speed, are filled on the way).
+    fn evaluate_rates(&mut self) -> Vec<ParticleRate<D>>;
     /// The positions the neighbour list was built at, if it is built.
     fn neighbour_list_reference(&self) -> Option<&[Vector<D>]>;
     /// Rebuilds the neighbour list at `positions`.
@@ -470,6 +473,9 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>, I: TimeIntegrator<D>> Stepper
     fn reevaluate_rates(&mut self) {
         self.integrator
             .advance(&mut self.particles, &mut self.model, 0.0);
+    }
+    fn evaluate_rates(&mut self) -> Vec<ParticleRate<D>> {
+        evaluate_rates(&mut self.model, &self.particles)
     }
     fn neighbour_list_reference(&self) -> Option<&[Vector<D>]> {
         self.model.neighbour_list_reference()

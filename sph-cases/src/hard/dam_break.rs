@@ -1,4 +1,4 @@
-//! Dam break (issue 7): a water column a wide and 2a high collapses in a tank; the surge front
+//! Dam break: a water column a wide and 2a high collapses in a tank; the surge front
 //! against the experiments of Martin & Moyce (1952) and Koshizuka & Oka (1996), in their
 //! variables Z/a against T = t √(2g/a) (= n t √(g/a) with n² = 2).
 //!
@@ -89,13 +89,11 @@ use sph_core::lattice::cubic_lattice;
 use sph_core::model::{DensityMethod, ModelSettings};
 use sph_core::neighbor_grid::Domain;
 use sph_core::terms::{ArtificialViscosity, HydrostaticDensityDiffusion};
-use sph_core::time_step::{TimeStepControl, TimeStepFactors};
 use sph_core::{ConfigError, ParticleKind, Particles, Vector};
 
 use super::{RunParts, push_tank_walls, wall_layers};
 use crate::run::{CaseRun, ProfileRow, run_through_samples};
 use crate::scheme::Scheme;
-use crate::stepper::FlowSetup;
 use crate::summary::PreRunSummary;
 use crate::term_sets::FlowTermChoice;
 use crate::term_sets::FlowTerms;
@@ -436,19 +434,9 @@ impl DamBreakRunner<'_> {
         let floored = settings.density_floor.is_some();
         let fluid_particles = particles.fluid_count();
         let wall_particles = particles.wall_count();
-        let mut simulation = FlowSetup {
-            kernel: scheme.kernel,
-            smoothing_length,
-            terms,
-            settings,
-            domain,
-            particles,
-            integrator: scheme.integrator,
-            time_step: TimeStepControl::Adaptive(
-                TimeStepFactors::default().scaled(scheme.time_step_scale),
-            ),
-        }
-        .build()?;
+        let mut simulation = scheme
+            .adaptive_setup(smoothing_length, terms, settings, domain, particles)
+            .build()?;
         let neighbours = simulation.mean_neighbour_count();
         // Through a wall: past the first row of wall particles (the top is open).
         simulation.checks_mut().containment = Some((

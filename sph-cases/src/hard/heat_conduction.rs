@@ -1,4 +1,4 @@
-//! Heat conduction in a slab (issue 7; the conduction term of the paper's eq. 17): a hot layer
+//! Heat conduction in a slab (the conduction term of the paper's eq. 17): a hot layer
 //! between two temperature steps diffuses in a periodic slab, against the erf solution.
 //!
 //! The particles do not move (no pressure gradient in the model), so the case tests the SPH
@@ -17,7 +17,6 @@ use sph_verify::norms::ErrorNorms;
 use super::RunParts;
 use crate::run::{CaseRun, CheckResult, ProfileRow, run_through_samples};
 use crate::scheme::Scheme;
-use crate::stepper::ThermalSetup;
 use crate::summary::PreRunSummary;
 use crate::term_sets::ThermalTermChoice;
 use crate::term_sets::ThermalTerms;
@@ -195,17 +194,16 @@ impl SlabRunner<'_> {
         let steps_per_quarter = (0.25 * end_time / limit).ceil().max(1.0);
         let time_step = 0.25 * end_time / steps_per_quarter;
         let fluid_particles = particles.len();
-        let mut simulation = ThermalSetup {
-            kernel: scheme.kernel,
-            smoothing_length,
-            terms,
-            settings,
-            domain,
-            particles,
-            integrator: scheme.integrator,
-            time_step: TimeStepControl::Fixed(time_step),
-        }
-        .build()?;
+        let mut simulation = scheme
+            .setup(
+                smoothing_length,
+                terms,
+                settings,
+                domain,
+                particles,
+                TimeStepControl::Fixed(time_step),
+            )
+            .build()?;
         let neighbours = simulation.mean_neighbour_count();
         simulation.checks_mut().density_ratio_band = None;
         let summary = PreRunSummary {

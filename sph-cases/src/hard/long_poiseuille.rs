@@ -1,4 +1,4 @@
-//! Poiseuille flow at Re ≥ 100 run for many diffusion times (issue 7; SPH is known to go
+//! Poiseuille flow at Re ≥ 100 run for many diffusion times (SPH is known to go
 //! unstable on long Poiseuille runs, Song et al. 2018): the profile against the start-up series
 //! of Morris, Fox & Zhu (1997) and its steady parabola u = F y (L − y)/(2ν).
 //!
@@ -47,14 +47,12 @@
 //! a fluctuating quantity: the same run averaged over 2–3 or 2–5 L²/ν gives 23.7 or 9.4 %.
 
 use sph_core::equation_of_state::{EquationOfState, Tait};
-use sph_core::integrator::TimeIntegrator;
 use sph_core::kernel::Kernel;
 use sph_core::lattice::cubic_lattice;
-use sph_core::model::{DensityMethod, Model, ModelSettings};
+use sph_core::model::{DensityMethod, ModelSettings};
 use sph_core::neighbor_grid::{Domain, NeighborGrid};
-use sph_core::simulation::Simulation;
-use sph_core::terms::{MorrisViscosity, PairTerm};
-use sph_core::time_step::{TimeStepControl, TimeStepFactors};
+use sph_core::simulation::Stepper;
+use sph_core::terms::MorrisViscosity;
 use sph_core::{ConfigError, ParticleKind, Particles, Vector};
 use sph_verify::ProfileReference;
 use sph_verify::analytic::PoiseuilleStartup;
@@ -63,11 +61,12 @@ use sph_verify::norms::ErrorNorms;
 use super::particle_shifting::{ParticleShifting, minimum_separation};
 use super::{RunParts, fluid_max_speed, wall_layers};
 use crate::hard::optional_stabilisers;
-use crate::kernel_dispatch::{KernelVisitor, with_kernel};
+use crate::kernel_dispatch::AnyKernel;
 use crate::run::{CaseRun, CheckResult, LoopResult, Outcome, ProfileRow};
 use crate::scheme::Scheme;
 use crate::summary::PreRunSummary;
 use crate::term_sets::FlowTermChoice;
+use crate::term_sets::FlowTerms;
 
 /// The channel. `Default`: L = 1 mm of water, ν = 1e-6 m²/s, centre speed 0.1 m/s (Re = 100),
 /// c0 = 1 m/s (Mach 0.1), for 5 diffusion times L²/ν.
@@ -203,15 +202,12 @@ impl LongPoiseuille {
         self.validate(resolution)?;
         let spacing = self.width / resolution as f64;
         let smoothing_length = scheme.smoothing_ratio.at(resolution) * spacing;
-        with_kernel::<2, _>(
-            scheme.kernel,
-            smoothing_length,
-            ChannelRunner {
-                case: self,
-                resolution,
-                scheme,
-            },
-        )
+        ChannelRunner {
+            case: self,
+            resolution,
+            scheme,
+        }
+        .run(smoothing_length)
     }
 }
 
@@ -221,9 +217,8 @@ struct ChannelRunner<'a> {
     scheme: &'a Scheme,
 }
 
-impl KernelVisitor<2> for ChannelRunner<'_> {
-    type Output = Result<CaseRun, ConfigError>;
-    fn visit<K: Kernel<2> + 'static>(self, kernel: K) -> Self::Output {
+impl ChannelRunner<'_> {
+    fn run(self, smoothing_length: f64) -> Result<CaseRun, ConfigError> {
         let case = self.case;
         let viscosity = MorrisViscosity {
             dynamic_viscosity: case.density * case.kinematic_viscosity,
@@ -242,7 +237,7 @@ impl KernelVisitor<2> for ChannelRunner<'_> {
             background_pressure: background,
             ..FlowTermChoice::default()
         };
-        self.run_with(terms.terms(), kernel)
+        self.run_with(terms.terms(), smoothing_length)
     }
 }
 
@@ -477,14 +472,12 @@ impl LongPoiseuille {
 }
 
 impl ChannelRunner<'_> {
-    fn run_with<K: Kernel<2>, T: PairTerm<2>>(
-        self,
-        terms: T,
-        kernel: K,
-    ) -> Result<CaseRun, ConfigError> {
+    fn run_with(self, terms: FlowTerms<2>, smoothing_length: f64) -> Result<CaseRun, ConfigError> {
         let case = self.case;
         let scheme = self.scheme;
         let spacing = case.width / self.resolution as f64;
+        // The kernel as shifting and the measurements evaluate it, outside the pair loops.
+        let kernel = AnyKernel::<2>::new(scheme.kernel, smoothing_length);
         let support = kernel.support_radius();
         let layers = wall_layers(support, spacing);
         let support_cells = (support / spacing - 1e-9).ceil() as usize;
@@ -520,17 +513,13 @@ impl ChannelRunner<'_> {
             heat_capacity: 1.0,
             density_floor: None,
         };
-        let mut model = Model::new(kernel, terms, settings, domain)?;
-        let neighbours = model.mean_neighbour_count(&particles.position, &particles.kind);
         let fluid_particles = particles.fluid_count();
         let wall_particles = particles.wall_count();
-        let mut simulation = Simulation::new(
-            particles,
-            model,
-            scheme.integrator.build::<2>(),
-            TimeStepControl::Adaptive(TimeStepFactors::default().scaled(scheme.time_step_scale)),
-        );
-        simulation.checks.containment = Some((
+        let mut simulation = scheme
+            .adaptive_setup(smoothing_length, terms, settings, domain, particles)
+            .build()?;
+        let neighbours = simulation.mean_neighbour_count();
+        simulation.checks_mut().containment = Some((
             Vector::<2>::new(f64::NEG_INFINITY, -spacing),
             Vector::<2>::new(f64::INFINITY, case.width + spacing),
         ));
@@ -592,21 +581,20 @@ impl ChannelRunner<'_> {
         let mut outcome = Outcome::Completed;
         'samples: for (k, &time) in times.iter().enumerate() {
             while time - simulation.time() > 1e-12 * time {
-                particle_steps += simulation.particles.len() as f64;
+                particle_steps += simulation.particles().len() as f64;
                 match simulation.step_until(time) {
                     Ok(report) => {
-                        let kernel = simulation.model.kernel;
                         if let Some(shifting) = shifting.as_mut() {
-                            shifting.apply(&mut simulation.particles, &kernel, report.dt);
-                            simulation.integrator.invalidate();
+                            shifting.apply(simulation.particles_mut(), &kernel, report.dt);
+                            simulation.invalidate_rates();
                         }
                         if let Some(filter) = reinitialisation.as_mut()
                             && report
                                 .step
                                 .is_multiple_of(case.density_reinitialisation_interval)
                         {
-                            filter.apply(&mut simulation.particles, &kernel);
-                            simulation.integrator.invalidate();
+                            filter.apply(simulation.particles_mut(), &kernel);
+                            simulation.invalidate_rates();
                         }
                     }
                     Err(error) => {
@@ -615,7 +603,7 @@ impl ChannelRunner<'_> {
                     }
                 }
                 // A laminar channel never runs at 10 u_max: stop a blow-up early.
-                if let Some(error) = blow_up(&simulation, speed_limit) {
+                if let Some(error) = blow_up(simulation.as_ref(), speed_limit) {
                     outcome = Outcome::Failed(error);
                     break 'samples;
                 }
@@ -623,7 +611,7 @@ impl ChannelRunner<'_> {
                 if simulation.time() >= 2.0 * diffusion_time
                     && simulation.steps().is_multiple_of(AVERAGING_STEPS)
                 {
-                    let particles = &simulation.particles;
+                    let particles = simulation.particles();
                     let mut bins = BinSums::new(self.resolution);
                     let measures = case.measure(particles, spacing, &initial_y, &mut bins);
                     averaged_after_two.add(&bins);
@@ -631,14 +619,14 @@ impl ChannelRunner<'_> {
                     stress_fractions_after_two.push(plane_stress_fractions(
                         case,
                         particles,
-                        &simulation.model.kernel,
+                        &kernel,
                         &mut stress_grid,
                         scheme.viscosity_regularisation,
                         length,
                     ));
                 }
             }
-            let particles = &simulation.particles;
+            let particles = simulation.particles();
             let (mut values, mut steady, mut transient) = (Vec::new(), Vec::new(), Vec::new());
             for i in 0..particles.len() {
                 if particles.kind[i] != ParticleKind::Fluid {
@@ -663,7 +651,7 @@ impl ChannelRunner<'_> {
             let (pressure_fraction, viscous_fraction) = plane_stress_fractions(
                 case,
                 particles,
-                &simulation.model.kernel,
+                &kernel,
                 &mut stress_grid,
                 scheme.viscosity_regularisation,
                 length,
@@ -821,7 +809,7 @@ impl ChannelRunner<'_> {
             ),
             (
                 "final_minimum_separation_over_spacing".to_string(),
-                minimum_separation(&simulation.particles, domain, support)? / spacing,
+                minimum_separation(simulation.particles(), domain, support)? / spacing,
             ),
             (
                 "reached_diffusion_times".to_string(),
@@ -829,7 +817,7 @@ impl ChannelRunner<'_> {
             ),
             (
                 "final_max_speed_over_centre_speed".to_string(),
-                fluid_max_speed(&simulation.particles) / case.centre_speed,
+                fluid_max_speed(simulation.particles()) / case.centre_speed,
             ),
             ("density_diffusion".to_string(), case.density_diffusion),
             (
@@ -852,7 +840,7 @@ impl ChannelRunner<'_> {
             dimension: 2,
             resolution: self.resolution,
             spacing,
-            smoothing_length: simulation.model.kernel.smoothing_length(),
+            smoothing_length: simulation.smoothing_length(),
             summary,
             simulated_time: simulation.time(),
             profiles,
@@ -873,13 +861,10 @@ fn bin_means(sums: &[f64], counts: &[f64]) -> Vec<f64> {
 }
 
 /// The error of a fluid speed above `speed_limit` (a blow-up the solver's checks accept).
-fn blow_up<K: Kernel<2>, T: PairTerm<2>, I: TimeIntegrator<2>>(
-    simulation: &Simulation<2, K, T, I>,
-    speed_limit: f64,
-) -> Option<sph_core::StepError> {
-    let speed = fluid_max_speed(&simulation.particles);
+fn blow_up(simulation: &dyn Stepper<2>, speed_limit: f64) -> Option<sph_core::StepError> {
+    let speed = fluid_max_speed(simulation.particles());
     (speed > speed_limit).then(|| {
-        let particles = &simulation.particles;
+        let particles = simulation.particles();
         let k = (0..particles.len())
             .max_by(|&a, &b| {
                 particles.velocity[a]

@@ -1,4 +1,4 @@
-//! The hard stability cases (issue 7): scenes that stress the scheme, each with a measured
+//! The hard stability cases: scenes that stress the scheme, each with a measured
 //! bound, each runnable alone through the registry.
 //!
 //! - [`still_water::StillWater`]: a tank at rest for 20 √(H/g) (spurious speed, hydrostatic
@@ -33,6 +33,7 @@ pub use still_water::StillWater;
 pub use taylor_green::TaylorGreenVortex;
 pub use time_step_sweep::TimeStepSweep;
 
+use sph_core::simulation::Stepper;
 use sph_core::{ParticleKind, Particles};
 
 use crate::run::{CaseRun, CheckResult, LoopResult, ProfileRow};
@@ -138,24 +139,19 @@ pub(crate) fn push_tank_walls(
 /// [`crate::run::run_through_samples`] with an extra check after every step: `guard` returns
 /// the [`sph_core::StepError`] of a state the solver's own checks accept but the case cannot
 /// (a negative internal energy, a speed far beyond the flow's), and the run ends there.
-pub(crate) fn run_through_samples_guarded<const D: usize, K, T, I>(
-    simulation: &mut sph_core::simulation::Simulation<D, K, T, I>,
+pub(crate) fn run_through_samples_guarded<const D: usize, S: Stepper<D> + ?Sized>(
+    simulation: &mut S,
     sample_times: &[f64],
-    mut guard: impl FnMut(&sph_core::simulation::Simulation<D, K, T, I>) -> Option<sph_core::StepError>,
-    mut on_sample: impl FnMut(&sph_core::simulation::Simulation<D, K, T, I>, usize),
-) -> LoopResult
-where
-    K: sph_core::kernel::Kernel<D>,
-    T: sph_core::terms::PairTerm<D>,
-    I: sph_core::integrator::TimeIntegrator<D>,
-{
+    mut guard: impl FnMut(&S) -> Option<sph_core::StepError>,
+    mut on_sample: impl FnMut(&S, usize),
+) -> LoopResult {
     let start = std::time::Instant::now();
     let first_step = simulation.steps();
     let mut particle_steps = 0.0;
     let mut outcome = crate::run::Outcome::Completed;
     'samples: for (k, &time) in sample_times.iter().enumerate() {
         while time - simulation.time() > 1e-12 * time.abs().max(1e-300) {
-            particle_steps += simulation.particles.len() as f64;
+            particle_steps += simulation.particles().len() as f64;
             if let Err(error) = simulation.step_until(time) {
                 outcome = crate::run::Outcome::Failed(error);
                 break 'samples;

@@ -1,4 +1,4 @@
-//! Sod's shock tube (issue 7) in a quasi-1D strip: ideal gas, energy equation with Monaghan
+//! Sod's shock tube in a quasi-1D strip: ideal gas, energy equation with Monaghan
 //! artificial viscosity, against the exact Riemann solution at t = 0.2.
 //!
 //! The strip is periodic along x over [−0.5, 1.5) with the diaphragm at x = 0.5, so the second
@@ -14,22 +14,20 @@
 
 use sph_core::equation_of_state::{EquationOfState, IdealGas};
 use sph_core::error::StepFailure;
-use sph_core::kernel::Kernel;
-use sph_core::model::{DensityMethod, Model, ModelSettings};
+use sph_core::model::{DensityMethod, ModelSettings};
 use sph_core::neighbor_grid::Domain;
-use sph_core::simulation::{Simulation, evaluate_rates};
-use sph_core::terms::{ArtificialViscosity, EnergyEquation, PairTerm};
-use sph_core::time_step::{TimeStepControl, TimeStepFactors};
+use sph_core::simulation::Stepper;
+use sph_core::terms::{ArtificialViscosity, EnergyEquation};
 use sph_core::{ConfigError, ParticleKind, Particles, StepError, Vector};
 use sph_verify::analytic::SodShockTube;
 use sph_verify::norms::ErrorNorms;
 
 use super::{RunParts, run_through_samples_guarded};
-use crate::kernel_dispatch::{KernelVisitor, with_kernel};
 use crate::run::{CaseRun, CheckResult, ProfileRow};
 use crate::scheme::Scheme;
 use crate::summary::PreRunSummary;
 use crate::term_sets::ThermalTermChoice;
+use crate::term_sets::ThermalTerms;
 
 /// The shock-tube set-up. `Default`: Sod (1978), γ = 1.4, t = 0.2, α = 1, ε = 0.01.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -93,15 +91,12 @@ impl SodShockTubeCase {
         self.validate(resolution)?;
         let right_spacing = RIGHT_SPACING_RATIO / resolution as f64;
         let smoothing_length = scheme.smoothing_ratio.at(resolution) * right_spacing;
-        with_kernel::<2, _>(
-            scheme.kernel,
-            smoothing_length,
-            SodRunner {
-                case: self,
-                resolution,
-                scheme,
-            },
-        )
+        SodRunner {
+            case: self,
+            resolution,
+            scheme,
+        }
+        .run(smoothing_length)
     }
 }
 
@@ -111,9 +106,8 @@ struct SodRunner<'a> {
     scheme: &'a Scheme,
 }
 
-impl KernelVisitor<2> for SodRunner<'_> {
-    type Output = Result<CaseRun, ConfigError>;
-    fn visit<K: Kernel<2> + 'static>(self, kernel: K) -> Self::Output {
+impl SodRunner<'_> {
+    fn run(self, smoothing_length: f64) -> Result<CaseRun, ConfigError> {
         let viscosity = ArtificialViscosity {
             alpha: self.case.artificial_viscosity,
             epsilon: self.case.artificial_viscosity_epsilon,
@@ -132,22 +126,19 @@ impl KernelVisitor<2> for SodRunner<'_> {
             energy: Some(energy),
             heat_conduction: None,
         };
-        self.run_with(terms.terms(), kernel)
+        self.run_with(terms.terms(), smoothing_length)
     }
-}
 
-impl SodRunner<'_> {
-    fn run_with<K: Kernel<2>, T: PairTerm<2>>(
-        self,
-        terms: T,
-        kernel: K,
-    ) -> Result<CaseRun, ConfigError> {
+    fn run_with(self, terms: ThermalTerms, smoothing_length: f64) -> Result<CaseRun, ConfigError> {
         let case = self.case;
         let scheme = self.scheme;
         let exact = case.exact();
         let gamma = exact.gamma;
         let spacing = 1.0 / self.resolution as f64;
-        let layout = StripLayout::new(self.resolution, kernel.support_radius());
+        let layout = StripLayout::new(
+            self.resolution,
+            self.scheme.kernel.support_factor() * smoothing_length,
+        );
         let rows = layout.left_rows;
         let domain = Domain {
             lower: Vector::<2>::new(-0.5, 0.0),
@@ -195,18 +186,14 @@ impl SodRunner<'_> {
             heat_capacity: 1.0,
             density_floor: None,
         };
-        let mut model = Model::new(kernel, terms, settings, domain)?;
-        let neighbours = model.mean_neighbour_count(&particles.position, &particles.kind);
-        // A gas has no reference sound speed: fill the fields once so the first step sees c.
-        evaluate_rates(&mut model, &particles);
         let fluid_particles = particles.len();
-        let mut simulation = Simulation::new(
-            particles,
-            model,
-            scheme.integrator.build::<2>(),
-            TimeStepControl::Adaptive(TimeStepFactors::default().scaled(scheme.time_step_scale)),
-        );
-        simulation.checks.density_ratio_band = None;
+        let mut simulation = scheme
+            .adaptive_setup(smoothing_length, terms, settings, domain, particles)
+            .build()?;
+        let neighbours = simulation.mean_neighbour_count();
+        // A gas has no reference sound speed: fill the fields once so the first step sees c.
+        simulation.evaluate_rates();
+        simulation.checks_mut().density_ratio_band = None;
         let (time_step, time_step_limit) = simulation.proposed_step();
         let summary = PreRunSummary {
             case: "sod-shock-tube".into(),
@@ -239,12 +226,12 @@ impl SodRunner<'_> {
         let mut checks = Vec::new();
         let mut scalars = Vec::new();
         let result = run_through_samples_guarded(
-            &mut simulation,
+            simulation.as_mut(),
             &times,
             negative_energy,
             |simulation, _| {
                 let time = case.end_time;
-                let particles = &simulation.particles;
+                let particles = simulation.particles();
                 let mut fields: [(Vec<f64>, Vec<f64>); 3] = Default::default();
                 for i in 0..particles.len() {
                     let x = particles.position[i][0];
@@ -302,7 +289,7 @@ impl SodRunner<'_> {
             dimension: 2,
             resolution: self.resolution,
             spacing,
-            smoothing_length: simulation.model.kernel.smoothing_length(),
+            smoothing_length: simulation.smoothing_length(),
             summary,
             simulated_time: simulation.time(),
             profiles,
@@ -347,10 +334,8 @@ impl StripLayout {
 /// A negative internal energy has no sound speed (c = √(γ(γ−1)e)): the run has broken even
 /// though every value is finite. Reported as a non-finite energy (the solver's failure kinds
 /// have no "non-physical" entry).
-fn negative_energy<K: Kernel<2>, T: PairTerm<2>, I: sph_core::integrator::TimeIntegrator<2>>(
-    simulation: &Simulation<2, K, T, I>,
-) -> Option<StepError> {
-    let particles = &simulation.particles;
+fn negative_energy<S: Stepper<2> + ?Sized>(simulation: &S) -> Option<StepError> {
+    let particles = simulation.particles();
     let k = (0..particles.len()).find(|&k| particles.energy[k] < 0.0)?;
     Some(StepError {
         step: simulation.steps(),

@@ -1,4 +1,4 @@
-//! Still water in a 2D tank (issue 7): a column at rest under gravity for 20 √(H/g). It must
+//! Still water in a 2D tank: a column at rest under gravity for 20 √(H/g). It must
 //! stay at rest (spurious speed ≤ 1e-2 √(gH) after the first √(H/g)), carry the hydrostatic
 //! pressure ρ0 g (H − y) (2 % relative L2 below the top three layers) and not gain kinetic
 //! energy, with either wall treatment. All three hold with the gated scheme
@@ -91,7 +91,6 @@ use sph_core::model::{DensityMethod, ModelSettings};
 use sph_core::neighbor_grid::Domain;
 use sph_core::simulation::Stepper;
 use sph_core::terms::{ArtificialViscosity, DensityDiffusion, HydrostaticDensityDiffusion};
-use sph_core::time_step::{TimeStepControl, TimeStepFactors};
 use sph_core::{ConfigError, ParticleKind, Particles, StepError, Vector};
 use sph_verify::analytic::Hydrostatic;
 use sph_verify::norms::ErrorNorms;
@@ -99,7 +98,6 @@ use sph_verify::norms::ErrorNorms;
 use super::{RunParts, fluid_kinetic_energy, fluid_max_speed, push_tank_walls, wall_layers};
 use crate::run::{CaseRun, CheckResult, LoopResult, Outcome, ProfileRow, run_through_samples};
 use crate::scheme::{Scheme, SmoothingRatio};
-use crate::stepper::FlowSetup;
 use crate::summary::PreRunSummary;
 use crate::term_sets::FlowTermChoice;
 use crate::term_sets::FlowTerms;
@@ -409,19 +407,9 @@ impl StillWaterRunner<'_> {
         };
         let time_unit = case.time_unit();
         let build_simulation = |particles: Particles<2>| -> Result<_, ConfigError> {
-            let mut simulation = FlowSetup {
-                kernel: scheme.kernel,
-                smoothing_length,
-                terms,
-                settings,
-                domain,
-                particles,
-                integrator: scheme.integrator,
-                time_step: TimeStepControl::Adaptive(
-                    TimeStepFactors::default().scaled(scheme.time_step_scale),
-                ),
-            }
-            .build()?;
+            let mut simulation = scheme
+                .adaptive_setup(smoothing_length, terms, settings, domain, particles)
+                .build()?;
             // Through a wall: past the first row of wall particles.
             simulation.checks_mut().containment = Some((
                 Vector::<2>::from_element(-0.5 * spacing),

@@ -1,4 +1,4 @@
-//! The Taylor–Green vortex (issue 7): a doubly periodic decaying vortex at Re = 100, against
+//! The Taylor–Green vortex: a doubly periodic decaying vortex at Re = 100, against
 //! the exact solution of Taylor & Green (1937).
 //!
 //! Measured: the kinetic-energy decay rate (least-squares slope of ln E over the run) against
@@ -11,13 +11,11 @@ use std::f64::consts::PI;
 use std::time::Instant;
 
 use sph_core::equation_of_state::{EquationOfState, Tait};
-use sph_core::integrator::TimeIntegrator;
 use sph_core::kernel::{Kernel, KernelChoice};
 use sph_core::lattice::cubic_lattice;
-use sph_core::model::{DensityMethod, Model, ModelSettings};
+use sph_core::model::{DensityMethod, ModelSettings};
 use sph_core::neighbor_grid::Domain;
-use sph_core::simulation::Simulation;
-use sph_core::terms::{MorrisViscosity, PairTerm};
+use sph_core::terms::MorrisViscosity;
 use sph_core::time_step::{TimeStepControl, TimeStepFactors};
 use sph_core::{ConfigError, ParticleKind, Particles, Vector};
 use sph_verify::analytic::TaylorGreen;
@@ -27,11 +25,13 @@ use super::particle_shifting::{ParticleShifting, minimum_separation};
 use super::still_water::least_squares_slope;
 use super::{RunParts, fluid_kinetic_energy};
 use crate::hard::optional_stabilisers;
-use crate::kernel_dispatch::{KernelVisitor, with_kernel};
+use crate::kernel_dispatch::AnyKernel;
 use crate::run::{CaseRun, CheckResult, LoopResult, Outcome, ProfileRow};
 use crate::scheme::Scheme;
+use crate::stepper::FlowSetup;
 use crate::summary::PreRunSummary;
 use crate::term_sets::FlowTermChoice;
+use crate::term_sets::FlowTerms;
 
 /// Where the particles start.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -184,15 +184,12 @@ impl TaylorGreenVortex {
             .smoothing_ratio
             .unwrap_or_else(|| scheme.smoothing_ratio.at(resolution));
         let smoothing_length = ratio * spacing;
-        with_kernel::<2, _>(
-            self.kernel.unwrap_or(scheme.kernel),
-            smoothing_length,
-            VortexRunner {
-                case: self,
-                resolution,
-                scheme,
-            },
-        )
+        VortexRunner {
+            case: self,
+            resolution,
+            scheme,
+        }
+        .run(self.kernel.unwrap_or(scheme.kernel), smoothing_length)
     }
 }
 
@@ -202,9 +199,8 @@ struct VortexRunner<'a> {
     scheme: &'a Scheme,
 }
 
-impl KernelVisitor<2> for VortexRunner<'_> {
-    type Output = Result<CaseRun, ConfigError>;
-    fn visit<K: Kernel<2> + 'static>(self, kernel: K) -> Self::Output {
+impl VortexRunner<'_> {
+    fn run(self, kernel: KernelChoice, smoothing_length: f64) -> Result<CaseRun, ConfigError> {
         let viscosity = MorrisViscosity {
             dynamic_viscosity: self.case.density * self.case.kinematic_viscosity(),
             regularisation: self.scheme.viscosity_regularisation,
@@ -223,25 +219,14 @@ impl KernelVisitor<2> for VortexRunner<'_> {
             background_pressure: background,
             ..FlowTermChoice::default()
         };
-        self.run_with(terms.terms(), kernel)
+        self.run_with(terms.terms(), kernel, smoothing_length)
     }
-}
 
-/// SplitMix64 (Steele, Lea & Flood 2014): a tiny deterministic generator for the perturbation.
-fn split_mix(state: &mut u64) -> f64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
-    (z >> 11) as f64 / (1u64 << 53) as f64
-}
-
-impl VortexRunner<'_> {
-    fn run_with<K: Kernel<2>, T: PairTerm<2>>(
+    fn run_with(
         self,
-        terms: T,
-        kernel: K,
+        terms: FlowTerms<2>,
+        kernel_choice: KernelChoice,
+        smoothing_length: f64,
     ) -> Result<CaseRun, ConfigError> {
         let case = self.case;
         let scheme = self.scheme;
@@ -294,16 +279,24 @@ impl VortexRunner<'_> {
             heat_capacity: 1.0,
             density_floor: None,
         };
+        // The kernel as shifting evaluates it, outside the pair loops.
+        let kernel = AnyKernel::<2>::new(kernel_choice, smoothing_length);
         let support = kernel.support_radius();
-        let mut model = Model::new(kernel, terms, settings, domain)?;
-        let neighbours = model.mean_neighbour_count(&particles.position, &particles.kind);
         let fluid_particles = particles.len();
-        let mut simulation = Simulation::new(
+        let mut simulation = FlowSetup {
+            kernel: kernel_choice,
+            smoothing_length,
+            terms,
+            settings,
+            domain,
             particles,
-            model,
-            scheme.integrator.build::<2>(),
-            TimeStepControl::Adaptive(TimeStepFactors::default().scaled(scheme.time_step_scale)),
-        );
+            integrator: scheme.integrator,
+            time_step: TimeStepControl::Adaptive(
+                TimeStepFactors::default().scaled(scheme.time_step_scale),
+            ),
+        }
+        .build()?;
+        let neighbours = simulation.mean_neighbour_count();
         let mut shifting = (case.shifting_coefficient > 0.0)
             .then(|| ParticleShifting::new(case.shifting_coefficient, domain, support))
             .transpose()?;
@@ -322,8 +315,8 @@ impl VortexRunner<'_> {
             time_step_limit,
             remarks: vec![format!(
                 "{} kernel at h/Δx = {:.2}; start: {:?}; δ = {}, shifting A = {}, p_b = {} ρ0 U²",
-                simulation.model.kernel.name(),
-                simulation.model.kernel.smoothing_length() / spacing,
+                kernel.name(),
+                simulation.smoothing_length() / spacing,
                 case.initial_arrangement,
                 case.density_diffusion,
                 case.shifting_coefficient,
@@ -335,7 +328,7 @@ impl VortexRunner<'_> {
         let times: Vec<f64> = (1..=samples)
             .map(|k| k as f64 * case.sample_interval_units * time_unit)
             .collect();
-        let initial_energy = fluid_kinetic_energy(&simulation.particles);
+        let initial_energy = fluid_kinetic_energy(simulation.particles());
         let mut energies = vec![(0.0, initial_energy)];
         let mut profiles = Vec::new();
         let mut checks = Vec::new();
@@ -345,13 +338,12 @@ impl VortexRunner<'_> {
         let mut outcome = Outcome::Completed;
         'samples: for &time in &times {
             while time - simulation.time() > 1e-12 * time {
-                particle_steps += simulation.particles.len() as f64;
+                particle_steps += simulation.particles().len() as f64;
                 match simulation.step_until(time) {
                     Ok(report) => {
                         if let Some(shifting) = shifting.as_mut() {
-                            let kernel = simulation.model.kernel;
-                            shifting.apply(&mut simulation.particles, &kernel, report.dt);
-                            simulation.integrator.invalidate();
+                            shifting.apply(simulation.particles_mut(), &kernel, report.dt);
+                            simulation.invalidate_rates();
                         }
                     }
                     Err(error) => {
@@ -360,7 +352,7 @@ impl VortexRunner<'_> {
                     }
                 }
             }
-            let particles = &simulation.particles;
+            let particles = simulation.particles();
             let energy = fluid_kinetic_energy(particles);
             energies.push((time, energy));
             profiles.push(ProfileRow {
@@ -431,7 +423,7 @@ impl VortexRunner<'_> {
             ),
             (
                 "minimum_separation_over_spacing".to_string(),
-                minimum_separation(&simulation.particles, domain, support)? / spacing,
+                minimum_separation(simulation.particles(), domain, support)? / spacing,
             ),
             ("initial_perturbation_amplitude".to_string(), amplitude),
             ("initial_perturbation_seed".to_string(), seed),
@@ -451,7 +443,7 @@ impl VortexRunner<'_> {
             dimension: 2,
             resolution: self.resolution,
             spacing,
-            smoothing_length: simulation.model.kernel.smoothing_length(),
+            smoothing_length: simulation.smoothing_length(),
             summary,
             simulated_time: simulation.time(),
             profiles,
@@ -460,4 +452,14 @@ impl VortexRunner<'_> {
         };
         Ok(parts.into_case_run(scheme, result))
     }
+}
+
+/// SplitMix64 (Steele, Lea & Flood 2014): a tiny deterministic generator for the perturbation.
+fn split_mix(state: &mut u64) -> f64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 53) as f64
 }

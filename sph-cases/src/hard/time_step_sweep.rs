@@ -1,4 +1,4 @@
-//! The time-step sweep (issue 7): for Poiseuille flow and the dam break, the step is scaled
+//! The time-step sweep: for Poiseuille flow and the dam break, the step is scaled
 //! from 0.1× to 4× the default limits (acoustic 0.25, viscous 0.125, force 0.25) for each
 //! integrator; the largest stable factor per integrator is measured and tabulated (a stability
 //! map), and the default factor 1 is checked to sit at most at half of it.
