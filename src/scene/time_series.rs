@@ -106,6 +106,12 @@ impl SeriesRecorder {
             fluid_particles,
             removed_particles,
         });
+        self.advance_past(time);
+    }
+
+    /// Moves the next sample time past `time` (by whole intervals, so that the samples stay
+    /// on the multiples of the interval).
+    fn advance_past(&mut self, time: f64) {
         while self.next <= time * (1.0 + 1e-12) {
             self.next += self.every;
         }
@@ -163,9 +169,7 @@ impl SeriesRecorder {
             });
         }
         if let Some(last) = recorder.rows.last().map(|row| row.time) {
-            while recorder.next <= last * (1.0 + 1e-12) {
-                recorder.next += every;
-            }
+            recorder.advance_past(last);
         }
         Some(recorder)
     }
