@@ -1,8 +1,8 @@
 //! The two sets of pair terms that every case and every scene runs with.
 //!
 //! A term a run does not use is `None` and costs one predictable branch per pair, so the pair
-//! loops are compiled once per kernel and dimension for each set, not once per case: that is
-//! what keeps the build in minutes. The order of the members is the order in which a pair's
+//! loops are compiled for each set (in [`crate::stepper`]), not once per case: that is what
+//! keeps the build in minutes. The order of the members is the order in which a pair's
 //! contributions are added, the same for every case.
 //!
 //! - [`FlowTerms`]: isothermal flow (continuity, pressure gradient, Morris viscosity, Monaghan
