@@ -27,6 +27,7 @@ pub const SCENES: &[ShippedFile] = shipped![
     "lammps-poiseuille-80.toml",
     "tank-drainage.toml",
     "lid-driven-cavity.toml",
+    "still-water.toml",
 ];
 
 /// The data files the scenes' references read.

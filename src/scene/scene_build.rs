@@ -10,7 +10,8 @@ use sph_core::model::{DensityMethod, ModelSettings};
 use sph_core::neighbor_grid::Domain;
 use sph_core::simulation::Stepper;
 use sph_core::terms::{
-    ArtificialViscosity, BackgroundPressure, DensityDiffusion, MorrisViscosity, PairTerm,
+    ArtificialViscosity, BackgroundPressure, DensityDiffusion, HydrostaticDensityDiffusion,
+    MorrisViscosity, PairTerm,
 };
 use sph_core::time_step::{
     TimeStepControl, TimeStepFactors, TimeStepInputs, TimeStepLimit, adaptive_step,
@@ -82,6 +83,7 @@ pub fn equation_of_state(scene: &SceneFile) -> EquationOfState {
 /// The terms the scene names; the ones it does not name are `None` and add nothing.
 pub fn scene_terms<const D: usize>(scene: &SceneFile) -> FlowTerms<D> {
     let scheme = &scene.scheme;
+    let sound_speed = scene.physics.equation_of_state.sound_speed;
     FlowTermChoice {
         continuity: scheme.density_method == DensityMethod::Continuity,
         viscosity: scene
@@ -95,11 +97,21 @@ pub fn scene_terms<const D: usize>(scene: &SceneFile) -> FlowTerms<D> {
             alpha: spec.alpha,
             epsilon: spec.epsilon,
         }),
-        density_diffusion: scheme.density_diffusion.map(|spec| DensityDiffusion {
-            delta: spec.delta,
-            sound_speed: scene.physics.equation_of_state.sound_speed,
-        }),
-        hydrostatic_density_diffusion: None,
+        density_diffusion: scheme
+            .density_diffusion
+            .filter(|spec| !spec.hydrostatic)
+            .map(|spec| DensityDiffusion {
+                delta: spec.delta,
+                sound_speed,
+            }),
+        hydrostatic_density_diffusion: scheme
+            .density_diffusion
+            .filter(|spec| spec.hydrostatic)
+            .map(|spec| HydrostaticDensityDiffusion {
+                delta: spec.delta,
+                sound_speed,
+                gravity: plain::<D>(&scene.physics.body_force),
+            }),
         background_pressure: scheme
             .background_pressure
             .map(|pressure| BackgroundPressure { pressure }),

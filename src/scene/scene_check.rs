@@ -218,6 +218,14 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
             diffusion.delta,
             "δ = 0.1 is usual",
         )?;
+        if diffusion.hydrostatic && scene.physics.body_force.iter().all(|&g| g == 0.0) {
+            return Err(UsageError::new(
+                "scheme.density_diffusion.hydrostatic",
+                "true",
+                "true only with a body force (the hydrostatic part it removes is ρ0 g·x)",
+                "set physics.body_force (gravity), or drop `hydrostatic` for plain δ-SPH",
+            ));
+        }
     }
     if let Some(pressure) = scheme.background_pressure {
         positive(

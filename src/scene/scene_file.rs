@@ -245,6 +245,10 @@ fn default_epsilon() -> f64 {
 pub struct DensityDiffusionSpec {
     /// δ.
     pub delta: f64,
+    /// Diffuse only the departure from the hydrostatic density under the body force
+    /// (Antuono et al. 2012), so that a column at rest is not driven towards uniform density.
+    #[serde(default)]
+    pub hydrostatic: bool,
 }
 
 /// How the step is chosen.
