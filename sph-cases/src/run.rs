@@ -148,6 +148,26 @@ pub fn run_through_samples<const D: usize, S: Stepper<D> + ?Sized>(
     simulation: &mut S,
     sample_times: &[f64],
     mut on_step: impl FnMut(&S),
+    on_sample: impl FnMut(&S, usize),
+) -> LoopResult {
+    run_through_samples_guarded(
+        simulation,
+        sample_times,
+        |simulation| {
+            on_step(simulation);
+            None
+        },
+        on_sample,
+    )
+}
+
+/// [`run_through_samples`] with a check after every step: `guard` returns the [`StepError`]
+/// of a state the solver's own checks accept but the case cannot (a negative internal energy,
+/// a speed far beyond the flow's), and the run ends there.
+pub fn run_through_samples_guarded<const D: usize, S: Stepper<D> + ?Sized>(
+    simulation: &mut S,
+    sample_times: &[f64],
+    mut guard: impl FnMut(&S) -> Option<StepError>,
     mut on_sample: impl FnMut(&S, usize),
 ) -> LoopResult {
     let start = Instant::now();
@@ -161,7 +181,10 @@ pub fn run_through_samples<const D: usize, S: Stepper<D> + ?Sized>(
                 outcome = Outcome::Failed(error);
                 break 'samples;
             }
-            on_step(simulation);
+            if let Some(error) = guard(simulation) {
+                outcome = Outcome::Failed(error);
+                break 'samples;
+            }
         }
         on_sample(simulation, k);
     }

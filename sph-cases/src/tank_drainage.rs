@@ -1,7 +1,7 @@
 //! Tank drainage (paper §3.3): a 2D tank of water draining through a hole strip at the bottom
 //! of its right wall, compared with Torricelli's law with a fitted discharge coefficient.
 //!
-//! Measured (session 4, single thread, a probe copying this set-up with diagnostics; not
+//! Measured (single thread, a probe copying this set-up with diagnostics; not
 //! shipped): the square-lattice mode that makes still water's energy grow at h = Δx
 //! ([`crate::hard::still_water`]) is alive here — with the hole closed (N = 21) ln KE grows at
 //! 13.7 /s at h = Δx and −1.3 /s at 1.25 Δx — but it saturates at rms |δv| ≈ 4e-5 m/s after

@@ -49,7 +49,7 @@
 use sph_core::equation_of_state::{EquationOfState, Tait};
 use sph_core::kernel::Kernel;
 use sph_core::lattice::cubic_lattice;
-use sph_core::model::{DensityMethod, ModelSettings};
+use sph_core::model::ModelSettings;
 use sph_core::neighbor_grid::{Domain, NeighborGrid};
 use sph_core::simulation::Stepper;
 use sph_core::terms::MorrisViscosity;
@@ -60,12 +60,11 @@ use sph_verify::norms::ErrorNorms;
 
 use super::particle_shifting::{ParticleShifting, minimum_separation};
 use super::{RunParts, fluid_max_speed, wall_layers};
-use crate::hard::optional_stabilisers;
+use crate::hard::stabilised_viscous_terms;
 use crate::kernel_dispatch::AnyKernel;
 use crate::run::{CaseRun, CheckResult, LoopResult, Outcome, ProfileRow};
 use crate::scheme::Scheme;
 use crate::summary::PreRunSummary;
-use crate::term_sets::FlowTermChoice;
 use crate::term_sets::FlowTerms;
 
 /// The channel. `Default`: L = 1 mm of water, ν = 1e-6 m²/s, centre speed 0.1 m/s (Re = 100),
@@ -224,20 +223,14 @@ impl ChannelRunner<'_> {
             dynamic_viscosity: case.density * case.kinematic_viscosity,
             regularisation: self.scheme.viscosity_regularisation,
         };
-        let (diffusion, background) = optional_stabilisers(
+        let terms = stabilised_viscous_terms(
+            self.scheme,
+            viscosity,
             case.density_diffusion,
             case.sound_speed,
             case.background_pressure_factor * case.density * case.sound_speed.powi(2),
         );
-        let continuity = self.scheme.density_method == DensityMethod::Continuity;
-        let terms = FlowTermChoice {
-            continuity,
-            viscosity: Some(viscosity),
-            density_diffusion: diffusion.filter(|_| continuity),
-            background_pressure: background,
-            ..FlowTermChoice::default()
-        };
-        self.run_with(terms.terms(), smoothing_length)
+        self.run_with(terms, smoothing_length)
     }
 }
 

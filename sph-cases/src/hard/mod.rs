@@ -33,7 +33,6 @@ pub use still_water::StillWater;
 pub use taylor_green::TaylorGreenVortex;
 pub use time_step_sweep::TimeStepSweep;
 
-use sph_core::simulation::Stepper;
 use sph_core::{ParticleKind, Particles};
 
 use crate::run::{CaseRun, CheckResult, LoopResult, ProfileRow};
@@ -136,55 +135,28 @@ pub(crate) fn push_tank_walls(
     }
 }
 
-/// [`crate::run::run_through_samples`] with an extra check after every step: `guard` returns
-/// the [`sph_core::StepError`] of a state the solver's own checks accept but the case cannot
-/// (a negative internal energy, a speed far beyond the flow's), and the run ends there.
-pub(crate) fn run_through_samples_guarded<const D: usize, S: Stepper<D> + ?Sized>(
-    simulation: &mut S,
-    sample_times: &[f64],
-    mut guard: impl FnMut(&S) -> Option<sph_core::StepError>,
-    mut on_sample: impl FnMut(&S, usize),
-) -> LoopResult {
-    let start = std::time::Instant::now();
-    let first_step = simulation.steps();
-    let mut particle_steps = 0.0;
-    let mut outcome = crate::run::Outcome::Completed;
-    'samples: for (k, &time) in sample_times.iter().enumerate() {
-        while time - simulation.time() > 1e-12 * time.abs().max(1e-300) {
-            particle_steps += simulation.particles().len() as f64;
-            if let Err(error) = simulation.step_until(time) {
-                outcome = crate::run::Outcome::Failed(error);
-                break 'samples;
-            }
-            if let Some(error) = guard(simulation) {
-                outcome = crate::run::Outcome::Failed(error);
-                break 'samples;
-            }
-        }
-        on_sample(simulation, k);
-    }
-    LoopResult {
-        steps: simulation.steps() - first_step,
-        wall_seconds: start.elapsed().as_secs_f64(),
-        particle_steps,
-        outcome,
-    }
-}
-
-/// A case's optional stabilising terms: δ-SPH density diffusion when `delta` > 0 (at the
-/// sound speed `sound_speed`), a background pressure when `background_pressure` > 0 (Pa).
-pub(crate) fn optional_stabilisers(
+/// The terms of a viscous flow with a case's optional stabilisers: Morris `viscosity`, δ-SPH
+/// density diffusion when `delta` > 0 (at the sound speed `sound_speed`, with continuity
+/// density only), a background pressure when `background_pressure` > 0 (Pa).
+pub(crate) fn stabilised_viscous_terms(
+    scheme: &Scheme,
+    viscosity: sph_core::terms::MorrisViscosity,
     delta: f64,
     sound_speed: f64,
     background_pressure: f64,
-) -> (
-    Option<sph_core::terms::DensityDiffusion>,
-    Option<sph_core::terms::BackgroundPressure>,
-) {
-    let diffusion =
-        (delta > 0.0).then_some(sph_core::terms::DensityDiffusion { delta, sound_speed });
-    let background = (background_pressure > 0.0).then_some(sph_core::terms::BackgroundPressure {
-        pressure: background_pressure,
-    });
-    (diffusion, background)
+) -> crate::term_sets::FlowTerms<2> {
+    let continuity = scheme.density_method == sph_core::model::DensityMethod::Continuity;
+    crate::term_sets::FlowTermChoice {
+        continuity,
+        viscosity: Some(viscosity),
+        density_diffusion: (continuity && delta > 0.0)
+            .then_some(sph_core::terms::DensityDiffusion { delta, sound_speed }),
+        background_pressure: (background_pressure > 0.0).then_some(
+            sph_core::terms::BackgroundPressure {
+                pressure: background_pressure,
+            },
+        ),
+        ..crate::term_sets::FlowTermChoice::default()
+    }
+    .terms()
 }

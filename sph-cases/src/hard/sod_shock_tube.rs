@@ -22,7 +22,8 @@ use sph_core::{ConfigError, ParticleKind, Particles, StepError, Vector};
 use sph_verify::analytic::SodShockTube;
 use sph_verify::norms::ErrorNorms;
 
-use super::{RunParts, run_through_samples_guarded};
+use super::RunParts;
+use crate::run::run_through_samples_guarded;
 use crate::run::{CaseRun, CheckResult, ProfileRow};
 use crate::scheme::Scheme;
 use crate::summary::PreRunSummary;

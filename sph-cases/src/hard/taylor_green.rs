@@ -13,7 +13,7 @@ use std::time::Instant;
 use sph_core::equation_of_state::{EquationOfState, Tait};
 use sph_core::kernel::{Kernel, KernelChoice};
 use sph_core::lattice::cubic_lattice;
-use sph_core::model::{DensityMethod, ModelSettings};
+use sph_core::model::ModelSettings;
 use sph_core::neighbor_grid::Domain;
 use sph_core::terms::MorrisViscosity;
 use sph_core::time_step::{TimeStepControl, TimeStepFactors};
@@ -24,13 +24,12 @@ use sph_verify::norms::ErrorNorms;
 use super::particle_shifting::{ParticleShifting, minimum_separation};
 use super::still_water::least_squares_slope;
 use super::{RunParts, fluid_kinetic_energy};
-use crate::hard::optional_stabilisers;
+use crate::hard::stabilised_viscous_terms;
 use crate::kernel_dispatch::AnyKernel;
 use crate::run::{CaseRun, CheckResult, LoopResult, Outcome, ProfileRow};
 use crate::scheme::Scheme;
 use crate::stepper::FlowSetup;
 use crate::summary::PreRunSummary;
-use crate::term_sets::FlowTermChoice;
 use crate::term_sets::FlowTerms;
 
 /// Where the particles start.
@@ -206,20 +205,14 @@ impl VortexRunner<'_> {
             regularisation: self.scheme.viscosity_regularisation,
         };
         let case = self.case;
-        let (diffusion, background) = optional_stabilisers(
+        let terms = stabilised_viscous_terms(
+            self.scheme,
+            viscosity,
             case.density_diffusion,
             case.sound_speed_factor * case.velocity_scale,
             case.background_pressure_factor * case.density * case.velocity_scale.powi(2),
         );
-        let continuity = self.scheme.density_method == DensityMethod::Continuity;
-        let terms = FlowTermChoice {
-            continuity,
-            viscosity: Some(viscosity),
-            density_diffusion: diffusion.filter(|_| continuity),
-            background_pressure: background,
-            ..FlowTermChoice::default()
-        };
-        self.run_with(terms.terms(), kernel, smoothing_length)
+        self.run_with(terms, kernel, smoothing_length)
     }
 
     fn run_with(
