@@ -141,6 +141,7 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
                 ));
             }
         }
+        crate::terms::auxiliary_name(&terms)?;
         let grid = NeighborGrid::new(domain, kernel.support_radius())?;
         let list = NeighborList::new(domain, kernel.support_radius())?;
         Ok(Self {
@@ -159,6 +160,12 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
             #[cfg(test)]
             replays: 0,
         })
+    }
+
+    /// What the rates' extra vector ([`crate::terms::ParticleRate::auxiliary`]) holds, if a
+    /// switched-on term writes it.
+    pub fn auxiliary_name(&self) -> Option<&'static str> {
+        crate::terms::auxiliary_name(&self.terms).unwrap_or(None)
     }
 
     /// The fields of the last evaluation (density, pressure, … per particle).
@@ -390,7 +397,7 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
         let settings = &self.settings;
         let adami = settings.wall_treatment == WallTreatment::Adami;
         self.shared
-            .take_into::<R, _>(rates, |i, sum: R, rate: &mut ParticleRate<D>| {
+            .take_into::<T, R, _>(rates, |i, sum: R, rate: &mut ParticleRate<D>| {
                 let mut sum = sum.into_rate();
                 if state.kind[i] == ParticleKind::Fluid {
                     sum.acceleration += settings.body_force;
@@ -399,6 +406,7 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
                 } else {
                     sum.acceleration = Vector::<D>::zeros();
                     sum.energy_rate = 0.0;
+                    sum.auxiliary = Vector::<D>::zeros();
                 }
                 *rate = sum;
             });
@@ -504,6 +512,7 @@ impl<const D: usize> PartialSum for ParticleRate<D> {
             acceleration: Vector::<D>::repeat(-0.0),
             density_rate: -0.0,
             energy_rate: -0.0,
+            auxiliary: Vector::<D>::repeat(-0.0),
         }
     }
     #[inline(always)]
@@ -512,6 +521,7 @@ impl<const D: usize> PartialSum for ParticleRate<D> {
             acceleration: self.acceleration + other.acceleration,
             density_rate: self.density_rate + other.density_rate,
             energy_rate: self.energy_rate + other.energy_rate,
+            auxiliary: self.auxiliary + other.auxiliary,
         }
     }
 }
@@ -654,7 +664,7 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> RateModel<D> for Model<D, K, 
         self.half_pass::<f64>(&state, Hits::Record);
         let adami = self.settings.wall_treatment == WallTreatment::Adami;
         self.shared
-            .take_into::<f64, _>(density_rates, |i, sum: f64, rate: &mut f64| {
+            .take_into::<T, f64, _>(density_rates, |i, sum: f64, rate: &mut f64| {
                 *rate = if state.kind[i] == ParticleKind::Fluid || !adami {
                     sum
                 } else {

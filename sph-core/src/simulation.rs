@@ -417,6 +417,9 @@ pub trait Stepper<const D: usize>: Send {
     fn mean_neighbour_count(&mut self) -> f64;
     /// The pair terms' names.
     fn term_names(&self) -> Vec<&'static str>;
+    /// What the rates' extra vector holds, if a term writes it (see
+    /// [`crate::terms::ParticleRate::auxiliary`]).
+    fn auxiliary_name(&self) -> Option<&'static str>;
 }
 
 impl<const D: usize, K: Kernel<D>, T: PairTerm<D>, I: TimeIntegrator<D>> Stepper<D>
@@ -491,6 +494,9 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>, I: TimeIntegrator<D>> Stepper
         let mut names = Vec::new();
         self.model.terms.names(&mut names);
         names
+    }
+    fn auxiliary_name(&self) -> Option<&'static str> {
+        self.model.auxiliary_name()
     }
 }
 

@@ -18,7 +18,7 @@ impl RateModel<2> for Oscillator {
             rates.push(ParticleRate {
                 acceleration: -state.position[k] * self.angular_frequency.powi(2),
                 density_rate: -self.decay * state.density[k],
-                energy_rate: 0.0,
+                ..ParticleRate::default()
             });
         }
     }
@@ -106,7 +106,7 @@ impl RateModel<2> for FlooredDecay {
             rates.push(ParticleRate {
                 acceleration: Vector::<2>::zeros(),
                 density_rate: -self.decay * state.density[k],
-                energy_rate: 0.0,
+                ..ParticleRate::default()
             });
         }
     }

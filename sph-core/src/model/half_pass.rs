@@ -63,51 +63,114 @@ pub(crate) struct SharedRates<const D: usize> {
     acceleration: Vec<[Accumulator; D]>,
     density_rate: Vec<Accumulator>,
     energy_rate: Vec<Accumulator>,
+    /// One per particle while the terms write [`ParticleRate::auxiliary`], empty otherwise.
+    auxiliary: Vec<[Accumulator; D]>,
     clean: bool,
 }
 
+/// Which optional components a pass's terms write ([`PairTerm::CHANGES_ENERGY`],
+/// [`PairTerm::WRITES_AUXILIARY`]): constants, so the branches on them fold away.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Writes {
+    energy: bool,
+    auxiliary: bool,
+}
+
+impl Writes {
+    /// What the terms `T` write.
+    #[inline(always)]
+    pub(crate) const fn of<const D: usize, T: PairTerm<D>>() -> Self {
+        Self {
+            energy: T::CHANGES_ENERGY,
+            auxiliary: T::WRITES_AUXILIARY,
+        }
+    }
+}
+
 impl<const D: usize> SharedRates<D> {
-    /// Hands particle i's sum of type `R` to `write(i, sum, &mut out[i])` for every i, in
+    /// Hands particle i's sum of type `R` (of the terms `T`) to `write(i, sum, &mut out[i])` for every i, in
     /// parallel, zeroing the sums as it reads them (`out` has one entry per particle of the
     /// last pass). Afterwards every accumulator is zero again: a pass touches only the
     /// components of its `R`, all of which are taken here.
-    pub(crate) fn take_into<R: Shared<D>, V: Send>(
+    pub(crate) fn take_into<T: PairTerm<D>, R: Shared<D>, V: Send>(
         &mut self,
         out: &mut [V],
         write: impl Fn(usize, R, &mut V) + Sync,
     ) {
+        let writes = Writes::of::<D, T>();
         let whole = out.len() == self.density_rate.len();
         let shared = &*self;
         out.par_iter_mut()
             .enumerate()
             .with_min_len(crate::PARTICLES_PER_TASK)
             .for_each(|(i, value)| {
-                let sum = R::load(shared, i);
-                R::clear(shared, i);
+                let sum = R::load(shared, i, writes);
+                R::clear(shared, i, writes);
                 write(i, sum, value);
             });
         self.clean = whole;
     }
 
-    fn resize(&mut self, n: usize) {
-        self.acceleration
-            .resize_with(n, || std::array::from_fn(|_| Accumulator::default()));
+    /// Room for `n` particles' sums, the extra vector's only if `auxiliary`.
+    fn resize(&mut self, n: usize, auxiliary: bool) {
+        let vectors = || std::array::from_fn(|_| Accumulator::default());
+        self.acceleration.resize_with(n, vectors);
         self.density_rate.resize_with(n, Accumulator::default);
         self.energy_rate.resize_with(n, Accumulator::default);
-    }
-
-    #[inline(always)]
-    fn add_acceleration(&self, p: usize, value: &Vector<D>) {
-        for (axis, accumulator) in self.acceleration[p].iter().enumerate() {
-            accumulator.add(value[axis]);
-        }
+        self.auxiliary
+            .resize_with(if auxiliary { n } else { 0 }, vectors);
     }
 
     #[inline(always)]
     fn acceleration(&self, p: usize) -> Vector<D> {
-        let accumulators = &self.acceleration[p];
-        Vector::<D>::from_fn(|axis, _| accumulators[axis].get())
+        vector(&self.acceleration[p])
     }
+
+    /// Particle p's extra vector (zero when the terms write none).
+    #[inline(always)]
+    fn auxiliary(&self, p: usize, writes: Writes) -> Vector<D> {
+        if writes.auxiliary {
+            vector(&self.auxiliary[p])
+        } else {
+            Vector::<D>::zeros()
+        }
+    }
+
+    #[inline(always)]
+    fn clear_vectors(&self, p: usize, writes: Writes) {
+        for accumulator in &self.acceleration[p] {
+            accumulator.set(0.0);
+        }
+        if writes.auxiliary {
+            for accumulator in &self.auxiliary[p] {
+                accumulator.set(0.0);
+            }
+        }
+    }
+
+    /// Adds the force components of `rate` (acceleration, and what `writes` says) to p.
+    #[inline(always)]
+    fn add_forces(&self, p: usize, rate: &ParticleRate<D>, writes: Writes) {
+        add_vector(&self.acceleration[p], &rate.acceleration);
+        if writes.energy {
+            self.energy_rate[p].add(rate.energy_rate);
+        }
+        if writes.auxiliary {
+            add_vector(&self.auxiliary[p], &rate.auxiliary);
+        }
+    }
+}
+
+#[inline(always)]
+fn add_vector<const D: usize>(accumulators: &[Accumulator; D], value: &Vector<D>) {
+    for (axis, accumulator) in accumulators.iter().enumerate() {
+        accumulator.add(value[axis]);
+    }
+}
+
+#[inline(always)]
+fn vector<const D: usize>(accumulators: &[Accumulator; D]) -> Vector<D> {
+    Vector::<D>::from_fn(|axis, _| accumulators[axis].get())
 }
 
 impl<const D: usize> Clone for SharedRates<D> {
@@ -120,74 +183,68 @@ impl<const D: usize> Clone for SharedRates<D> {
 /// A pass's sum type as it sits in [`SharedRates`].
 pub(crate) trait Shared<const D: usize>: Sized {
     /// Zeroes the components this sum uses, for particle p.
-    fn clear(shared: &SharedRates<D>, p: usize);
-    /// Adds `self` to particle p; the energy rate only if `energy` (false when no term of the
-    /// pass changes it: [`PairTerm::CHANGES_ENERGY`], a constant, so the branch folds away).
-    fn add_to(&self, shared: &SharedRates<D>, p: usize, energy: bool);
+    fn clear(shared: &SharedRates<D>, p: usize, writes: Writes);
+    /// Adds `self` to particle p; the optional components only if the pass's terms write
+    /// them.
+    fn add_to(&self, shared: &SharedRates<D>, p: usize, writes: Writes);
     /// Particle p's sum.
-    fn load(shared: &SharedRates<D>, p: usize) -> Self;
+    fn load(shared: &SharedRates<D>, p: usize, writes: Writes) -> Self;
 }
 
 impl<const D: usize> Shared<D> for f64 {
     #[inline(always)]
-    fn clear(shared: &SharedRates<D>, p: usize) {
+    fn clear(shared: &SharedRates<D>, p: usize, _writes: Writes) {
         shared.density_rate[p].set(0.0);
     }
     #[inline(always)]
-    fn add_to(&self, shared: &SharedRates<D>, p: usize, _energy: bool) {
+    fn add_to(&self, shared: &SharedRates<D>, p: usize, _writes: Writes) {
         shared.density_rate[p].add(*self);
     }
     #[inline(always)]
-    fn load(shared: &SharedRates<D>, p: usize) -> Self {
+    fn load(shared: &SharedRates<D>, p: usize, _writes: Writes) -> Self {
         shared.density_rate[p].get()
     }
 }
 
 impl<const D: usize> Shared<D> for ForceRate<D> {
     #[inline(always)]
-    fn clear(shared: &SharedRates<D>, p: usize) {
-        for accumulator in &shared.acceleration[p] {
-            accumulator.set(0.0);
-        }
+    fn clear(shared: &SharedRates<D>, p: usize, writes: Writes) {
+        shared.clear_vectors(p, writes);
         shared.energy_rate[p].set(0.0);
     }
     #[inline(always)]
-    fn add_to(&self, shared: &SharedRates<D>, p: usize, energy: bool) {
-        shared.add_acceleration(p, &self.0.acceleration);
-        if energy {
-            shared.energy_rate[p].add(self.0.energy_rate);
-        }
+    fn add_to(&self, shared: &SharedRates<D>, p: usize, writes: Writes) {
+        shared.add_forces(p, &self.0, writes);
     }
     #[inline(always)]
-    fn load(shared: &SharedRates<D>, p: usize) -> Self {
+    fn load(shared: &SharedRates<D>, p: usize, writes: Writes) -> Self {
         ForceRate(ParticleRate {
             acceleration: shared.acceleration(p),
             density_rate: 0.0,
             energy_rate: shared.energy_rate[p].get(),
+            auxiliary: shared.auxiliary(p, writes),
         })
     }
 }
 
 impl<const D: usize> Shared<D> for ParticleRate<D> {
     #[inline(always)]
-    fn clear(shared: &SharedRates<D>, p: usize) {
-        ForceRate::<D>::clear(shared, p);
-        <f64 as Shared<D>>::clear(shared, p);
+    fn clear(shared: &SharedRates<D>, p: usize, writes: Writes) {
+        ForceRate::<D>::clear(shared, p, writes);
+        <f64 as Shared<D>>::clear(shared, p, writes);
     }
     #[inline(always)]
-    fn add_to(&self, shared: &SharedRates<D>, p: usize, energy: bool) {
-        shared.add_acceleration(p, &self.acceleration);
+    fn add_to(&self, shared: &SharedRates<D>, p: usize, writes: Writes) {
+        shared.add_forces(p, self, writes);
         shared.density_rate[p].add(self.density_rate);
-        if energy {
-            shared.energy_rate[p].add(self.energy_rate);
-        }
     }
     #[inline(always)]
-    fn load(shared: &SharedRates<D>, p: usize) -> Self {
+    fn load(shared: &SharedRates<D>, p: usize, writes: Writes) -> Self {
         ParticleRate {
             acceleration: shared.acceleration(p),
             density_rate: shared.density_rate[p].get(),
             energy_rate: shared.energy_rate[p].get(),
+            auxiliary: shared.auxiliary(p, writes),
         }
     }
 }
@@ -270,14 +327,14 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
     R: PairSum<D, T> + Shared<D>,
 {
     let n = inputs.state.position.len();
-    shared.resize(n);
+    shared.resize(n, T::WRITES_AUXILIARY);
     if !shared.clean {
         // Sums a pass left unread (or a fresh set): zero every component.
         let all = &*shared;
         (0..n)
             .into_par_iter()
             .with_min_len(crate::PARTICLES_PER_TASK)
-            .for_each(|p| ParticleRate::<D>::clear(all, p));
+            .for_each(|p| ParticleRate::<D>::clear(all, p, Writes::of::<D, T>()));
     }
     // Dirty until the caller takes the sums.
     shared.clean = false;
@@ -308,7 +365,7 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                     pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(
                         shared,
                         i,
-                        T::CHANGES_ENERGY,
+                        Writes::of::<D, T>(),
                     );
                 }
                 return;
@@ -343,7 +400,7 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                     pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(
                         shared,
                         i,
-                        T::CHANGES_ENERGY,
+                        Writes::of::<D, T>(),
                     );
                     counts.push(count as u32);
                     first += count;
@@ -368,7 +425,7 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                                 .recorded_hits(i, (indices, mapped), positions, &mut hits);
                         pair_sum(inputs, fields, shared, i, row)
                     };
-                    sum.add_to(shared, i, T::CHANGES_ENERGY);
+                    sum.add_to(shared, i, Writes::of::<D, T>());
                     first = last;
                 }
             }
@@ -556,6 +613,6 @@ impl<const D: usize, T: PairTerm<D>, R: PairSum<D, T> + Shared<D>, S: Separation
         };
         let mut other = R::plus_identity();
         R::accumulate_pair(self.terms, &pair, sum, &mut other);
-        other.add_to(self.shared, j, T::CHANGES_ENERGY);
+        other.add_to(self.shared, j, Writes::of::<D, T>());
     }
 }

@@ -83,7 +83,28 @@ fn model<const D: usize>(
     domain: Domain<D>,
     density_method: DensityMethod,
 ) -> Model<D, WendlandC2<D>, Terms> {
-    let settings = ModelSettings {
+    Model::new(
+        WendlandC2::<D>::new(0.013),
+        terms(),
+        settings(density_method),
+        domain,
+    )
+    .unwrap()
+}
+
+fn terms() -> Terms {
+    (
+        Continuity,
+        PressureGradient,
+        MorrisViscosity {
+            dynamic_viscosity: 1e-3,
+            regularisation: 0.01,
+        },
+    )
+}
+
+fn settings<const D: usize>(density_method: DensityMethod) -> ModelSettings<D> {
+    ModelSettings {
         equation_of_state: EquationOfState::Tait(Tait {
             reference_density: 1000.0,
             sound_speed: 10.0,
@@ -99,16 +120,7 @@ fn model<const D: usize>(
         wall_acceleration: Vector::<D>::zeros(),
         heat_capacity: 1.0,
         density_floor: None,
-    };
-    let terms = (
-        Continuity,
-        PressureGradient,
-        MorrisViscosity {
-            dynamic_viscosity: 1e-3,
-            regularisation: 0.01,
-        },
-    );
-    Model::new(WendlandC2::<D>::new(0.013), terms, settings, domain).unwrap()
+    }
 }
 
 fn bits(rates: &[ParticleRate<2>]) -> Vec<[u64; 4]> {
@@ -499,4 +511,148 @@ fn a_density_floor_that_is_not_positive_or_with_summation_density_is_rejected() 
     let error = Model::new(kernel, (PressureGradient,), settings, domain).unwrap_err();
     assert_eq!(error.parameter, "density_floor");
     assert!(error.fix.contains("continuity"), "{}", error.fix);
+}
+
+/// A term that writes the rates' extra vector: Σⱼ mⱼ (1/ρᵢ² + 1/ρⱼ²) ∇ᵢWᵢⱼ (the background
+/// pressure's acceleration for p_b = −1, which a transport-velocity scheme keeps apart from
+/// the momentum), under the name it is given.
+#[derive(Debug, Clone, Copy)]
+struct ExtraVectorProbe(&'static str);
+
+impl PairTerm<2> for ExtraVectorProbe {
+    const CHANGES_ENERGY: bool = false;
+    const WRITES_AUXILIARY: bool = true;
+    fn accumulate(&self, pair: &Pair<2>, rate: &mut ParticleRate<2>) {
+        let density = pair.fields.density;
+        let sum = 1.0 / density[pair.i].powi(2) + 1.0 / density[pair.j].powi(2);
+        rate.auxiliary += pair.kernel_gradient() * (pair.mass_j * sum);
+    }
+    fn auxiliary_name(&self, out: &mut Vec<&'static str>) {
+        out.push(self.0);
+    }
+    fn names(&self, out: &mut Vec<&'static str>) {
+        out.push("extra-vector-probe");
+    }
+}
+
+type ProbedTerms = (
+    Continuity,
+    PressureGradient,
+    MorrisViscosity,
+    ExtraVectorProbe,
+);
+
+/// The probe's sum for every particle over all pairs within the support, by brute force with
+/// the minimum image along the channel's periodic axis (ρ from `density`).
+fn brute_force_probe(
+    particles: &Particles<2>,
+    domain: &Domain<2>,
+    density: &[f64],
+) -> Vec<Vector<2>> {
+    let kernel = WendlandC2::<2>::new(0.013);
+    let length = domain.upper[0] - domain.lower[0];
+    (0..particles.len())
+        .map(|i| {
+            let mut sum = Vector::<2>::zeros();
+            if particles.kind[i] != ParticleKind::Fluid {
+                return sum;
+            }
+            for j in (0..particles.len()).filter(|&j| j != i) {
+                let mut offset = particles.position[i] - particles.position[j];
+                offset[0] -= length * (offset[0] / length).round();
+                let distance = offset.norm();
+                if distance < kernel.support_radius() {
+                    let weight = 1.0 / density[i].powi(2) + 1.0 / density[j].powi(2);
+                    sum += offset * (kernel.gradient_factor(distance) * particles.mass[j] * weight);
+                }
+            }
+            sum
+        })
+        .collect()
+}
+
+#[test]
+fn a_term_declaring_the_extra_vector_gets_its_pair_sums_and_leaves_every_other_rate_bitwise_alone()
+{
+    let (particles, domain) = channel(11);
+    let (continuity, pressure, viscosity) = terms();
+    let probed: ProbedTerms = (continuity, pressure, viscosity, ExtraVectorProbe("probe"));
+    let mut with_probe = Model::new(
+        WendlandC2::<2>::new(0.013),
+        probed,
+        settings(DensityMethod::Continuity),
+        domain,
+    )
+    .unwrap();
+    let mut without = model(domain, DensityMethod::Continuity);
+    assert_eq!(with_probe.auxiliary_name(), Some("probe"));
+    assert_eq!(without.auxiliary_name(), None);
+    // Both ways a step evaluates: every term in one pass, and the force pass after the density
+    // pass (which replays its pairs).
+    let mut full = Vec::new();
+    with_probe.rates(view(&particles), &mut full);
+    let density = with_probe.fields().density.clone();
+    let mut plain = Vec::new();
+    without.rates(view(&particles), &mut plain);
+    let mut density_rates = Vec::new();
+    with_probe.density_rates(view(&particles), &mut density_rates);
+    let mut forces = Vec::new();
+    with_probe.rates_at_same_positions(view(&particles), &mut forces);
+    assert_eq!(bits(&full), bits(&plain), "the probe changed another rate");
+    assert!(
+        plain
+            .iter()
+            .all(|rate| rate.auxiliary == Vector::<2>::zeros())
+    );
+    let expected = brute_force_probe(&particles, &domain, &density);
+    let scale = expected.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    assert!(scale > 0.0, "nothing to compare");
+    let fluid = particles
+        .kind
+        .iter()
+        .filter(|k| **k == ParticleKind::Fluid)
+        .count();
+    let mut compared = 0;
+    for (k, want) in expected.iter().enumerate() {
+        for (pass, rates) in [("every term", &full), ("forces", &forces)] {
+            let got = rates[k].auxiliary;
+            assert!(
+                (got - want).norm() <= 1e-12 * scale,
+                "{pass} pass, particle {k} ({:?}): {got:?} against {want:?}",
+                particles.kind[k]
+            );
+        }
+        compared += usize::from(particles.kind[k] == ParticleKind::Fluid);
+    }
+    assert_eq!(compared, fluid);
+}
+
+#[test]
+fn two_terms_writing_different_extra_vectors_are_refused_and_the_same_one_twice_is_not() {
+    let (_, domain) = channel(1);
+    let kernel = WendlandC2::<2>::new(0.013);
+    let two = (
+        PressureGradient,
+        ExtraVectorProbe("first"),
+        Some(ExtraVectorProbe("second")),
+    );
+    let error = Model::new(kernel, two, settings(DensityMethod::Summation), domain).unwrap_err();
+    assert_eq!(error.parameter, "terms");
+    assert!(
+        error.value.contains("first") && error.value.contains("second"),
+        "{error}"
+    );
+    let one_off = (
+        PressureGradient,
+        ExtraVectorProbe("first"),
+        None::<ExtraVectorProbe>,
+    );
+    let model = Model::new(kernel, one_off, settings(DensityMethod::Summation), domain).unwrap();
+    assert_eq!(model.auxiliary_name(), Some("first"));
+    let same = (
+        PressureGradient,
+        ExtraVectorProbe("first"),
+        ExtraVectorProbe("first"),
+    );
+    assert!(Model::new(kernel, same, settings(DensityMethod::Summation), domain).is_ok());
 }

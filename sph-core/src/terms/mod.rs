@@ -151,7 +151,8 @@ impl<const D: usize> Pair<'_, D> {
     }
 }
 
-/// Time derivatives of one particle: acceleration, dρ/dt, de/dt.
+/// Time derivatives of one particle: acceleration, dρ/dt, de/dt, and one extra vector that a
+/// term may declare.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ParticleRate<const D: usize> {
     /// dv/dt, m/s².
@@ -160,6 +161,13 @@ pub struct ParticleRate<const D: usize> {
     pub density_rate: f64,
     /// de/dt, W/kg.
     pub energy_rate: f64,
+    /// The extra per-particle vector of a term that declares one
+    /// ([`PairTerm::WRITES_AUXILIARY`], named by [`PairTerm::auxiliary_name`]): e.g. the
+    /// background-pressure acceleration of a transport-velocity scheme, which moves the
+    /// particles but not their momentum. Summed over pairs like the acceleration, zero on walls
+    /// and when no term writes it; the integrators carry it with the rates and leave its use to
+    /// whoever reads [`crate::integrator::TimeIntegrator::last_rates`].
+    pub auxiliary: Vector<D>,
 }
 
 impl<const D: usize> Default for ParticleRate<D> {
@@ -168,6 +176,7 @@ impl<const D: usize> Default for ParticleRate<D> {
             acceleration: Vector::<D>::zeros(),
             density_rate: 0.0,
             energy_rate: 0.0,
+            auxiliary: Vector::<D>::zeros(),
         }
     }
 }
@@ -179,6 +188,10 @@ pub trait PairTerm<const D: usize>: Send + Sync + std::fmt::Debug + Clone {
     /// is the safe one; a term that never writes `energy_rate` says `false` (held by
     /// `the_pair_halves_of_every_term_match_the_term_evaluated_from_each_side`).
     const CHANGES_ENERGY: bool = true;
+    /// Whether the term writes [`ParticleRate::auxiliary`]. Only a term set with such a term
+    /// pays for the extra vector's sums (per-particle accumulators, a scatter per pair); a term
+    /// that writes it says `true` and names the vector in [`PairTerm::auxiliary_name`].
+    const WRITES_AUXILIARY: bool = false;
     /// Adds this pair's contribution to particle i's rates.
     fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>);
     /// Adds this pair's contribution to dρᵢ/dt only (the density pass of schemes that advance
@@ -231,12 +244,38 @@ pub trait PairTerm<const D: usize>: Send + Sync + std::fmt::Debug + Clone {
     fn needs_temperature(&self) -> bool {
         false
     }
+    /// Pushes what [`ParticleRate::auxiliary`] holds if this term is on and writes it (for
+    /// outputs: a snapshot's field name); nothing otherwise. A term set in which two terms
+    /// name different vectors is refused by [`auxiliary_name`].
+    fn auxiliary_name(&self, _out: &mut Vec<&'static str>) {}
     /// Names of the terms, for summaries.
     fn names(&self, out: &mut Vec<&'static str>);
 }
 
+/// The one name of the extra vector that the switched-on terms of `terms` write, `None` if
+/// none does; refused if two terms write different vectors into the one slot.
+pub fn auxiliary_name<const D: usize, T: PairTerm<D>>(
+    terms: &T,
+) -> Result<Option<&'static str>, crate::ConfigError> {
+    let mut names = Vec::new();
+    terms.auxiliary_name(&mut names);
+    names.sort_unstable();
+    names.dedup();
+    match names.as_slice() {
+        [] => Ok(None),
+        [name] => Ok(Some(name)),
+        several => Err(crate::ConfigError::new(
+            "terms",
+            several.join(", "),
+            "at most one term writing an extra per-particle vector (the rates have one slot)",
+            "switch all but one of these terms off",
+        )),
+    }
+}
+
 impl<const D: usize> PairTerm<D> for () {
     const CHANGES_ENERGY: bool = false;
+    const WRITES_AUXILIARY: bool = false;
     #[inline(always)]
     fn accumulate(&self, _pair: &Pair<D>, _rate: &mut ParticleRate<D>) {}
     #[inline(always)]
@@ -262,6 +301,7 @@ impl<const D: usize> PairTerm<D> for () {
 /// tuple fixed at compile time uses the plain term instead.
 impl<const D: usize, T: PairTerm<D>> PairTerm<D> for Option<T> {
     const CHANGES_ENERGY: bool = T::CHANGES_ENERGY;
+    const WRITES_AUXILIARY: bool = T::WRITES_AUXILIARY;
     #[inline(always)]
     fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>) {
         if let Some(term) = self {
@@ -315,6 +355,11 @@ impl<const D: usize, T: PairTerm<D>> PairTerm<D> for Option<T> {
     fn needs_temperature(&self) -> bool {
         self.as_ref().is_some_and(|term| term.needs_temperature())
     }
+    fn auxiliary_name(&self, out: &mut Vec<&'static str>) {
+        if let Some(term) = self {
+            term.auxiliary_name(out);
+        }
+    }
     fn names(&self, out: &mut Vec<&'static str>) {
         if let Some(term) = self {
             term.names(out);
@@ -326,6 +371,7 @@ macro_rules! tuple_pair_term {
     ($($name:ident $index:tt),+) => {
         impl<const D: usize, $($name: PairTerm<D>),+> PairTerm<D> for ($($name,)+) {
             const CHANGES_ENERGY: bool = false $(|| $name::CHANGES_ENERGY)+;
+            const WRITES_AUXILIARY: bool = false $(|| $name::WRITES_AUXILIARY)+;
             #[inline(always)]
             fn accumulate(&self, pair: &Pair<D>, rate: &mut ParticleRate<D>) {
                 $(self.$index.accumulate(pair, rate);)+
@@ -367,6 +413,9 @@ macro_rules! tuple_pair_term {
             }
             fn needs_temperature(&self) -> bool {
                 false $(|| self.$index.needs_temperature())+
+            }
+            fn auxiliary_name(&self, out: &mut Vec<&'static str>) {
+                $(self.$index.auxiliary_name(out);)+
             }
             fn names(&self, out: &mut Vec<&'static str>) {
                 $(self.$index.names(out);)+
