@@ -28,6 +28,7 @@ pub const SCENES: &[ShippedFile] = shipped![
     "tank-drainage.toml",
     "lid-driven-cavity.toml",
     "still-water.toml",
+    "taylor-green.toml",
 ];
 
 /// The data files the scenes' references read.

@@ -3,8 +3,10 @@
 //! written); and the inputs around it that must be refused: a lid given a `velocity` in a
 //! closed box, a wall with both velocities, a table that is missing or lacks the column.
 
+mod common;
+
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 const SCENE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/lid-driven-cavity.toml");
 const GHIA: &str = concat!(
@@ -13,16 +15,11 @@ const GHIA: &str = concat!(
 );
 
 fn sph(arguments: &[&str], folder: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sph"))
-        .args(arguments)
-        .current_dir(folder)
-        .output()
-        .expect("sph runs")
+    common::sph_in(folder, arguments)
 }
 
 fn summary(out: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
-        .expect("JSON")
+    common::read_summary(out)
 }
 
 /// Ghia's (y, u) points, from the shipped file.

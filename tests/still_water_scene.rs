@@ -3,8 +3,10 @@
 //! first √(H/g), the bound the built-in still-water case sets on its spurious speed — and
 //! hydrostatic δ-SPH is a scene option, refused without a body force.
 
+mod common;
+
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 const HEIGHT: f64 = 1.0;
 const WIDTH: f64 = 2.0;
@@ -12,19 +14,11 @@ const GRAVITY: f64 = 9.81;
 const DENSITY: f64 = 1000.0;
 
 fn run(out: &Path, extra: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sph"))
-        .args(["run", "scenes/still-water.toml", "--quiet"])
-        .args(extra)
-        .arg("--out")
-        .arg(out)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("sph runs")
+    common::run_scene("scenes/still-water.toml", out, extra)
 }
 
 fn summary(out: &Path) -> serde_json::Value {
-    let text = std::fs::read_to_string(out.join("summary.json")).expect("summary.json");
-    serde_json::from_str(&text).expect("JSON")
+    common::read_summary(out)
 }
 
 #[test]

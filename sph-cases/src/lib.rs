@@ -15,6 +15,7 @@ pub mod kernel_dispatch;
 pub mod registry;
 pub mod run;
 pub mod scheme;
+pub mod step_hook;
 pub mod stepper;
 pub mod summary;
 pub mod tank_drainage;

@@ -31,6 +31,29 @@ pub fn cubic_lattice<const D: usize>(
     points
 }
 
+/// Moves every point by a uniform random offset in [−`amplitude`, `amplitude`]·`scale` per
+/// axis (a start off the lattice: `scale` the spacing, `amplitude` a fraction of it), drawn in order, point after point and axis after axis, from one
+/// SplitMix64 generator (Steele, Lea & Flood 2014) seeded with `seed`: the same points for the
+/// same seed on every machine.
+pub fn perturb<const D: usize>(points: &mut [Vector<D>], amplitude: f64, scale: f64, seed: u64) {
+    let mut state = seed;
+    for point in points {
+        for axis in 0..D {
+            point[axis] += (2.0 * split_mix(&mut state) - 1.0) * amplitude * scale;
+        }
+    }
+}
+
+/// SplitMix64's next value as a uniform f64 in [0, 1).
+fn split_mix(state: &mut u64) -> f64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 53) as f64
+}
+
 /// A hexagonal lattice fitted to a box: its points and the area each stands for.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HexagonalLattice {
@@ -94,6 +117,32 @@ pub fn hexagonal_lattice(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_perturbation_stays_within_its_amplitude_and_is_the_same_for_the_same_seed() {
+        let lattice = cubic_lattice(Vector::<2>::zeros(), Vector::<2>::new(1.0, 1.0), 0.1);
+        let mut first = lattice.clone();
+        perturb(&mut first, 0.2, 0.1, 7);
+        let mut again = lattice.clone();
+        perturb(&mut again, 0.2, 0.1, 7);
+        let mut other = lattice.clone();
+        perturb(&mut other, 0.2, 0.1, 8);
+        assert_eq!(first, again);
+        assert_ne!(first, other);
+        let offsets: Vec<f64> = first
+            .iter()
+            .zip(&lattice)
+            .flat_map(|(moved, site)| (moved - site).iter().copied().collect::<Vec<_>>())
+            .collect();
+        assert!(offsets.iter().all(|offset| offset.abs() <= 0.02 + 1e-15));
+        // Uniform on [−a, a]: the mean is near 0, the largest near a (200 draws).
+        let mean = offsets.iter().sum::<f64>() / offsets.len() as f64;
+        let largest = offsets.iter().fold(0.0f64, |m, o| m.max(o.abs()));
+        assert!(
+            mean.abs() < 0.003 && largest > 0.019,
+            "mean {mean}, largest {largest}"
+        );
+    }
 
     #[test]
     fn a_hexagonal_lattice_leaves_half_a_row_at_the_bottom_and_top_faces() {

@@ -3,6 +3,7 @@
 //! scene names are built ([`sph_cases::FlowTerms`]). [`SceneRun`] reads, checks and runs
 //! one, with progress, snapshots, checkpoints, Ctrl-C and resume.
 
+pub mod analytic_flow;
 pub mod length;
 pub mod observation;
 pub mod reference_table;

@@ -1,17 +1,23 @@
 //! What a scene records while it runs: a velocity profile across an axis (of all the fluid or
-//! of a region) against an analytic series (channels) or tabulated data, or the drainage head against Torricelli with a fitted discharge
-//! coefficient (tank) — the same rows and checks the built-in cases produce.
+//! of a region) against an analytic series (channels) or tabulated data, the velocity field
+//! and kinetic energy against an analytic flow (a vortex), or the drainage head against
+//! Torricelli with a fitted discharge coefficient (tank) — the same rows and checks the
+//! built-in cases produce.
 
 use sph_cases::ProfileRow;
+use sph_cases::hard::fluid_kinetic_energy;
 use sph_core::{ParticleKind, Particles};
 use sph_verify::ProfileReference;
 use sph_verify::analytic::{CouetteStartup, PoiseuilleStartup, Torricelli};
 use sph_verify::binning::bin_profile;
 use sph_verify::norms::ErrorNorms;
 
+use super::analytic_flow::AnalyticField;
 use super::length::{Length, LengthScale};
 use super::reference_table::ReferenceTable;
-use super::scene_file::{DrainageOutput, ErrorNorm, ProfileOutput, ReferenceSpec};
+use super::scene_file::{
+    BoundSpec, DrainageOutput, ErrorNorm, FieldOutput, ProfileOutput, ReferenceSpec, SceneFile,
+};
 use crate::run_summary::{CheckSummary, GateResult};
 
 const AXIS_NAMES: [&str; 3] = ["x", "y", "z"];
@@ -39,6 +45,108 @@ pub fn reference(spec: &ReferenceSpec) -> Option<Box<dyn ProfileReference + Send
         }),
         ReferenceSpec::Table { .. } => return None,
     })
+}
+
+/// The gate of a scene's bound on these norms at `time`, if it applies then.
+fn gate(bound: Option<&BoundSpec>, norms: &ErrorNorms, time: f64) -> Option<GateResult> {
+    let bound = bound?;
+    (bound.times.is_empty() || bound.times.contains(&time)).then(|| {
+        let value = match bound.norm {
+            ErrorNorm::RelativeL2 => norms.relative_l2,
+            ErrorNorm::RelativeLinf => norms.relative_linf,
+            ErrorNorm::L2 => norms.l2,
+            ErrorNorm::Linf => norms.linf,
+        };
+        GateResult {
+            norm: bound.norm.name().to_string(),
+            at_most: bound.at_most,
+            value,
+            passed: value <= bound.at_most,
+        }
+    })
+}
+
+/// A check of `name` at `time` with its norms and the gate of `bound`.
+fn check_summary(
+    name: &str,
+    time: f64,
+    norms: &ErrorNorms,
+    bound: Option<&BoundSpec>,
+) -> CheckSummary {
+    CheckSummary {
+        name: name.to_string(),
+        time,
+        relative_l2: norms.relative_l2,
+        relative_linf: norms.relative_linf,
+        l2: norms.l2,
+        linf: norms.linf,
+        gate: gate(bound, norms, time),
+    }
+}
+
+/// Records every fluid particle's velocity against an analytic flow, and the fluid's kinetic
+/// energy against the flow's, at the field's times.
+pub struct FieldObserver {
+    spec: FieldOutput,
+    flow: AnalyticField,
+    initial_energy: f64,
+}
+
+impl FieldObserver {
+    /// The observer of `spec` in `scene`; `initial_energy` is the fluid's kinetic energy at
+    /// t = 0, J (per unit length or area in 2D or 1D).
+    pub fn new(spec: &FieldOutput, scene: &SceneFile, initial_energy: f64) -> Self {
+        Self {
+            spec: spec.clone(),
+            flow: AnalyticField::new(&spec.reference, scene),
+            initial_energy,
+        }
+    }
+
+    /// Whether `time` is one of its sample times.
+    pub fn samples_at(&self, time: f64) -> bool {
+        self.spec.times.contains(&time)
+    }
+
+    /// Records at `time`: the kinetic-energy ratio row and the checks `velocity` (every
+    /// component of every fluid particle against the flow at its position) and
+    /// `kinetic_energy_ratio`.
+    pub fn record<const D: usize>(
+        &self,
+        particles: &Particles<D>,
+        time: f64,
+        rows: &mut Vec<ProfileRow>,
+        checks: &mut Vec<CheckSummary>,
+    ) {
+        let (mut values, mut references) = (Vec::new(), Vec::new());
+        for i in 0..particles.len() {
+            if particles.kind[i] == ParticleKind::Fluid {
+                values.extend(particles.velocity[i].iter().copied());
+                references.extend(self.flow.velocity(particles.position[i].as_slice(), time));
+            }
+        }
+        let ratio = fluid_kinetic_energy(particles) / self.initial_energy;
+        let exact = self.flow.kinetic_energy_ratio(time);
+        rows.push(ProfileRow {
+            observable: "kinetic_energy_ratio".into(),
+            time,
+            coordinate: None,
+            value: ratio,
+            reference: Some(exact),
+        });
+        if let Ok(norms) = ErrorNorms::compute(&values, &references) {
+            checks.push(check_summary(
+                "velocity",
+                time,
+                &norms,
+                self.spec.bound.as_ref(),
+            ));
+        }
+        if let Ok(norms) = ErrorNorms::compute(&[ratio], &[exact]) {
+            let bound = self.spec.energy_bound.as_ref();
+            checks.push(check_summary("kinetic_energy_ratio", time, &norms, bound));
+        }
+    }
 }
 
 /// Records a velocity profile at its times.
@@ -94,25 +202,6 @@ impl ProfileObserver {
         }
     }
 
-    /// The gate of the scene's bound on these norms at `time`, if it applies then.
-    fn gate(&self, norms: &ErrorNorms, time: f64) -> Option<GateResult> {
-        let bound = self.spec.bound.as_ref()?;
-        (bound.times.is_empty() || bound.times.contains(&time)).then(|| {
-            let value = match bound.norm {
-                ErrorNorm::RelativeL2 => norms.relative_l2,
-                ErrorNorm::RelativeLinf => norms.relative_linf,
-                ErrorNorm::L2 => norms.l2,
-                ErrorNorm::Linf => norms.linf,
-            };
-            GateResult {
-                norm: bound.norm.name().to_string(),
-                at_most: bound.at_most,
-                value,
-                passed: value <= bound.at_most,
-            }
-        })
-    }
-
     /// Whether `time` is one of its sample times.
     pub fn samples_at(&self, time: f64) -> bool {
         self.spec.times.contains(&time)
@@ -164,15 +253,7 @@ impl ProfileObserver {
             });
         }
         let mut check = |norms: ErrorNorms| {
-            checks.push(CheckSummary {
-                name: name.clone(),
-                time,
-                relative_l2: norms.relative_l2,
-                relative_linf: norms.relative_linf,
-                l2: norms.l2,
-                linf: norms.linf,
-                gate: self.gate(&norms, time),
-            });
+            checks.push(check_summary(&name, time, &norms, self.spec.bound.as_ref()));
         };
         if self.reference.is_some()
             && let Ok(norms) = ErrorNorms::compute(&values, &references)

@@ -5,7 +5,7 @@
 
 use sph_cases::{FlowSetup, FlowTermChoice, FlowTerms, PreRunSummary};
 use sph_core::equation_of_state::{EquationOfState, Linear, Tait};
-use sph_core::lattice::{cubic_lattice, hexagonal_lattice};
+use sph_core::lattice::{cubic_lattice, hexagonal_lattice, perturb};
 use sph_core::model::{DensityMethod, ModelSettings};
 use sph_core::neighbor_grid::Domain;
 use sph_core::simulation::Stepper;
@@ -18,6 +18,7 @@ use sph_core::time_step::{
 };
 use sph_core::{ParticleKind, Particles, Vector};
 
+use super::analytic_flow::AnalyticField;
 use super::length::{Length, LengthScale};
 use super::scene_file::{
     EquationOfStateKind, LatticeKind, ReferenceSpec, Region, SceneFile, TimeStepSpec,
@@ -218,7 +219,16 @@ pub fn build_scene<const D: usize>(
         let (block_lower, block_upper) =
             clamp((corner(&block.lower, scale), corner(&block.upper, scale)));
         let velocity = plain::<D>(&block.velocity);
-        let (points, volume) = fill(block_lower, block_upper);
+        let (mut points, volume) = fill(block_lower, block_upper);
+        if let Some(perturbation) = block.perturbation {
+            perturb(
+                &mut points,
+                perturbation.amplitude,
+                spacing,
+                perturbation.seed,
+            );
+            points.iter_mut().for_each(|point| domain.wrap(point));
+        }
         adjustments.extend(fit_note(
             &format!("fluid[{index}] `{}`", block.name),
             points.len(),
@@ -238,12 +248,21 @@ pub fn build_scene<const D: usize>(
             ));
         }
         for position in points {
-            let particle_density = if block.hydrostatic {
+            let (velocity, particle_density, mass) = if let Some(flow) = &block.initial {
+                // The flow's velocity, the density of its pressure, volume Δx^D.
+                let flow = AnalyticField::new(flow, scene);
+                let particle_density = eos
+                    .density_from_pressure(flow.pressure(density, position.as_slice(), 0.0), 0.0);
+                let velocity =
+                    Vector::<D>::from_column_slice(&flow.velocity(position.as_slice(), 0.0));
+                (velocity, particle_density, particle_density * volume)
+            } else if block.hydrostatic {
                 // p = ρ0 g (surface − y) along the vertical axis (1), free surface at the top.
                 let gravity = -body_force[1];
-                eos.density_from_pressure(density * gravity * (block_upper[1] - position[1]), 0.0)
+                let pressure = density * gravity * (block_upper[1] - position[1]);
+                (velocity, eos.density_from_pressure(pressure, 0.0), mass)
             } else {
-                density
+                (velocity, density, mass)
             };
             particles.push(
                 position,
@@ -522,12 +541,15 @@ fn check_overlap<const D: usize>(
 }
 
 /// The flow speed a scene sets up: its reference's speed (a lid, a channel's peak, a
-/// drainage jet), its initial fluid velocities and its wall velocities, whichever is largest.
+/// drainage jet), its initial fluid velocities (an analytic flow's scale) and its wall velocities, whichever is largest.
 fn speed_scale(scene: &SceneFile) -> f64 {
     let norm = |values: &[f64]| values.iter().map(|v| v * v).sum::<f64>().sqrt();
     let mut speed: f64 = 0.0;
     for block in &scene.fluid {
         speed = speed.max(norm(&block.velocity));
+        if let Some(flow) = &block.initial {
+            speed = speed.max(AnalyticField::speed(flow));
+        }
     }
     for block in &scene.wall {
         speed = speed
@@ -693,7 +715,21 @@ fn pre_run_summary(
                     vec!["Reynolds number of the jet √(2 g y0)·hole/ν".to_string()],
                 )
             }
-            _ => (f64::NAN, f64::NAN, None, None, Vec::new()),
+            // Otherwise the scene's own speed (an initial flow's, a wall's) across its length.
+            _ => {
+                let (speed, length) = (speed_scale(scene), scene.characteristic_length);
+                if speed > 0.0 {
+                    (
+                        speed * length / viscosity,
+                        speed / sound_speed,
+                        None,
+                        viscosity.is_finite().then(|| length * length / viscosity),
+                        Vec::new(),
+                    )
+                } else {
+                    (f64::NAN, f64::NAN, None, None, Vec::new())
+                }
+            }
         };
     let mut terms = Vec::new();
     PairTerm::<2>::names(&scene_terms::<2>(scene), &mut terms);

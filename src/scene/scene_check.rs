@@ -1,8 +1,12 @@
 //! Checks of a scene file before it runs; each error names the key (as a dotted path with
 //! indices, e.g. `fluid[0].upper`), its value, what is accepted and the fix.
 
+use super::analytic_flow::AnalyticField;
 use super::length::Length;
-use super::scene_file::{LatticeKind, ReferenceSpec, SceneFile, SmoothingRatioSpec, TimeStepSpec};
+use super::scene_file::{
+    AnalyticFlow, BoundSpec, LatticeKind, ReferenceSpec, SceneFile, SmoothingRatioSpec,
+    TimeStepSpec,
+};
 use crate::usage_error::UsageError;
 
 fn positive(key: &str, value: f64, fix: &str) -> Result<(), UsageError> {
@@ -105,6 +109,30 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
         let key = format!("fluid[{index}]");
         region(&key, &block.lower, &block.upper, dimension)?;
         components(&format!("{key}.velocity"), &block.velocity, dimension, true)?;
+        if let Some(flow) = &block.initial {
+            analytic_flow(&format!("{key}.initial"), flow, dimension)?;
+            if block.velocity.iter().any(|&v| v != 0.0) || block.hydrostatic {
+                return Err(UsageError::new(
+                    format!("{key}.initial"),
+                    format!(
+                        "{flow:?} with velocity = {:?}, hydrostatic = {}",
+                        block.velocity, block.hydrostatic
+                    ),
+                    "an initial flow alone: it sets the velocity and the density",
+                    "remove `velocity` and `hydrostatic` from the block, or the `initial` flow",
+                ));
+            }
+        }
+        if let Some(perturbation) = block.perturbation
+            && !(0.0..0.5).contains(&perturbation.amplitude)
+        {
+            return Err(UsageError::new(
+                format!("{key}.perturbation.amplitude"),
+                perturbation.amplitude,
+                "a fraction of Δx in [0, 0.5) (particles must not cross each other)",
+                "e.g. amplitude = 0.2",
+            ));
+        }
     }
     for (index, block) in scene.wall.iter().enumerate() {
         let key = format!("wall[{index}]");
@@ -226,6 +254,13 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
                 "set physics.body_force (gravity), or drop `hydrostatic` for plain δ-SPH",
             ));
         }
+    }
+    if let Some(shifting) = scheme.shifting {
+        positive(
+            "scheme.shifting.coefficient",
+            shifting.coefficient,
+            "A in 1–6 (Skillen et al. 2013), 2 is usual",
+        )?;
     }
     if let Some(pressure) = scheme.background_pressure {
         positive(
@@ -349,22 +384,17 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
                     "add output.profile.reference, or remove the bound",
                 ));
             }
-            if let Some(time) = bound.times.iter().find(|t| !profile.times.contains(t)) {
-                return Err(UsageError::new(
-                    "output.profile.bound.times",
-                    time,
-                    format!("sample times of the profile: {:?}", profile.times),
-                    "list times from output.profile.times, or omit for all of them",
-                ));
-            }
-            if !(bound.at_most.is_finite() && bound.at_most >= 0.0) {
-                return Err(UsageError::new(
-                    "output.profile.bound.at_most",
-                    bound.at_most,
-                    "a finite number ≥ 0",
-                    "e.g. 0.02 for a 2 % relative error",
-                ));
-            }
+            check_bound("output.profile.bound", bound, &profile.times)?;
+        }
+    }
+    if let Some(field) = &scene.output.field {
+        times("output.field.times", &field.times, scene.end_time)?;
+        analytic_flow("output.field.reference", &field.reference, dimension)?;
+        if let Some(bound) = &field.bound {
+            check_bound("output.field.bound", bound, &field.times)?;
+        }
+        if let Some(bound) = &field.energy_bound {
+            check_bound("output.field.energy_bound", bound, &field.times)?;
         }
     }
     if let Some(drainage) = &scene.output.drainage {
@@ -419,6 +449,50 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
         }
     }
     Ok(())
+}
+
+/// A bound's times are sample times of its observation and its value a number ≥ 0.
+fn check_bound(key: &str, bound: &BoundSpec, sample_times: &[f64]) -> Result<(), UsageError> {
+    if let Some(time) = bound.times.iter().find(|t| !sample_times.contains(t)) {
+        let observation = key.rsplit_once('.').map_or(key, |(head, _)| head);
+        return Err(UsageError::new(
+            format!("{key}.times"),
+            time,
+            format!("sample times of {observation}: {sample_times:?}"),
+            format!("list times from {observation}.times, or omit for all of them"),
+        ));
+    }
+    if !(bound.at_most.is_finite() && bound.at_most >= 0.0) {
+        return Err(UsageError::new(
+            format!("{key}.at_most"),
+            bound.at_most,
+            "a finite number ≥ 0",
+            "e.g. 0.02 for a 2 % relative error",
+        ));
+    }
+    Ok(())
+}
+
+/// An analytic flow of the scene's dimension with positive scales.
+fn analytic_flow(key: &str, flow: &AnalyticFlow, dimension: usize) -> Result<(), UsageError> {
+    let written = AnalyticField::dimension(flow);
+    if written != dimension {
+        return Err(UsageError::new(
+            format!("{key}.kind"),
+            format!("{flow:?}"),
+            format!("a flow of the scene's dimension {dimension} (this one is {written}D)"),
+            "set `dimension` to the flow's, or name another flow",
+        ));
+    }
+    match *flow {
+        AnalyticFlow::TaylorGreen {
+            velocity_scale,
+            length,
+        } => {
+            positive(&format!("{key}.velocity_scale"), velocity_scale, "U in m/s")?;
+            positive(&format!("{key}.length"), length, "the box side L in m")
+        }
+    }
 }
 
 fn times(key: &str, values: &[f64], end_time: f64) -> Result<(), UsageError> {

@@ -9,13 +9,16 @@ use std::time::Instant;
 
 use anyhow::Result;
 use sph_cases::ProfileRow;
+use sph_cases::hard::fluid_kinetic_energy;
+use sph_cases::hard::particle_shifting::minimum_separation;
+use sph_cases::step_hook::particle_shifting;
 use sph_core::integrator::IntegratorChoice;
 use sph_core::terms::ParticleRate;
 use sph_core::time_step::{TimeStepControl, TimeStepLimit};
 use sph_core::{Particles, Vector};
 
 use super::length::LengthScale;
-use super::observation::{DrainageObserver, ProfileObserver};
+use super::observation::{DrainageObserver, FieldObserver, ProfileObserver};
 use super::scene_build::BuiltScene;
 use super::time_series::{SeriesRecorder, limit_name};
 use super::{RunControls, SceneRun};
@@ -135,6 +138,24 @@ pub fn drive<const D: usize>(
             run.reference_table.clone(),
         )
     });
+    // E(0) of the scene as built, before a checkpoint's state replaces it.
+    let field =
+        scene.output.field.as_ref().map(|spec| {
+            FieldObserver::new(spec, scene, fluid_kinetic_energy(simulation.particles()))
+        });
+    // What the scene does after every step, outside the solver.
+    let mut after_step = scene
+        .scheme
+        .shifting
+        .map(|shifting| {
+            particle_shifting(
+                shifting.coefficient,
+                domain,
+                scene.scheme.kernel,
+                simulation.smoothing_length(),
+            )
+        })
+        .transpose()?;
     let mut observation_remarks: Vec<String> = Vec::new();
     let mut series = scene
         .output
@@ -152,6 +173,9 @@ pub fn drive<const D: usize>(
     }
     if let Some(observer) = &drainage {
         stops.extend(observer.times.iter().copied());
+    }
+    if let Some(spec) = &scene.output.field {
+        stops.extend(spec.times.iter().copied());
     }
     stops.extend(snapshot_times.iter().copied());
     stops.sort_by(f64::total_cmp);
@@ -336,7 +360,10 @@ pub fn drive<const D: usize>(
                 }
             }
             let checkpoint_due = next_checkpoint.is_some_and(|next| time + dt >= next);
+            // After a hook the cached rates are forgotten: a checkpoint then needs no rate
+            // state (the resumed run evaluates them at the state, as this run does).
             let pre = ((step + 1).is_multiple_of(CHECKPOINT_STEP_MULTIPLE)
+                && after_step.is_none()
                 && (checkpoint_due || stopping)
                 && simulation.last_rates().len() == simulation.particles().len())
             .then(|| PreStep {
@@ -358,6 +385,9 @@ pub fn drive<const D: usize>(
             simulation.set_time_step(TimeStepControl::Fixed(dt));
             let result = simulation.step_until(f64::INFINITY);
             simulation.set_time_step(real_control);
+            if let (Ok(_), Some(hook)) = (&result, after_step.as_mut()) {
+                hook.after_step(simulation.as_mut(), dt);
+            }
             step += 1;
             time += dt;
             if (stop - time).abs() <= 1e-12 * dt.abs().max(f64::MIN_POSITIVE) {
@@ -402,6 +432,7 @@ pub fn drive<const D: usize>(
             let at_multiple = step.is_multiple_of(CHECKPOINT_STEP_MULTIPLE);
             let can_checkpoint = at_multiple
                 && (pending_state.is_some()
+                    || after_step.is_some()
                     || integrator_choice == IntegratorChoice::PredictorCorrector);
             if can_checkpoint && (next_checkpoint.is_some_and(|next| time >= next) || stopping) {
                 if let (Some(every), Some(next)) =
@@ -448,6 +479,11 @@ pub fn drive<const D: usize>(
         {
             observer.record(simulation.particles());
         }
+        if let Some(observer) = &field
+            && observer.samples_at(stop)
+        {
+            observer.record(simulation.particles(), stop, &mut profile_rows, &mut checks);
+        }
         if snapshot_times.contains(&stop) {
             write_snapshot(&out, simulation.particles(), &domain, stop, step)?;
         }
@@ -477,6 +513,15 @@ pub fn drive<const D: usize>(
             &mut profile_rows,
             &mut scalars,
         );
+    }
+    if field.is_some() {
+        // Clumping, the failure a vortex shows first (a lattice has Δx).
+        let separation =
+            minimum_separation(simulation.particles(), domain, simulation.support_radius())?;
+        scalars.push((
+            "minimum_separation_over_spacing".to_string(),
+            separation / run.spacing,
+        ));
     }
     let _ = last_limit;
     // A requested check that could not be made is said, never dropped in silence.
@@ -552,12 +597,18 @@ pub fn drive<const D: usize>(
 
 /// The profile sample times of `scene`.
 fn profile_times(scene: &super::scene_file::SceneFile) -> Vec<f64> {
-    scene
-        .output
+    let output = &scene.output;
+    let mut times = output
         .profile
         .as_ref()
         .map(|profile| profile.times.clone())
-        .unwrap_or_default()
+        .unwrap_or_default();
+    if let Some(field) = &output.field {
+        times.extend(field.times.iter().copied());
+    }
+    times.sort_by(f64::total_cmp);
+    times.dedup();
+    times
 }
 
 /// Refuses a checkpoint that cannot be this scene's state: arrays of different lengths or

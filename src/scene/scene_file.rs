@@ -103,6 +103,40 @@ pub struct FluidBlock {
     /// Start in hydrostatic balance under the body force, free surface at the block's top.
     #[serde(default)]
     pub hydrostatic: bool,
+    /// Start in the state of an analytic flow at t = 0: its velocity, and the density its
+    /// pressure gives through the equation of state (each particle's mass is that density
+    /// times its volume). Exclusive with `velocity` and `hydrostatic`.
+    #[serde(default)]
+    pub initial: Option<AnalyticFlow>,
+    /// Start off the lattice: every particle moved by a uniform random offset (wrapped into
+    /// a periodic domain), the same for the same seed.
+    #[serde(default)]
+    pub perturbation: Option<PerturbationSpec>,
+}
+
+/// An analytic flow, for an initial state and a reference field.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "kebab-case")]
+pub enum AnalyticFlow {
+    /// The decaying Taylor–Green vortex of a doubly periodic square box (Taylor & Green 1937),
+    /// 2D: u = U sin kx cos ky e^(−2νk²t), v = −U cos kx sin ky e^(−2νk²t),
+    /// p = ρ0 U²/4 (cos 2kx + cos 2ky) e^(−4νk²t), k = 2π/L, ν the scene's viscosity.
+    TaylorGreen {
+        /// U, m/s.
+        velocity_scale: f64,
+        /// The box side L, m.
+        length: f64,
+    },
+}
+
+/// A random start off the lattice.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PerturbationSpec {
+    /// The largest offset per axis, as a fraction of Δx (below 0.5).
+    pub amplitude: f64,
+    /// The generator's seed.
+    pub seed: u64,
 }
 
 /// A block of wall particles.
@@ -195,9 +229,21 @@ pub struct SchemeSpec {
     /// 1997): keeps pressures positive against the tensile instability where the flow's own
     /// pressure is negative (a vortex core). Only without free surfaces; omit for none.
     pub background_pressure: Option<f64>,
+    /// Particle shifting after every step (Skillen et al. 2013): particles move down the
+    /// gradient of their kernel-sum concentration, by A h |v| dt (omit for none).
+    #[serde(default)]
+    pub shifting: Option<ShiftingSpec>,
     /// Time step.
     #[serde(default)]
     pub time_step: TimeStepSpec,
+}
+
+/// Particle shifting.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShiftingSpec {
+    /// A, dimensionless (Skillen et al.: 1–6).
+    pub coefficient: f64,
 }
 
 fn default_scheme_name() -> String {
@@ -347,6 +393,27 @@ pub struct OutputSpec {
     pub snapshots: Vec<f64>,
     /// The fluid's state over time (`timeseries.csv`).
     pub series: Option<SeriesOutput>,
+    /// Every fluid particle's velocity against an analytic flow, and the kinetic energy
+    /// against the flow's.
+    #[serde(default)]
+    pub field: Option<FieldOutput>,
+}
+
+/// The velocity field against an analytic flow at given times: a check `velocity` (every
+/// component of every fluid particle against the flow at the particle's position) and a check
+/// `kinetic_energy_ratio` (E(t)/E(0) of the fluid against the flow's), each with its bound.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FieldOutput {
+    /// Sample times, s (increasing).
+    pub times: Vec<f64>,
+    /// The analytic flow.
+    pub reference: AnalyticFlow,
+    /// The largest velocity error that passes.
+    pub bound: Option<BoundSpec>,
+    /// The largest kinetic-energy-ratio error that passes (relative norms: |E/E0 − exact| /
+    /// exact).
+    pub energy_bound: Option<BoundSpec>,
 }
 
 /// A time series of the fluid's kinetic energy, momentum, largest density deviation and

@@ -4,6 +4,8 @@
 #![allow(dead_code)] // each test binary uses a different subset
 
 use std::collections::HashMap;
+use std::path::Path;
+use std::process::{Command, Output};
 use std::sync::{Arc, Mutex, OnceLock};
 
 use sph_cases::channel::MORRIS_SAMPLE_TIMES;
@@ -12,6 +14,33 @@ use sph_verify::table::{Cell, Table};
 
 type Key = (String, String, usize, usize);
 static RUNS: OnceLock<Mutex<HashMap<Key, Arc<OnceLock<CaseRun>>>>> = OnceLock::new();
+
+/// Runs the `sph` tool with `arguments` in `folder`.
+pub fn sph_in(folder: &Path, arguments: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(arguments)
+        .current_dir(folder)
+        .output()
+        .expect("sph runs")
+}
+
+/// `sph run <scene> --quiet <extra> --out <out>` from the repository's root.
+pub fn run_scene(scene: &str, out: &Path, extra: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(["run", scene, "--quiet"])
+        .args(extra)
+        .arg("--out")
+        .arg(out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("sph runs")
+}
+
+/// A run folder's `summary.json`.
+pub fn read_summary(out: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(out.join("summary.json")).expect("summary.json");
+    serde_json::from_str(&text).expect("JSON")
+}
 
 /// The output times of the LAMMPS fixture: every 240 steps of 9.375e-5 s up to 1.125 s.
 pub fn lammps_block_times() -> Vec<f64> {

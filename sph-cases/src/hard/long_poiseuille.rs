@@ -58,12 +58,13 @@ use sph_verify::ProfileReference;
 use sph_verify::analytic::PoiseuilleStartup;
 use sph_verify::norms::ErrorNorms;
 
-use super::particle_shifting::{ParticleShifting, minimum_separation};
+use super::particle_shifting::minimum_separation;
 use super::{RunParts, fluid_max_speed, wall_layers};
 use crate::hard::stabilised_viscous_terms;
 use crate::kernel_dispatch::AnyKernel;
 use crate::run::{CaseRun, CheckResult, LoopResult, Outcome, ProfileRow};
 use crate::scheme::Scheme;
+use crate::step_hook::particle_shifting;
 use crate::summary::PreRunSummary;
 use crate::term_sets::FlowTerms;
 
@@ -520,7 +521,14 @@ impl ChannelRunner<'_> {
             .then(|| DensityReinitialisation::new(domain, support))
             .transpose()?;
         let mut shifting = (case.shifting_coefficient > 0.0)
-            .then(|| ParticleShifting::new(case.shifting_coefficient, domain, support))
+            .then(|| {
+                particle_shifting(
+                    case.shifting_coefficient,
+                    domain,
+                    scheme.kernel,
+                    smoothing_length,
+                )
+            })
             .transpose()?;
         let (time_step, time_step_limit) = simulation.proposed_step();
         let diffusion_time = case.diffusion_time();
@@ -578,8 +586,7 @@ impl ChannelRunner<'_> {
                 match simulation.step_until(time) {
                     Ok(report) => {
                         if let Some(shifting) = shifting.as_mut() {
-                            shifting.apply(simulation.particles_mut(), &kernel, report.dt);
-                            simulation.invalidate_rates();
+                            shifting.after_step(simulation.as_mut(), report.dt);
                         }
                         if let Some(filter) = reinitialisation.as_mut()
                             && report

@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use sph_core::equation_of_state::{EquationOfState, Tait};
 use sph_core::kernel::{Kernel, KernelChoice};
-use sph_core::lattice::cubic_lattice;
+use sph_core::lattice::{cubic_lattice, perturb};
 use sph_core::model::ModelSettings;
 use sph_core::neighbor_grid::Domain;
 use sph_core::terms::MorrisViscosity;
@@ -21,13 +21,14 @@ use sph_core::{ConfigError, ParticleKind, Particles, Vector};
 use sph_verify::analytic::TaylorGreen;
 use sph_verify::norms::ErrorNorms;
 
-use super::particle_shifting::{ParticleShifting, minimum_separation};
+use super::particle_shifting::minimum_separation;
 use super::still_water::least_squares_slope;
 use super::{RunParts, fluid_kinetic_energy};
 use crate::hard::stabilised_viscous_terms;
 use crate::kernel_dispatch::AnyKernel;
 use crate::run::{CaseRun, CheckResult, LoopResult, Outcome, ProfileRow};
 use crate::scheme::Scheme;
+use crate::step_hook::particle_shifting;
 use crate::stepper::FlowSetup;
 use crate::summary::PreRunSummary;
 use crate::term_sets::FlowTerms;
@@ -236,17 +237,14 @@ impl VortexRunner<'_> {
             periodic: [true, true],
         };
         let mut particles = Particles::<2>::new();
-        let mut seed = match case.initial_arrangement {
-            InitialArrangement::Perturbed { seed, .. } => seed,
-            InitialArrangement::Lattice => 0,
-        };
-        for mut position in cubic_lattice(domain.lower, domain.upper, spacing) {
-            if let InitialArrangement::Perturbed { amplitude, .. } = case.initial_arrangement {
-                for axis in 0..2 {
-                    position[axis] += (2.0 * split_mix(&mut seed) - 1.0) * amplitude * spacing;
-                }
-                domain.wrap(&mut position);
-            }
+        let mut positions = cubic_lattice(domain.lower, domain.upper, spacing);
+        if let InitialArrangement::Perturbed { amplitude, seed } = case.initial_arrangement {
+            perturb(&mut positions, amplitude, spacing, seed);
+            positions
+                .iter_mut()
+                .for_each(|position| domain.wrap(position));
+        }
+        for position in positions {
             let [u, v] = exact.velocity(position[0], position[1], 0.0);
             // Density from the exact pressure, volume m/ρ = Δx².
             let density = tait.density_from_pressure(exact.pressure(
@@ -259,7 +257,7 @@ impl VortexRunner<'_> {
                 position,
                 Vector::<2>::new(u, v),
                 density,
-                density * spacing * spacing,
+                density * (spacing * spacing),
                 ParticleKind::Fluid,
             );
         }
@@ -291,7 +289,14 @@ impl VortexRunner<'_> {
         .build()?;
         let neighbours = simulation.mean_neighbour_count();
         let mut shifting = (case.shifting_coefficient > 0.0)
-            .then(|| ParticleShifting::new(case.shifting_coefficient, domain, support))
+            .then(|| {
+                particle_shifting(
+                    case.shifting_coefficient,
+                    domain,
+                    kernel_choice,
+                    smoothing_length,
+                )
+            })
             .transpose()?;
         let (time_step, time_step_limit) = simulation.proposed_step();
         let time_unit = case.length / case.velocity_scale;
@@ -335,8 +340,7 @@ impl VortexRunner<'_> {
                 match simulation.step_until(time) {
                     Ok(report) => {
                         if let Some(shifting) = shifting.as_mut() {
-                            shifting.apply(simulation.particles_mut(), &kernel, report.dt);
-                            simulation.invalidate_rates();
+                            shifting.after_step(simulation.as_mut(), report.dt);
                         }
                     }
                     Err(error) => {
@@ -445,14 +449,4 @@ impl VortexRunner<'_> {
         };
         Ok(parts.into_case_run(scheme, result))
     }
-}
-
-/// SplitMix64 (Steele, Lea & Flood 2014): a tiny deterministic generator for the perturbation.
-fn split_mix(state: &mut u64) -> f64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
-    (z >> 11) as f64 / (1u64 << 53) as f64
 }
