@@ -357,7 +357,7 @@ pub fn build_scene<const D: usize>(
         body_force,
         wall_acceleration: Vector::<D>::zeros(),
         heat_capacity: 1.0,
-        density_floor: None,
+        density_floor: scene.scheme.density_floor,
     };
     let terms = scene_terms::<D>(scene);
     let diffusivity = PairTerm::<D>::diffusivity(&terms, density);

@@ -1,6 +1,8 @@
 //! Checks of a scene file before it runs; each error names the key (as a dotted path with
 //! indices, e.g. `fluid[0].upper`), its value, what is accepted and the fix.
 
+use sph_core::model::DensityMethod;
+
 use super::analytic_flow::AnalyticField;
 use super::length::Length;
 use super::scene_file::{
@@ -252,6 +254,21 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
                 "true",
                 "true only with a body force (the hydrostatic part it removes is ρ0 g·x)",
                 "set physics.body_force (gravity), or drop `hydrostatic` for plain δ-SPH",
+            ));
+        }
+    }
+    if let Some(floor) = scheme.density_floor {
+        positive(
+            "scheme.density_floor",
+            floor,
+            "the floor in kg/m^D: the reference density for a free surface",
+        )?;
+        if scheme.density_method != DensityMethod::Continuity {
+            return Err(UsageError::new(
+                "scheme.density_floor",
+                floor,
+                "a floor on an integrated density (density_method = \"continuity\")",
+                "drop the floor: a summation density is a kernel sum, not integrated",
             ));
         }
     }

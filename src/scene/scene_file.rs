@@ -229,6 +229,11 @@ pub struct SchemeSpec {
     /// 1997): keeps pressures positive against the tensile instability where the flow's own
     /// pressure is negative (a vortex core). Only without free surfaces; omit for none.
     pub background_pressure: Option<f64>,
+    /// A floor on the fluid's density, kg/m^D, applied after every density update: ρ0 for a
+    /// free surface with the clipped Tait equation (the free-surface density of SPHinXsys,
+    /// ρ = max(Σ mⱼ Wᵢⱼ, ρ0)), so that a particle thrown into a thin sheet does not keep its
+    /// missing neighbours as a density deficit. Continuity density only; omit for none.
+    pub density_floor: Option<f64>,
     /// Particle shifting after every step (Skillen et al. 2013): particles move down the
     /// gradient of their kernel-sum concentration, by A h |v| dt (omit for none).
     #[serde(default)]
