@@ -53,7 +53,8 @@ impl Override {
     }
 }
 
-/// Every dotted leaf key of `value` (objects only; arrays and scalars are leaves).
+/// Every dotted leaf key of `value`: arrays and scalars are leaves, and an array of tables
+/// is a leaf with its elements' keys below it (`fluid` and `fluid[0].velocity`).
 pub fn leaf_keys(value: &Value, prefix: &str, out: &mut Vec<String>) {
     match value {
         Value::Object(map) => {
@@ -63,15 +64,31 @@ pub fn leaf_keys(value: &Value, prefix: &str, out: &mut Vec<String>) {
                 } else {
                     format!("{prefix}.{key}")
                 };
-                if child.is_object() {
-                    leaf_keys(child, &path, out);
-                } else {
-                    out.push(path);
+                match child {
+                    Value::Object(_) => leaf_keys(child, &path, out),
+                    Value::Array(items) => {
+                        out.push(path.clone());
+                        for (index, item) in items.iter().enumerate() {
+                            if item.is_object() {
+                                leaf_keys(item, &format!("{path}[{index}]"), out);
+                            }
+                        }
+                    }
+                    _ => out.push(path),
                 }
             }
         }
         _ => out.push(prefix.to_string()),
     }
+}
+
+/// A path segment as a key and, for `name[index]`, the element's index.
+fn segment_parts(segment: &str) -> (&str, Option<usize>) {
+    segment
+        .strip_suffix(']')
+        .and_then(|rest| rest.split_once('['))
+        .and_then(|(name, index)| Some((name, Some(index.parse().ok()?))))
+        .unwrap_or((segment, None))
 }
 
 /// Applies the overrides whose key is `prefix.<path>` to `target`; the rest are left for
@@ -234,9 +251,20 @@ fn set_path(table: &mut toml::Table, path: &str, value: toml::Value) {
     let mut node = table;
     if let Some(head) = head {
         for segment in head.split('.') {
+            let (key, index) = segment_parts(segment);
             let entry = node
-                .entry(segment.to_string())
+                .entry(key.to_string())
                 .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            // An element of an array of tables (the accepted keys name only those that
+            // exist).
+            let element = match (index, &*entry) {
+                (Some(index), toml::Value::Array(items)) if index < items.len() => Some(index),
+                _ => None,
+            };
+            let entry = match (element, entry) {
+                (Some(index), toml::Value::Array(items)) => &mut items[index],
+                (_, entry) => entry,
+            };
             if !entry.is_table() {
                 *entry = toml::Value::Table(toml::Table::new());
             }
@@ -245,6 +273,13 @@ fn set_path(table: &mut toml::Table, path: &str, value: toml::Value) {
             };
             node = child;
         }
+    }
+    if let (key, Some(index)) = segment_parts(last)
+        && let Some(toml::Value::Array(items)) = node.get_mut(key)
+        && index < items.len()
+    {
+        items[index] = value;
+        return;
     }
     let value = match (node.get(last), &value) {
         (Some(toml::Value::Table(current)), toml::Value::Float(_) | toml::Value::Integer(_))
@@ -325,6 +360,63 @@ mod tests {
 
     fn set(text: &str) -> Override {
         Override::parse(text).expect("key=value")
+    }
+
+    #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+    struct Block {
+        name: String,
+        velocity: Vec<f64>,
+        extra: Option<f64>,
+    }
+
+    #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+    struct Blocks {
+        block: Vec<Block>,
+    }
+
+    #[test]
+    fn an_element_of_an_array_of_tables_is_overridden_by_its_index_and_only_one_that_exists() {
+        let block = |name: &str| Block {
+            name: name.into(),
+            velocity: vec![0.0, 0.0],
+            extra: None,
+        };
+        let blocks = Blocks {
+            block: vec![block("first"), block("second")],
+        };
+        let changed = apply_overrides(
+            &blocks,
+            "scene",
+            &[
+                set("scene.block[1].velocity=[1.0, 2.0]"),
+                set("scene.block[0].extra=3.0"),
+            ],
+        )
+        .expect("both elements exist");
+        assert_eq!(changed.block[0].velocity, vec![0.0, 0.0]);
+        assert_eq!(changed.block[0].extra, Some(3.0));
+        assert_eq!(changed.block[1].velocity, vec![1.0, 2.0]);
+        assert_eq!(changed.block[1].name, "second");
+        let whole = apply_overrides(
+            &blocks,
+            "scene",
+            &[set(
+                "scene.block[0]={ name = \"only\", velocity = [5.0, 6.0] }",
+            )],
+        )
+        .expect("a whole element");
+        assert_eq!(whole.block[0].name, "only");
+        assert_eq!(whole.block.len(), 2);
+        let error = apply_overrides(
+            &blocks,
+            "scene",
+            &[set("scene.block[2].velocity=[1.0, 2.0]")],
+        )
+        .expect_err("no third block");
+        assert!(
+            error.to_string().contains("scene.block[2].velocity"),
+            "{error}"
+        );
     }
 
     #[test]
