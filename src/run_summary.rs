@@ -1,7 +1,7 @@
 //! `RunSummary`: what `summary.json` holds for one run — enough to rebuild every table of a
 //! study from the run folders alone (`sph report --collect`).
 
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize};
 use sph_cases::{CaseRun, Outcome, Scheme};
 use sph_core::StepError;
 use sph_core::time_step::TimeStepLimit;
@@ -84,12 +84,16 @@ pub struct CheckSummary {
     /// Time, s.
     pub time: f64,
     /// Relative L2 error ‖e‖₂/‖ref‖₂.
+    #[serde(deserialize_with = "null_as_nan")]
     pub relative_l2: f64,
     /// Relative L∞ error.
+    #[serde(deserialize_with = "null_as_nan")]
     pub relative_linf: f64,
     /// RMS error (absolute).
+    #[serde(deserialize_with = "null_as_nan")]
     pub l2: f64,
     /// Largest absolute error.
+    #[serde(deserialize_with = "null_as_nan")]
     pub linf: f64,
     /// The scene's bound on one of these norms, when it sets one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -149,8 +153,10 @@ pub struct RunSummary {
     /// Mean neighbours per fluid particle.
     pub neighbours_per_particle: f64,
     /// Reynolds number.
+    #[serde(deserialize_with = "null_as_nan")]
     pub reynolds: f64,
     /// Mach number.
+    #[serde(deserialize_with = "null_as_nan")]
     pub mach: f64,
     /// Froude number, when gravity acts.
     pub froude: Option<f64>,
@@ -175,6 +181,7 @@ pub struct RunSummary {
     /// Each check's errors.
     pub checks: Vec<CheckSummary>,
     /// Named scalar results (e.g. `discharge_coefficient`).
+    #[serde(deserialize_with = "scalars_null_as_nan")]
     pub scalars: Vec<(String, f64)>,
     /// A command that reproduces the run.
     pub command: String,
@@ -304,4 +311,22 @@ impl RunSummary {
             None => "RMS residual of the Torricelli fit / initial head".to_string(),
         }
     }
+}
+
+/// JSON has no NaN: serde_json writes one as `null` (a Reynolds number of a flow with no
+/// viscosity, an error against a reference that is zero); read back, `null` is NaN again, so
+/// a run folder with such a value resumes and reports like any other.
+fn null_as_nan<'de, D: Deserializer<'de>>(deserializer: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(deserializer)?.unwrap_or(f64::NAN))
+}
+
+/// [`null_as_nan`] for each value of the named scalars.
+fn scalars_null_as_nan<'de, D: Deserializer<'de>>(
+    deserializer: D,
+) -> Result<Vec<(String, f64)>, D::Error> {
+    let scalars = Vec::<(String, Option<f64>)>::deserialize(deserializer)?;
+    Ok(scalars
+        .into_iter()
+        .map(|(name, value)| (name, value.unwrap_or(f64::NAN)))
+        .collect())
 }

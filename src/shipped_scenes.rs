@@ -29,10 +29,14 @@ pub const SCENES: &[ShippedFile] = shipped![
     "lid-driven-cavity.toml",
     "still-water.toml",
     "taylor-green.toml",
+    "dam-break.toml",
 ];
 
 /// The data files the scenes' references read.
-pub const DATA: &[ShippedFile] = shipped!["data/ghia-1982-re100-u-vertical-centreline.csv"];
+pub const DATA: &[ShippedFile] = shipped![
+    "data/ghia-1982-re100-u-vertical-centreline.csv",
+    "data/dam-break-surge-front.csv",
+];
 
 /// The name a shipped scene is run by: its file name without `.toml`.
 pub fn name(file: &ShippedFile) -> &'static str {

@@ -22,20 +22,7 @@ fn run(out: &Path, extra: &[&str]) -> Output {
 /// The scene's run folder, with a snapshot at t = 2 L/U (run once for every test).
 fn scene_run() -> &'static Path {
     static FOLDER: OnceLock<tempfile::TempDir> = OnceLock::new();
-    FOLDER
-        .get_or_init(|| {
-            let folder = tempfile::tempdir().expect("temp dir");
-            let output = run(&folder.path().join("run"), &["--snapshots", "2"]);
-            assert!(
-                output.status.success(),
-                "{}",
-                String::from_utf8_lossy(&output.stderr)
-            );
-            folder
-        })
-        .path()
-        .join("run")
-        .leak()
+    common::run_once(&FOLDER, "scenes/taylor-green.toml", &["--snapshots", "2"])
 }
 
 fn summary() -> serde_json::Value {

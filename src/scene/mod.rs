@@ -57,6 +57,8 @@ pub struct SceneRun {
     pub scheme: Scheme,
     /// The profile's tabulated reference, read from its file.
     pub reference_table: Option<reference_table::ReferenceTable>,
+    /// The data sets of `output.front`, read, in order.
+    pub front_tables: Vec<reference_table::ReferenceTable>,
 }
 
 /// What to do with a built scene.
@@ -155,11 +157,31 @@ impl SceneRun {
                 &reference_table::TableSource::of(spec, path, shipped_scene(spec).is_some()),
                 (coordinate, *coordinate_scale),
                 (value, *value_scale),
+                None,
             )?),
             _ => None,
         };
+        let mut front_tables = Vec::new();
+        for (index, data) in scene
+            .output
+            .front
+            .iter()
+            .flat_map(|front| front.data.iter())
+            .enumerate()
+        {
+            front_tables.push(reference_table::ReferenceTable::read(
+                &format!("output.front.data[{index}]"),
+                &reference_table::TableSource::of(spec, &data.path, shipped_scene(spec).is_some()),
+                (&data.time, data.time_scale),
+                (&data.value, data.value_scale),
+                data.select
+                    .as_ref()
+                    .map(|select| (select.column.as_str(), select.value.as_str())),
+            )?);
+        }
         let run = Self {
             spec: spec.clone(),
+            front_tables,
             text,
             scene,
             resolution,

@@ -16,7 +16,8 @@ use super::analytic_flow::AnalyticField;
 use super::length::{Length, LengthScale};
 use super::reference_table::ReferenceTable;
 use super::scene_file::{
-    BoundSpec, DrainageOutput, ErrorNorm, FieldOutput, ProfileOutput, ReferenceSpec, SceneFile,
+    BoundSpec, DrainageOutput, ErrorNorm, FieldOutput, FrontOutput, ProfileOutput, ReferenceSpec,
+    SceneFile,
 };
 use crate::run_summary::{CheckSummary, GateResult};
 
@@ -450,5 +451,90 @@ impl DrainageObserver {
             .count();
         scalars.push(("penetrated_particles".into(), penetrated as f64));
         scalars.push(("remaining_in_tank".into(), self.in_tank(particles) as f64));
+    }
+}
+
+/// Records a surge front at every multiple of its interval and compares it with its data sets
+/// at the end (from the rows it wrote, so a resumed run compares the same samples).
+pub struct FrontObserver {
+    spec: FrontOutput,
+    tables: Vec<ReferenceTable>,
+    spacing: f64,
+    /// Sample times, s.
+    pub times: Vec<f64>,
+}
+
+impl FrontObserver {
+    /// The observer of `spec` with its data sets' `tables` (in order), up to `end_time`.
+    pub fn new(spec: &FrontOutput, tables: &[ReferenceTable], spacing: f64, end_time: f64) -> Self {
+        Self {
+            spec: spec.clone(),
+            tables: tables.to_vec(),
+            spacing,
+            times: Self::sample_times(spec, end_time),
+        }
+    }
+
+    /// The sample times of `spec` up to `end_time`: every multiple of its interval.
+    pub fn sample_times(spec: &FrontOutput, end_time: f64) -> Vec<f64> {
+        let samples = (end_time / spec.every * (1.0 + 1e-12)).floor() as usize;
+        (1..=samples).map(|k| k as f64 * spec.every).collect()
+    }
+
+    /// Whether `time` is a sample time.
+    pub fn samples_at(&self, time: f64) -> bool {
+        self.times.contains(&time)
+    }
+
+    /// The front at `time` as a `front` row.
+    pub fn record(&self, particles: &Particles<2>, time: f64, rows: &mut Vec<ProfileRow>) {
+        rows.push(ProfileRow {
+            observable: "front".into(),
+            time,
+            coordinate: None,
+            value: self.spec.definition.front(particles, self.spacing),
+            reference: None,
+        });
+    }
+
+    /// Per data set, at `time` (the run's end): the check `front:<name>` over the data points
+    /// inside the sampled times and up to `up_to`, and the scalars.
+    pub fn finish(
+        &self,
+        time: f64,
+        rows: &[ProfileRow],
+        checks: &mut Vec<CheckSummary>,
+        scalars: &mut Vec<(String, f64)>,
+    ) {
+        let (mut times, mut fronts) = (Vec::new(), Vec::new());
+        for row in rows.iter().filter(|row| row.observable == "front") {
+            times.push(row.time);
+            fronts.push(row.value);
+        }
+        for (data, table) in self.spec.data.iter().zip(&self.tables) {
+            let (pairs, _) = table.compare(&times, &fronts);
+            let pairs: Vec<(f64, f64)> = pairs
+                .into_iter()
+                .filter(|&(_, reference)| data.up_to.is_none_or(|limit| reference <= limit))
+                .collect();
+            let worst = pairs
+                .iter()
+                .map(|&(value, reference)| value / reference - 1.0)
+                .fold(0.0_f64, |worst, relative| {
+                    if relative.abs() > worst.abs() {
+                        relative
+                    } else {
+                        worst
+                    }
+                });
+            let prefix = format!("front.{}", data.name);
+            scalars.push((format!("{prefix}.worst_relative_error"), worst));
+            scalars.push((format!("{prefix}.points_compared"), pairs.len() as f64));
+            let (values, references): (Vec<f64>, Vec<f64>) = pairs.into_iter().unzip();
+            if let Ok(norms) = ErrorNorms::compute(&values, &references) {
+                let name = format!("front:{}", data.name);
+                checks.push(check_summary(&name, time, &norms, data.bound.as_ref()));
+            }
+        }
     }
 }

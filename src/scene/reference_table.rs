@@ -61,12 +61,14 @@ impl TableSource {
 
 impl ReferenceTable {
     /// Reads `file` (header row, `#` comment lines), taking the columns `coordinate` and
-    /// `value`, each multiplied by its scale. `key` names the scene's entry in messages.
+    /// `value`, each multiplied by its scale, of the rows whose column `select.0` holds
+    /// `select.1` (all rows without a selection). `key` names the scene's entry in messages.
     pub fn read(
         key: &str,
         source: &TableSource,
         (coordinate, coordinate_scale): (&str, f64),
         (value, value_scale): (&str, f64),
+        select: Option<(&str, &str)>,
     ) -> Result<Self, UsageError> {
         let shown = source.shown();
         let unreadable = |error: String| {
@@ -114,6 +116,10 @@ impl ReferenceTable {
         };
         let (coordinate_column, value_column) =
             (column("coordinate", coordinate)?, column("value", value)?);
+        let selection = match select {
+            Some((name, wanted)) => Some((column("select.column", name)?, wanted)),
+            None => None,
+        };
         let mut points = Vec::new();
         for (row, record) in reader.records().enumerate() {
             let line = row + 2;
@@ -125,6 +131,11 @@ impl ReferenceTable {
                     format!("fix row {line} ({error})"),
                 )
             })?;
+            if let Some((column, wanted)) = selection
+                && record.get(column) != Some(wanted)
+            {
+                continue;
+            }
             let number = |column: usize, name: &str| {
                 let text = record.get(column).unwrap_or("");
                 text.parse::<f64>()
@@ -147,7 +158,13 @@ impl ReferenceTable {
         if points.len() < 2 {
             return Err(UsageError::new(
                 format!("{key}.path"),
-                format!("{shown}: {} row(s)", points.len()),
+                format!(
+                    "{shown}: {} row(s){}",
+                    points.len(),
+                    select.map_or(String::new(), |(name, wanted)| format!(
+                        " with {name} = {wanted}"
+                    ))
+                ),
                 "at least two points",
                 "add the reference's points",
             ));
@@ -227,17 +244,38 @@ mod tests {
         std::fs::write(&file, "# a comment\ny, u\n1.0, 1.0\n0.5, -0.2\n0.0, 0.0\n")
             .expect("written");
         let source = TableSource::File(file);
-        let table = ReferenceTable::read("reference", &source, ("y", 2.0), ("u", 3.0))
+        let table = ReferenceTable::read("reference", &source, ("y", 2.0), ("u", 3.0), None)
             .expect("a good table");
         assert_eq!(table.coordinates, vec![0.0, 1.0, 2.0]);
         assert_eq!(table.values, vec![0.0, -0.6000000000000001, 3.0]);
-        let error = ReferenceTable::read("reference", &source, ("y", 1.0), ("v", 1.0))
+        let error = ReferenceTable::read("reference", &source, ("y", 1.0), ("v", 1.0), None)
             .expect_err("no column v");
         let message = error.to_string();
         assert!(
             message.contains("reference.value") && message.contains("y, u"),
             "{message}"
         );
+    }
+
+    #[test]
+    fn a_selection_reads_only_its_rows_and_a_selection_with_no_rows_is_refused() {
+        let folder = tempfile::tempdir().expect("temporary folder");
+        let file = folder.path().join("data.csv");
+        std::fs::write(
+            &file,
+            "set,t,z\na,0.0,1.0\nb,0.0,5.0\na,1.0,2.0\nb,2.0,6.0\n",
+        )
+        .expect("written");
+        let source = TableSource::File(file);
+        let table =
+            ReferenceTable::read("data", &source, ("t", 1.0), ("z", 1.0), Some(("set", "b")))
+                .expect("rows of b");
+        assert_eq!(table.coordinates, vec![0.0, 2.0]);
+        assert_eq!(table.values, vec![5.0, 6.0]);
+        let error =
+            ReferenceTable::read("data", &source, ("t", 1.0), ("z", 1.0), Some(("set", "c")))
+                .expect_err("no rows of c");
+        assert!(error.to_string().contains("with set = c"), "{error}");
     }
 
     #[test]

@@ -449,6 +449,56 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
             ));
         }
     }
+    if let Some(front) = &scene.output.front {
+        if dimension != 2 {
+            return Err(UsageError::new(
+                "output.front",
+                format!("in a {dimension}D scene"),
+                "a front in 2D (along x, over the floor y = 0)",
+                "remove output.front, or set dimension = 2",
+            ));
+        }
+        positive(
+            "output.front.every",
+            front.every,
+            "the interval between samples in s, e.g. end_time / 100",
+        )?;
+        if front.every * 3.0 > scene.end_time * (1.0 + 1e-12) || front.every * 1e6 < scene.end_time
+        {
+            return Err(UsageError::new(
+                "output.front.every",
+                front.every,
+                format!(
+                    "an interval giving 3 to 1e6 samples before end_time = {} s",
+                    scene.end_time
+                ),
+                "e.g. every = end_time / 100",
+            ));
+        }
+        for (index, data) in front.data.iter().enumerate() {
+            let key = format!("output.front.data[{index}]");
+            for (field, scale) in [
+                ("time_scale", data.time_scale),
+                ("value_scale", data.value_scale),
+            ] {
+                if !(scale.is_finite() && scale != 0.0) {
+                    return Err(UsageError::new(
+                        format!("{key}.{field}"),
+                        scale,
+                        "a finite, non-zero factor",
+                        "e.g. the time or length unit of nondimensional data",
+                    ));
+                }
+            }
+            if let Some(limit) = data.up_to {
+                positive(&format!("{key}.up_to"), limit, "a position in m")?;
+            }
+            if let Some(bound) = &data.bound {
+                // The check is made once, at the end of the run.
+                check_bound(&format!("{key}.bound"), bound, &[])?;
+            }
+        }
+    }
     times("output.snapshots", &scene.output.snapshots, scene.end_time)?;
     if let Some(series) = &scene.output.series {
         positive(

@@ -3,6 +3,7 @@
 //! time and step itself, which lets a checkpoint restore them; it records the outputs at
 //! their times, writes snapshots and checkpoints, shows progress and stops cleanly on Ctrl-C.
 
+use std::any::Any;
 use std::collections::HashMap;
 use std::path::Path;
 use std::time::Instant;
@@ -18,7 +19,7 @@ use sph_core::time_step::{TimeStepControl, TimeStepLimit};
 use sph_core::{Particles, Vector};
 
 use super::length::LengthScale;
-use super::observation::{DrainageObserver, FieldObserver, ProfileObserver};
+use super::observation::{DrainageObserver, FieldObserver, FrontObserver, ProfileObserver};
 use super::scene_build::BuiltScene;
 use super::time_series::{SeriesRecorder, limit_name};
 use super::{RunControls, SceneRun};
@@ -143,6 +144,11 @@ pub fn drive<const D: usize>(
         scene.output.field.as_ref().map(|spec| {
             FieldObserver::new(spec, scene, fluid_kinetic_energy(simulation.particles()))
         });
+    let front = scene
+        .output
+        .front
+        .as_ref()
+        .map(|spec| FrontObserver::new(spec, &run.front_tables, run.spacing, scene.end_time));
     // What the scene does after every step, outside the solver.
     let mut after_step = scene
         .scheme
@@ -176,6 +182,9 @@ pub fn drive<const D: usize>(
     }
     if let Some(spec) = &scene.output.field {
         stops.extend(spec.times.iter().copied());
+    }
+    if let Some(observer) = &front {
+        stops.extend(observer.times.iter().copied());
     }
     stops.extend(snapshot_times.iter().copied());
     stops.sort_by(f64::total_cmp);
@@ -479,6 +488,14 @@ pub fn drive<const D: usize>(
         {
             observer.record(simulation.particles());
         }
+        // A front is 2D (the scene's check): the particles are of the second dimension.
+        if let Some(observer) = &front
+            && observer.samples_at(stop)
+            && let Some(particles) =
+                (simulation.particles() as &dyn Any).downcast_ref::<Particles<2>>()
+        {
+            observer.record(particles, stop, &mut profile_rows);
+        }
         if let Some(observer) = &field
             && observer.samples_at(stop)
         {
@@ -513,6 +530,9 @@ pub fn drive<const D: usize>(
             &mut profile_rows,
             &mut scalars,
         );
+    }
+    if let Some(observer) = &front {
+        observer.finish(time, &profile_rows, &mut checks, &mut scalars);
     }
     if field.is_some() {
         // Clumping, the failure a vortex shows first (a lattice has Δx).
@@ -605,6 +625,9 @@ fn profile_times(scene: &super::scene_file::SceneFile) -> Vec<f64> {
         .unwrap_or_default();
     if let Some(field) = &output.field {
         times.extend(field.times.iter().copied());
+    }
+    if let Some(front) = &output.front {
+        times.extend(FrontObserver::sample_times(front, scene.end_time));
     }
     times.sort_by(f64::total_cmp);
     times.dedup();

@@ -10,6 +10,7 @@ use sph_core::kernel::KernelChoice;
 use sph_core::model::DensityMethod;
 
 use super::length::Length;
+pub use sph_cases::hard::dam_break::FrontDefinition;
 
 /// A whole scene file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -402,6 +403,67 @@ pub struct OutputSpec {
     /// against the flow's.
     #[serde(default)]
     pub field: Option<FieldOutput>,
+    /// A surge front's position over time against tabulated experiments (2D).
+    #[serde(default)]
+    pub front: Option<FrontOutput>,
+}
+
+/// The front of the fluid moving along x over the floor (y = 0), sampled at every multiple of
+/// `every` (rows `front` in profiles.csv), compared at the end with each data set at its
+/// points (the simulated front interpolated linearly between samples): a check
+/// `front:<name>` and the scalars `front.<name>.worst_relative_error` (the largest
+/// |Z/Z_data − 1|, signed) and `front.<name>.points_compared`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrontOutput {
+    /// The interval between samples, s (each ends a step: the steps are shortened to it).
+    pub every: f64,
+    /// How the front is read: `floor-tongue` (the leading edge of the fluid on the floor,
+    /// centres below 2 dx, no gap wider than 2 dx) or `rightmost-particle`; plus dx/2.
+    pub definition: FrontDefinition,
+    /// The data sets.
+    #[serde(default)]
+    pub data: Vec<FrontData>,
+}
+
+/// One data set of a front: a CSV file's time and position columns (of the rows a selection
+/// picks), scaled to s and m.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrontData {
+    /// The name of the check.
+    pub name: String,
+    /// The CSV file, relative to the scene file.
+    pub path: String,
+    /// The column of times.
+    pub time: String,
+    /// The column of positions.
+    pub value: String,
+    /// Multiplies the times (a time unit for nondimensional data), s.
+    #[serde(default = "default_scale")]
+    pub time_scale: f64,
+    /// Multiplies the positions (a length unit), m.
+    #[serde(default = "default_scale")]
+    pub value_scale: f64,
+    /// Only the rows whose column `column` holds `value` (a file of several data sets).
+    pub select: Option<SelectSpec>,
+    /// Points whose position is beyond this are not compared (the front at the far wall), m.
+    pub up_to: Option<f64>,
+    /// Where the data come from (a citation).
+    #[serde(default)]
+    pub source: String,
+    /// The largest error that passes (a gate on the end-of-run check).
+    pub bound: Option<BoundSpec>,
+}
+
+/// Rows of a CSV file by the value of one column.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SelectSpec {
+    /// The column.
+    pub column: String,
+    /// The value the rows hold there.
+    pub value: String,
 }
 
 /// The velocity field against an analytic flow at given times: a check `velocity` (every

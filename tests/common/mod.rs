@@ -36,6 +36,26 @@ pub fn run_scene(scene: &str, out: &Path, extra: &[&str]) -> Output {
         .expect("sph runs")
 }
 
+/// The run folder of `sph run <scene> <extra>`, made once in `cell` for every test of a binary
+/// (the run must succeed).
+pub fn run_once(
+    cell: &'static OnceLock<tempfile::TempDir>,
+    scene: &str,
+    extra: &[&str],
+) -> &'static Path {
+    let folder = cell.get_or_init(|| {
+        let folder = tempfile::tempdir().expect("temp dir");
+        let output = run_scene(scene, &folder.path().join("run"), extra);
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        folder
+    });
+    folder.path().join("run").leak()
+}
+
 /// A run folder's `summary.json`.
 pub fn read_summary(out: &Path) -> serde_json::Value {
     let text = std::fs::read_to_string(out.join("summary.json")).expect("summary.json");

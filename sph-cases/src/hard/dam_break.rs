@@ -2,7 +2,7 @@
 //! against the experiments of Martin & Moyce (1952) and Koshizuka & Oka (1996), in their
 //! variables Z/a against T = t √(2g/a) (= n t √(g/a) with n² = 2).
 //!
-//! The data ship in `sph-cases/data/dam_break_surge_front.csv` with their sources. The front is
+//! The data ship in `scenes/data/dam-break-surge-front.csv` with their sources. The front is
 //! read as the experiments read it, the leading edge of the water tongue on the floor
 //! ([`FrontDefinition::FloorTongue`]); points are compared while the experimental front is
 //! short of the far wall (Z < tank length − 0.2 a), i.e. up to T ≈ 3.
@@ -99,7 +99,7 @@ use crate::term_sets::FlowTermChoice;
 use crate::term_sets::FlowTerms;
 
 /// The experimental surge-front data (CSV with its sources in the header comments).
-pub const SURGE_FRONT_DATA: &str = include_str!("../../data/dam_break_surge_front.csv");
+pub const SURGE_FRONT_DATA: &str = include_str!("../../../scenes/data/dam-break-surge-front.csv");
 
 /// One experimental point.
 #[derive(Debug, Clone, PartialEq)]

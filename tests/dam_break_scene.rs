@@ -1,0 +1,201 @@
+//! The dam-break scene (`scenes/dam-break.toml`): the column collapses to T = 6 with no particle
+//! through a wall, and its surge front leads the experiments of Martin & Moyce (1952) and
+//! Koshizuka & Oka (1996) as the built-in dam-break case's does — by less than 20 % — the worst
+//! error recomputed here from the front rows and the data file, independently of the tool.
+
+mod common;
+
+use std::path::Path;
+use std::sync::OnceLock;
+
+use sph_cases::Scheme;
+use sph_cases::hard::DamBreak;
+
+const COLUMN: f64 = 0.146;
+const TIME_UNIT: f64 = 0.08626347048704283;
+const DATASETS: [&str; 3] = [
+    "martin-moyce-1.125in",
+    "martin-moyce-2.25in",
+    "koshizuka-oka-1996",
+];
+
+fn scene_run() -> &'static Path {
+    static FOLDER: OnceLock<tempfile::TempDir> = OnceLock::new();
+    common::run_once(&FOLDER, "scenes/dam-break.toml", &[])
+}
+
+fn scalar(name: &str) -> f64 {
+    common::read_summary(scene_run())["scalars"]
+        .as_array()
+        .expect("scalars")
+        .iter()
+        .find(|pair| pair[0] == name)
+        .and_then(|pair| pair[1].as_f64())
+        .unwrap_or_else(|| panic!("no scalar {name}"))
+}
+
+/// (T, Z/a) of one experiment, from the shipped file.
+fn data(dataset: &str) -> Vec<(f64, f64)> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/data/dam-break-surge-front.csv");
+    std::fs::read_to_string(path)
+        .expect("data")
+        .lines()
+        .filter(|line| line.starts_with(dataset))
+        .map(|line| {
+            let fields: Vec<f64> = line
+                .split(',')
+                .skip(1)
+                .map(|f| f.parse().unwrap())
+                .collect();
+            (fields[0], fields[1])
+        })
+        .collect()
+}
+
+/// The scene's front rows as (T, Z/a).
+fn front() -> Vec<(f64, f64)> {
+    let text = std::fs::read_to_string(scene_run().join("profiles.csv")).expect("profiles");
+    let header: Vec<&str> = text.lines().next().expect("header").split(',').collect();
+    let column = |name: &str| header.iter().position(|&h| h == name).expect(name);
+    let (observable, time, value) = (column("observable"), column("time"), column("value"));
+    text.lines()
+        .skip(1)
+        .map(|line| line.split(',').collect::<Vec<_>>())
+        .filter(|fields| fields[observable] == "front")
+        .map(|fields| {
+            let t: f64 = fields[time].parse().unwrap();
+            let z: f64 = fields[value].parse().unwrap();
+            (t / TIME_UNIT, z / COLUMN)
+        })
+        .collect()
+}
+
+/// The largest |Z/Z_data − 1| (signed) over the data points inside the sampled times and
+/// short of the far wall (Z/a ≤ 3.8), and how many points that is.
+fn worst_error(dataset: &str) -> (f64, usize) {
+    let front = front();
+    let (first, last) = (front[0].0, front[front.len() - 1].0);
+    let mut worst: f64 = 0.0;
+    let mut points = 0;
+    for (time, expected) in data(dataset) {
+        if !(first..=last).contains(&time) || expected > 3.8 * (1.0 + 1e-12) {
+            continue;
+        }
+        let k = front.partition_point(|&(t, _)| t < time).max(1);
+        let ((t0, z0), (t1, z1)) = (front[k - 1], front[k]);
+        let z = z0 + (time - t0) / (t1 - t0) * (z1 - z0);
+        let relative = z / expected - 1.0;
+        if relative.abs() > worst.abs() {
+            worst = relative;
+        }
+        points += 1;
+    }
+    (worst, points)
+}
+
+#[test]
+fn the_column_collapses_to_six_time_units_with_no_particle_through_a_wall() {
+    let summary = common::read_summary(scene_run());
+    // The scene's containment check fails the run for a particle through a wall.
+    assert_eq!(summary["outcome"]["status"], "completed");
+    let reached = summary["simulated_time"].as_f64().expect("time") / TIME_UNIT;
+    assert!(reached >= 6.0, "reached T = {reached}");
+}
+
+#[test]
+fn the_surge_front_leads_every_experiment_by_less_than_twenty_percent() {
+    for dataset in DATASETS {
+        let (worst, points) = worst_error(dataset);
+        eprintln!(
+            "{dataset}: worst {:+.2} % over {points} points",
+            100.0 * worst
+        );
+        assert!(points >= 4, "{dataset}: {points} points");
+        // Measured +17.5 / +15.5 / +15.8 %, as the built-in case (see its module).
+        assert!(
+            (0.0..0.2).contains(&worst),
+            "{dataset}: {:+.1} %",
+            100.0 * worst
+        );
+        let tool = scalar(&format!("front.{dataset}.worst_relative_error"));
+        assert!(
+            (tool - worst).abs() <= 1e-9,
+            "{dataset}: the tool says {tool}, recomputed {worst}"
+        );
+        assert_eq!(
+            scalar(&format!("front.{dataset}.points_compared")),
+            points as f64
+        );
+    }
+}
+
+#[test]
+fn the_scene_and_the_built_in_case_find_the_same_lead_within_half_a_point() {
+    // The scene gives each particle of the hydrostatic column the mass ρ0 dx², the built-in
+    // case ρ dx² (and its walls their hydrostatic density): the same physics to within the
+    // start's compression (measured 0.04 points apart for every experiment).
+    let built_in = DamBreak::default()
+        .run(20, &Scheme::adami())
+        .expect("valid set-up");
+    for dataset in DATASETS {
+        let case = built_in
+            .scalar(&format!("{dataset}.worst_relative_error"))
+            .expect("built-in scalar");
+        let scene = scalar(&format!("front.{dataset}.worst_relative_error"));
+        assert!(
+            (scene - case).abs() <= 0.005,
+            "{dataset}: scene {scene:+.4}, case {case:+.4}"
+        );
+    }
+}
+
+#[test]
+fn a_front_with_too_few_samples_or_a_missing_column_is_refused_by_name() {
+    let folder = tempfile::tempdir().expect("temp dir");
+    for (set, key) in [
+        ("output.front.every=1.0", "output.front.every"),
+        (
+            "output.front.data[1].select={ column = \"set\", value = \"x\" }",
+            "output.front.data[1].select.column",
+        ),
+        (
+            "output.front.data[2].select={ column = \"dataset\", value = \"x\" }",
+            "output.front.data[2].path",
+        ),
+    ] {
+        let output = common::run_scene(
+            "scenes/dam-break.toml",
+            &folder.path().join("r"),
+            &["--set", set],
+        );
+        assert_eq!(output.status.code(), Some(2), "{set}");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(stderr.contains(key), "{set}: {stderr}");
+    }
+}
+
+#[test]
+fn a_dam_break_stopped_and_resumed_ends_in_the_bits_of_an_uninterrupted_run() {
+    // Its summary holds NaN (no viscosity: no Reynolds number), written as JSON null: the
+    // stopped run's folder must still read back.
+    let (whole, cut) = (scene_run(), tempfile::tempdir().expect("temp dir"));
+    let cut = cut.path().join("cut");
+    let stopped = common::run_scene("scenes/dam-break.toml", &cut, &["--stop-after", "0.25"]);
+    assert_eq!(stopped.status.code(), Some(130), "stopped by --stop-after");
+    let resumed = common::sph_in(
+        Path::new(env!("CARGO_MANIFEST_DIR")),
+        &["resume", "--quiet", cut.to_str().expect("path")],
+    );
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    for file in ["profiles.csv", "timeseries.csv"] {
+        let read = |folder: &Path| std::fs::read_to_string(folder.join(file)).expect(file);
+        assert_eq!(read(whole), read(&cut), "{file}");
+    }
+    let (a, b) = (common::read_summary(whole), common::read_summary(&cut));
+    assert_eq!(a["scalars"], b["scalars"]);
+    assert_eq!(a["checks"], b["checks"]);
+}
