@@ -83,7 +83,7 @@ pub fn leaf_keys(value: &Value, prefix: &str, out: &mut Vec<String>) {
 }
 
 /// A path segment as a key and, for `name[index]`, the element's index.
-fn segment_parts(segment: &str) -> (&str, Option<usize>) {
+pub fn segment_parts(segment: &str) -> (&str, Option<usize>) {
     segment
         .strip_suffix(']')
         .and_then(|rest| rest.split_once('['))
@@ -351,6 +351,18 @@ pub fn check_finite(
         walk(value, key, shown, infinite_allowed)?;
     }
     Ok(())
+}
+
+/// The value at a dotted key of [`leaf_keys`] (`fluid[0].velocity`), if it is there.
+pub fn value_at<'a>(value: &'a Value, key: &str) -> Option<&'a Value> {
+    key.split('.').try_fold(value, |node, segment| {
+        let (name, index) = segment_parts(segment);
+        let child = node.get(name)?;
+        match index {
+            Some(index) => child.get(index),
+            None => Some(child),
+        }
+    })
 }
 
 #[cfg(test)]

@@ -150,9 +150,14 @@ fn the_scene_and_the_built_in_case_find_the_same_lead_within_half_a_point() {
 }
 
 #[test]
-fn a_front_with_too_few_samples_or_a_missing_column_is_refused_by_name() {
+fn a_sound_speed_below_the_fall_speed_a_sparse_front_or_a_missing_column_is_refused() {
     let folder = tempfile::tempdir().expect("temp dir");
     for (set, key) in [
+        // Mach ≥ 1 against the column's free-fall speed √(2 g 2a) = 2.39 m/s.
+        (
+            "physics.equation_of_state.sound_speed=2.0",
+            "physics.equation_of_state.sound_speed",
+        ),
         ("output.front.every=1.0", "output.front.every"),
         (
             "output.front.data[1].select={ column = \"set\", value = \"x\" }",

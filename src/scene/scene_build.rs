@@ -215,6 +215,8 @@ pub fn build_scene<const D: usize>(
     let eos = equation_of_state(scene);
     let mut particles = Particles::<D>::new();
     let mut block_of = Vec::new();
+    // The free-fall speed over the tallest hydrostatic block, √(2 g H): a column's collapse.
+    let mut fall_speed: f64 = 0.0;
     for (index, block) in scene.fluid.iter().enumerate() {
         let (block_lower, block_upper) =
             clamp((corner(&block.lower, scale), corner(&block.upper, scale)));
@@ -235,6 +237,10 @@ pub fn build_scene<const D: usize>(
             volume,
         ));
         let mass = density * volume;
+        if block.hydrostatic {
+            let height = block_upper[1] - block_lower[1];
+            fall_speed = fall_speed.max((2.0 * body_force[1].abs() * height).sqrt());
+        }
         if points.is_empty() {
             return Err(UsageError::new(
                 format!("fluid[{index}]"),
@@ -449,6 +455,7 @@ pub fn build_scene<const D: usize>(
     let (first_step, first_limit) = simulation.proposed_step();
     let summary = pre_run_summary(
         scene,
+        fall_speed,
         initial_fluid,
         wall_particles,
         neighbours,
@@ -456,7 +463,7 @@ pub fn build_scene<const D: usize>(
         first_limit,
     );
     let mut summary = summary;
-    check_mach(scene, &mut summary)?;
+    check_mach(scene, fall_speed, &mut summary)?;
     summary.remarks.extend(adjustments.iter().cloned());
     Ok(BuiltScene {
         simulation,
@@ -541,10 +548,11 @@ fn check_overlap<const D: usize>(
 }
 
 /// The flow speed a scene sets up: its reference's speed (a lid, a channel's peak, a
-/// drainage jet), its initial fluid velocities (an analytic flow's scale) and its wall velocities, whichever is largest.
-fn speed_scale(scene: &SceneFile) -> f64 {
+/// drainage jet), its initial fluid velocities (an analytic flow's scale), its wall velocities
+/// and `fall_speed` (a hydrostatic column's), whichever is largest.
+fn speed_scale(scene: &SceneFile, fall_speed: f64) -> f64 {
     let norm = |values: &[f64]| values.iter().map(|v| v * v).sum::<f64>().sqrt();
-    let mut speed: f64 = 0.0;
+    let mut speed: f64 = fall_speed;
     for block in &scene.fluid {
         speed = speed.max(norm(&block.velocity));
         if let Some(flow) = &block.initial {
@@ -583,9 +591,13 @@ fn speed_scale(scene: &SceneFile) -> f64 {
 
 /// Weakly compressible SPH holds the density within ≈ Ma² of ρ0: a Mach number of 1 or more
 /// is refused; above 0.3 (density variations ≈ 10 %) it is remarked on as a warning.
-fn check_mach(scene: &SceneFile, summary: &mut PreRunSummary) -> Result<(), UsageError> {
+fn check_mach(
+    scene: &SceneFile,
+    fall_speed: f64,
+    summary: &mut PreRunSummary,
+) -> Result<(), UsageError> {
     let sound_speed = scene.physics.equation_of_state.sound_speed;
-    let speed = speed_scale(scene);
+    let speed = speed_scale(scene, fall_speed);
     if speed <= 0.0 {
         return Ok(());
     }
@@ -668,6 +680,7 @@ fn check_wall_thickness(
 
 fn pre_run_summary(
     scene: &SceneFile,
+    fall_speed: f64,
     fluid_particles: usize,
     wall_particles: usize,
     neighbours: f64,
@@ -693,7 +706,7 @@ fn pre_run_summary(
                     ),
                     // Data: the scene's own speed (a lid's) across its length.
                     Some(ReferenceSpec::Table { .. }) | None => {
-                        (speed_scale(scene), scene.characteristic_length)
+                        (speed_scale(scene, fall_speed), scene.characteristic_length)
                     }
                 };
                 (
@@ -717,7 +730,7 @@ fn pre_run_summary(
             }
             // Otherwise the scene's own speed (an initial flow's, a wall's) across its length.
             _ => {
-                let (speed, length) = (speed_scale(scene), scene.characteristic_length);
+                let (speed, length) = (speed_scale(scene, fall_speed), scene.characteristic_length);
                 if speed > 0.0 {
                     (
                         speed * length / viscosity,

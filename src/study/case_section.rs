@@ -210,9 +210,13 @@ fn parameters_table(parameters: &serde_json::Value) -> Option<Table> {
     crate::overrides::leaf_keys(parameters, "", &mut keys);
     let mut table = Table::new("Parameters (SI units)", &["parameter", "value"]);
     for key in keys {
-        let value = key
-            .split('.')
-            .try_fold(parameters, |node, segment| node.get(segment));
+        let value = crate::overrides::value_at(parameters, &key);
+        // An array of tables is shown by its elements' rows (`fluid[0].lower`, …).
+        if let Some(serde_json::Value::Array(items)) = value
+            && items.iter().any(serde_json::Value::is_object)
+        {
+            continue;
+        }
         let cell = match value {
             Some(serde_json::Value::Number(number)) => {
                 number.as_f64().map_or(Cell::Missing, Cell::Float)
