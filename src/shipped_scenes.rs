@@ -30,6 +30,7 @@ pub const SCENES: &[ShippedFile] = shipped![
     "still-water.toml",
     "taylor-green.toml",
     "dam-break.toml",
+    "heat-conduction.toml",
 ];
 
 /// The data files the scenes' references read.

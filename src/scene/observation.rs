@@ -8,7 +8,7 @@ use sph_cases::ProfileRow;
 use sph_cases::hard::fluid_kinetic_energy;
 use sph_core::{ParticleKind, Particles};
 use sph_verify::ProfileReference;
-use sph_verify::analytic::{CouetteStartup, PoiseuilleStartup, Torricelli};
+use sph_verify::analytic::{CouetteStartup, PeriodicHotLayer, PoiseuilleStartup, Torricelli};
 use sph_verify::binning::bin_profile;
 use sph_verify::norms::ErrorNorms;
 
@@ -16,8 +16,8 @@ use super::analytic_flow::AnalyticField;
 use super::length::{Length, LengthScale};
 use super::reference_table::ReferenceTable;
 use super::scene_file::{
-    BoundSpec, DrainageOutput, ErrorNorm, FieldOutput, FrontOutput, ProfileOutput, ReferenceSpec,
-    SceneFile,
+    BoundSpec, DrainageOutput, ErrorNorm, FieldOutput, FrontOutput, ProfileOutput, ProfileQuantity,
+    ReferenceSpec, SceneFile,
 };
 use crate::run_summary::{CheckSummary, GateResult};
 
@@ -43,6 +43,21 @@ pub fn reference(spec: &ReferenceSpec) -> Option<Box<dyn ProfileReference + Send
             width,
             body_force,
             kinematic_viscosity,
+        }),
+        ReferenceSpec::PeriodicHotLayer {
+            length,
+            lower,
+            upper,
+            cold_temperature,
+            hot_temperature,
+            diffusivity,
+        } => Box::new(PeriodicHotLayer {
+            length,
+            lower,
+            upper,
+            cold_temperature,
+            hot_temperature,
+            diffusivity,
         }),
         ReferenceSpec::Table { .. } => return None,
     })
@@ -153,6 +168,7 @@ impl FieldObserver {
 /// Records a velocity profile at its times.
 pub struct ProfileObserver {
     spec: ProfileOutput,
+    heat_capacity: f64,
     reference: Option<Box<dyn ProfileReference + Send + Sync>>,
     table: Option<ReferenceTable>,
     bins: Option<(f64, f64, usize)>,
@@ -161,8 +177,13 @@ pub struct ProfileObserver {
 
 impl ProfileObserver {
     /// The observer of `spec` at `scale`; bins are Δx wide; `table` is the spec's tabulated
-    /// reference, read.
-    pub fn new(spec: &ProfileOutput, scale: LengthScale, table: Option<ReferenceTable>) -> Self {
+    /// reference, read; `heat_capacity` c_v turns energy into temperature.
+    pub fn new(
+        spec: &ProfileOutput,
+        scale: LengthScale,
+        table: Option<ReferenceTable>,
+        heat_capacity: f64,
+    ) -> Self {
         let bins = spec.bins.as_ref().map(|[lower, upper]: &[Length; 2]| {
             let (lower, upper) = (lower.at(scale), upper.at(scale));
             (
@@ -177,6 +198,7 @@ impl ProfileObserver {
         });
         Self {
             spec: spec.clone(),
+            heat_capacity,
             reference: spec.reference.as_ref().and_then(reference),
             table,
             bins,
@@ -220,7 +242,12 @@ impl ProfileObserver {
         checks: &mut Vec<CheckSummary>,
         remarks: &mut Vec<String>,
     ) {
-        let name = format!("velocity_{}", AXIS_NAMES[self.spec.component.min(2)]);
+        let name = match self.spec.quantity {
+            ProfileQuantity::Velocity => {
+                format!("velocity_{}", AXIS_NAMES[self.spec.component.min(2)])
+            }
+            ProfileQuantity::Temperature => "temperature".to_string(),
+        };
         let mut coordinates = Vec::new();
         let mut values = Vec::new();
         let mut references = Vec::new();
@@ -231,7 +258,10 @@ impl ProfileObserver {
                 continue;
             }
             let coordinate = particles.position[i][self.spec.axis];
-            let value = particles.velocity[i][self.spec.component];
+            let value = match self.spec.quantity {
+                ProfileQuantity::Velocity => particles.velocity[i][self.spec.component],
+                ProfileQuantity::Temperature => particles.energy[i] / self.heat_capacity,
+            };
             let exact = self.exact(coordinate, time);
             coordinates.push(coordinate);
             values.push(value);

@@ -3,7 +3,12 @@
 //! with the checks that need particles (empty fluid, fluid in a wall, wall thinner than the
 //! kernel support, a fixed step above the stability limit).
 
-use sph_cases::{FlowSetup, FlowTermChoice, FlowTerms, PreRunSummary};
+use std::any::Any;
+
+use sph_cases::{
+    FlowSetup, FlowTermChoice, FlowTerms, PreRunSummary, SimulationSetup, ThermalSetup,
+    ThermalTermChoice, ThermalTerms,
+};
 use sph_core::equation_of_state::{EquationOfState, Linear, Tait};
 use sph_core::lattice::{cubic_lattice, hexagonal_lattice, perturb};
 use sph_core::model::{DensityMethod, ModelSettings};
@@ -11,7 +16,7 @@ use sph_core::neighbor_grid::Domain;
 use sph_core::simulation::Stepper;
 use sph_core::terms::{
     ArtificialViscosity, BackgroundPressure, DensityDiffusion, HydrostaticDensityDiffusion,
-    MorrisViscosity, PairTerm,
+    MorrisViscosity, PairTerm, RegularisedHeatConduction,
 };
 use sph_core::time_step::{
     TimeStepControl, TimeStepFactors, TimeStepInputs, TimeStepLimit, adaptive_step,
@@ -118,6 +123,50 @@ pub fn scene_terms<const D: usize>(scene: &SceneFile) -> FlowTerms<D> {
             .map(|pressure| BackgroundPressure { pressure }),
     }
     .terms()
+}
+
+/// The terms of a scene with heat: continuity (or summation), the pressure gradient unless
+/// switched off, artificial viscosity if named, and the conduction term.
+pub fn thermal_terms(scene: &SceneFile) -> ThermalTerms {
+    let scheme = &scene.scheme;
+    let heat = scene.physics.heat.expect("a scene with heat");
+    ThermalTermChoice {
+        continuity: scheme.density_method == DensityMethod::Continuity,
+        pressure_gradient: scheme.pressure_gradient,
+        artificial_viscosity: scheme.artificial_viscosity.map(|spec| ArtificialViscosity {
+            alpha: spec.alpha,
+            epsilon: spec.epsilon,
+        }),
+        energy: None,
+        heat_conduction: Some(RegularisedHeatConduction {
+            conductivity: heat.conductivity,
+            heat_capacity: heat.heat_capacity,
+            regularisation: scheme.conduction_regularisation,
+        }),
+    }
+    .terms()
+}
+
+/// The scene's simulation of `terms`, its step set later (once checked against the stability
+/// limit).
+fn simulation_setup<const D: usize, T>(
+    scene: &SceneFile,
+    smoothing_length: f64,
+    terms: T,
+    settings: ModelSettings<D>,
+    domain: Domain<D>,
+    particles: Particles<D>,
+) -> SimulationSetup<D, T> {
+    SimulationSetup {
+        kernel: scene.scheme.kernel,
+        smoothing_length,
+        terms,
+        settings,
+        domain,
+        particles,
+        integrator: scene.scheme.integrator,
+        time_step: TimeStepControl::Fixed(f64::NAN),
+    }
 }
 
 /// Builds `scene` at `spacing` with its kernel at `smoothing_length`.
@@ -277,6 +326,10 @@ pub fn build_scene<const D: usize>(
                 mass,
                 ParticleKind::Fluid,
             );
+            if let (Some(heat), Some(temperature)) = (scene.physics.heat, block.temperature) {
+                *particles.energy.last_mut().expect("just pushed") =
+                    heat.heat_capacity * temperature;
+            }
             block_of.push(index);
         }
     }
@@ -362,23 +415,39 @@ pub fn build_scene<const D: usize>(
         wall_treatment: scene.scheme.wall_treatment,
         body_force,
         wall_acceleration: Vector::<D>::zeros(),
-        heat_capacity: 1.0,
+        heat_capacity: scene.physics.heat.map_or(1.0, |heat| heat.heat_capacity),
         density_floor: scene.scheme.density_floor,
     };
-    let terms = scene_terms::<D>(scene);
-    let diffusivity = PairTerm::<D>::diffusivity(&terms, density);
-    let mut simulation = FlowSetup {
-        kernel: scene.scheme.kernel,
-        smoothing_length,
-        terms,
-        settings,
-        domain,
-        particles,
-        integrator: scene.scheme.integrator,
-        // Set below, once the step is checked against the stability limit.
-        time_step: TimeStepControl::Fixed(f64::NAN),
-    }
-    .build()?;
+    let (mut simulation, diffusivity) = match scene.physics.heat {
+        None => {
+            let terms = scene_terms::<D>(scene);
+            let diffusivity = PairTerm::<D>::diffusivity(&terms, density);
+            let setup: FlowSetup<D> =
+                simulation_setup(scene, smoothing_length, terms, settings, domain, particles);
+            (setup.build()?, diffusivity)
+        }
+        // With heat the scene is 2D (its check): the thermal term set is built in 2D only.
+        Some(_) => {
+            let terms = thermal_terms(scene);
+            let diffusivity = PairTerm::<2>::diffusivity(&terms, density);
+            let setup: Box<dyn Any> = Box::new(simulation_setup(
+                scene,
+                smoothing_length,
+                terms,
+                settings,
+                domain,
+                particles,
+            ));
+            let setup = setup
+                .downcast::<ThermalSetup<2>>()
+                .expect("a scene with heat is 2D");
+            let built: Box<dyn Any> = Box::new(setup.build()?);
+            let simulation = built
+                .downcast::<Box<dyn Stepper<D>>>()
+                .expect("a scene with heat is 2D");
+            (*simulation, diffusivity)
+        }
+    };
     let neighbours = simulation.mean_neighbour_count();
     let particles = simulation.particles();
     let time_step = match scene.scheme.time_step {
@@ -576,7 +645,7 @@ fn speed_scale(scene: &SceneFile, fall_speed: f64) -> f64 {
             }) => {
                 speed = speed.max((body_force * width * width / (8.0 * kinematic_viscosity)).abs());
             }
-            Some(ReferenceSpec::Table { .. }) | None => {}
+            Some(ReferenceSpec::Table { .. } | ReferenceSpec::PeriodicHotLayer { .. }) | None => {}
         }
     }
     if let Some(drainage) = &scene.output.drainage {
@@ -704,16 +773,15 @@ fn pre_run_summary(
                         body_force * width * width / (8.0 * kinematic_viscosity),
                         *width,
                     ),
-                    // Data: the scene's own speed (a lid's) across its length.
-                    Some(ReferenceSpec::Table { .. }) | None => {
-                        (speed_scale(scene, fall_speed), scene.characteristic_length)
-                    }
+                    // Data, a temperature: the scene's own speed (a lid's) across its length.
+                    Some(ReferenceSpec::Table { .. } | ReferenceSpec::PeriodicHotLayer { .. })
+                    | None => (speed_scale(scene, fall_speed), scene.characteristic_length),
                 };
                 (
                     speed * width / viscosity,
                     speed / sound_speed,
                     None,
-                    Some(width * width / viscosity),
+                    viscosity.is_finite().then(|| width * width / viscosity),
                     Vec::new(),
                 )
             }
@@ -745,7 +813,10 @@ fn pre_run_summary(
             }
         };
     let mut terms = Vec::new();
-    PairTerm::<2>::names(&scene_terms::<2>(scene), &mut terms);
+    match scene.physics.heat {
+        None => PairTerm::<2>::names(&scene_terms::<2>(scene), &mut terms),
+        Some(_) => PairTerm::<2>::names(&thermal_terms(scene), &mut terms),
+    }
     remarks.push(format!("scene terms: {}", terms.join(", ")));
     PreRunSummary {
         case: scene.name.clone(),

@@ -6,8 +6,8 @@ use sph_core::model::DensityMethod;
 use super::analytic_flow::AnalyticField;
 use super::length::Length;
 use super::scene_file::{
-    AnalyticFlow, BoundSpec, LatticeKind, ReferenceSpec, SceneFile, SmoothingRatioSpec,
-    TimeStepSpec,
+    AnalyticFlow, BoundSpec, LatticeKind, ProfileQuantity, ReferenceSpec, SceneFile,
+    SmoothingRatioSpec, TimeStepSpec,
 };
 use crate::usage_error::UsageError;
 
@@ -449,6 +449,7 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
             ));
         }
     }
+    check_heat(scene)?;
     if let Some(front) = &scene.output.front {
         if dimension != 2 {
             return Err(UsageError::new(
@@ -512,6 +513,104 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
                 series.every,
                 format!("at most 1e7 rows over end_time = {} s", scene.end_time),
                 "e.g. every = end_time / 1000",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Heat: 2D, positive material constants, a temperature for every fluid block, and only the
+/// terms the thermal set has; a temperature profile or no pressure gradient only with heat.
+fn check_heat(scene: &SceneFile) -> Result<(), UsageError> {
+    let scheme = &scene.scheme;
+    let temperature_profile = scene
+        .output
+        .profile
+        .as_ref()
+        .is_some_and(|profile| profile.quantity == ProfileQuantity::Temperature);
+    let Some(heat) = scene.physics.heat else {
+        let without = |key: String, value: String| {
+            UsageError::new(
+                key,
+                value,
+                "only with physics.heat",
+                "add physics.heat = { heat_capacity, conductivity }, or remove this key",
+            )
+        };
+        if let Some(index) = scene
+            .fluid
+            .iter()
+            .position(|block| block.temperature.is_some())
+        {
+            return Err(without(format!("fluid[{index}].temperature"), "set".into()));
+        }
+        if !scheme.pressure_gradient {
+            return Err(without("scheme.pressure_gradient".into(), "false".into()));
+        }
+        if temperature_profile {
+            return Err(without(
+                "output.profile.quantity".into(),
+                "\"temperature\"".into(),
+            ));
+        }
+        return Ok(());
+    };
+    if scene.dimension != 2 {
+        return Err(UsageError::new(
+            "physics.heat",
+            format!("in a {}D scene", scene.dimension),
+            "heat in 2D scenes",
+            "set dimension = 2, or remove physics.heat",
+        ));
+    }
+    positive(
+        "physics.heat.heat_capacity",
+        heat.heat_capacity,
+        "c_v in J/(kg K)",
+    )?;
+    positive(
+        "physics.heat.conductivity",
+        heat.conductivity,
+        "κ in W/(m K)",
+    )?;
+    positive(
+        "scheme.conduction_regularisation",
+        scheme.conduction_regularisation,
+        "η²/h², 0.01 as Cleary & Monaghan (1999)",
+    )?;
+    if let Some(index) = scene
+        .fluid
+        .iter()
+        .position(|block| block.temperature.is_none())
+    {
+        return Err(UsageError::new(
+            format!("fluid[{index}].temperature"),
+            "missing",
+            "a temperature in K for every fluid block of a scene with heat",
+            "add temperature = … to the block",
+        ));
+    }
+    for (key, named) in [
+        (
+            "physics.kinematic_viscosity",
+            scene.physics.kinematic_viscosity.is_some(),
+        ),
+        (
+            "scheme.density_diffusion",
+            scheme.density_diffusion.is_some(),
+        ),
+        (
+            "scheme.background_pressure",
+            scheme.background_pressure.is_some(),
+        ),
+    ] {
+        if named {
+            return Err(UsageError::new(
+                key,
+                "set",
+                "with physics.heat only continuity, the pressure gradient, artificial \
+                 viscosity and conduction (the thermal term set)",
+                "remove the key, or physics.heat",
             ));
         }
     }

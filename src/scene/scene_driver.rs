@@ -137,6 +137,7 @@ pub fn drive<const D: usize>(
             spec,
             LengthScale::new(run.spacing, support),
             run.reference_table.clone(),
+            scene.physics.heat.map_or(1.0, |heat| heat.heat_capacity),
         )
     });
     // E(0) of the scene as built, before a checkpoint's state replaces it.

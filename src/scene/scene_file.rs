@@ -113,6 +113,9 @@ pub struct FluidBlock {
     /// a periodic domain), the same for the same seed.
     #[serde(default)]
     pub perturbation: Option<PerturbationSpec>,
+    /// Initial temperature, K (with `physics.heat`: the particles' internal energy c_v T).
+    #[serde(default)]
+    pub temperature: Option<f64>,
 }
 
 /// An analytic flow, for an initial state and a reference field.
@@ -178,6 +181,19 @@ pub struct Physics {
     pub body_force: Vec<f64>,
     /// Equation of state.
     pub equation_of_state: EquationOfStateSpec,
+    /// Heat: the particles carry a temperature that conducts (2D; omit for none).
+    #[serde(default)]
+    pub heat: Option<HeatSpec>,
+}
+
+/// Heat conduction (Cleary & Monaghan 1999, the paper's eq. 17).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HeatSpec {
+    /// Specific heat capacity c_v, J/(kg K).
+    pub heat_capacity: f64,
+    /// Thermal conductivity κ, W/(m K) (diffusivity κ / (ρ0 c_v)).
+    pub conductivity: f64,
 }
 
 /// Equation of state.
@@ -235,6 +251,12 @@ pub struct SchemeSpec {
     /// ρ = max(Σ mⱼ Wᵢⱼ, ρ0)), so that a particle thrown into a thin sheet does not keep its
     /// missing neighbours as a density deficit. Continuity density only; omit for none.
     pub density_floor: Option<f64>,
+    /// The pressure gradient (`false`: conduction in a body at rest, with `physics.heat`).
+    #[serde(default = "default_true")]
+    pub pressure_gradient: bool,
+    /// η²/h² of the heat conduction term (Cleary & Monaghan 1999: 0.01).
+    #[serde(default = "default_conduction_regularisation")]
+    pub conduction_regularisation: f64,
     /// Particle shifting after every step (Skillen et al. 2013): particles move down the
     /// gradient of their kernel-sum concentration, by A h |v| dt (omit for none).
     #[serde(default)]
@@ -250,6 +272,14 @@ pub struct SchemeSpec {
 pub struct ShiftingSpec {
     /// A, dimensionless (Skillen et al.: 1–6).
     pub coefficient: f64,
+}
+
+fn default_true() -> bool {
+    true
+}
+
+fn default_conduction_regularisation() -> f64 {
+    0.01
 }
 
 fn default_scheme_name() -> String {
@@ -505,6 +535,10 @@ pub struct ProfileOutput {
     /// The velocity component (0 = x).
     #[serde(default)]
     pub component: usize,
+    /// What the profile is of: `velocity` (the component) or `temperature` (with
+    /// `physics.heat`).
+    #[serde(default)]
+    pub quantity: ProfileQuantity,
     /// Bins of width Δx between these coordinates (LAMMPS `chunk/atom bin/1d`).
     pub bins: Option<[Length; 2]>,
     /// Only the fluid inside this box (a cavity's centre line: a band one or two spacings
@@ -515,6 +549,17 @@ pub struct ProfileOutput {
     /// The largest error that passes (a gate): `sph run` reports pass or fail per sample
     /// time and exits with 4 when one fails.
     pub bound: Option<BoundSpec>,
+}
+
+/// What a profile samples per particle.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ProfileQuantity {
+    /// A velocity component, m/s.
+    #[default]
+    Velocity,
+    /// Temperature e / c_v, K.
+    Temperature,
 }
 
 /// A norm of the error and the largest value that passes.
@@ -581,6 +626,22 @@ pub enum ReferenceSpec {
         body_force: f64,
         /// ν, m²/s.
         kinematic_viscosity: f64,
+    },
+    /// A hot layer `lower < x < upper` diffusing in a slab periodic with `length`
+    /// (erf steps with their periodic images, Carslaw & Jaeger 1959 §2.4).
+    PeriodicHotLayer {
+        /// The period L, m.
+        length: f64,
+        /// The layer's lower face, m.
+        lower: f64,
+        /// The layer's upper face, m.
+        upper: f64,
+        /// Temperature outside, K.
+        cold_temperature: f64,
+        /// Temperature inside at t = 0, K.
+        hot_temperature: f64,
+        /// Thermal diffusivity α, m²/s.
+        diffusivity: f64,
     },
     /// A steady profile tabulated in a CSV file with a header row (published data): compared
     /// at the table's points, from the binned profile interpolated linearly (points outside

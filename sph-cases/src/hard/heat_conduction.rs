@@ -11,7 +11,7 @@ use sph_core::neighbor_grid::Domain;
 use sph_core::terms::RegularisedHeatConduction;
 use sph_core::time_step::{TimeStepControl, TimeStepLimit};
 use sph_core::{ConfigError, ParticleKind, Particles, Vector};
-use sph_verify::analytic::HeatConduction as ErfStep;
+use sph_verify::analytic::PeriodicHotLayer;
 use sph_verify::norms::ErrorNorms;
 
 use super::RunParts;
@@ -78,19 +78,15 @@ impl HeatConductionSlab {
     /// The exact temperature: T_c + ΔT Σₖ [Φ(x − L/4 − kL) − Φ(x − 3L/4 − kL)] over the
     /// images k = −1, 0, 1, with Φ the erf step of Carslaw & Jaeger (1959) §2.4.
     pub fn exact_temperature(&self, x: f64, time: f64) -> f64 {
-        let step = |interface: f64| ErfStep {
-            left_temperature: 0.0,
-            right_temperature: 1.0,
+        PeriodicHotLayer {
+            length: self.length,
+            lower: 0.25 * self.length,
+            upper: 0.75 * self.length,
+            cold_temperature: self.cold_temperature,
+            hot_temperature: self.hot_temperature,
             diffusivity: self.diffusivity,
-            interface,
-        };
-        let mut fraction = 0.0;
-        for image in [-1.0, 0.0, 1.0] {
-            let shift = image * self.length;
-            fraction += step(0.25 * self.length + shift).temperature(x, time)
-                - step(0.75 * self.length + shift).temperature(x, time);
         }
-        self.cold_temperature + (self.hot_temperature - self.cold_temperature) * fraction
+        .temperature(x, time)
     }
 
     /// Rejects set-ups that cannot run.

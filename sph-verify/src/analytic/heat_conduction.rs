@@ -35,6 +35,51 @@ impl HeatConduction {
     }
 }
 
+/// A hot layer `lower < x < upper` in a slab periodic with `length`, diffusing:
+/// T = T_c + (T_h − T_c) Σₖ [Φ(x − lower − kL) − Φ(x − upper − kL)] over the images
+/// k = −1, 0, 1, Φ the unit [`HeatConduction`] step (exact while the fronts' reach, a few
+/// √(αt), stays below L).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeriodicHotLayer {
+    /// The slab's period L, m.
+    pub length: f64,
+    /// The layer's lower face at t = 0, m.
+    pub lower: f64,
+    /// The layer's upper face at t = 0, m.
+    pub upper: f64,
+    /// Temperature outside the layer at t = 0, K.
+    pub cold_temperature: f64,
+    /// Temperature inside it at t = 0, K.
+    pub hot_temperature: f64,
+    /// Thermal diffusivity α, m²/s.
+    pub diffusivity: f64,
+}
+
+impl PeriodicHotLayer {
+    /// Temperature at `x` and `t`.
+    pub fn temperature(&self, x: f64, t: f64) -> f64 {
+        let step = |interface: f64| HeatConduction {
+            left_temperature: 0.0,
+            right_temperature: 1.0,
+            diffusivity: self.diffusivity,
+            interface,
+        };
+        let mut fraction = 0.0;
+        for image in [-1.0, 0.0, 1.0] {
+            let shift = image * self.length;
+            fraction += step(self.lower + shift).temperature(x, t)
+                - step(self.upper + shift).temperature(x, t);
+        }
+        self.cold_temperature + (self.hot_temperature - self.cold_temperature) * fraction
+    }
+}
+
+impl ProfileReference for PeriodicHotLayer {
+    fn value(&self, coordinate: f64, time: f64) -> f64 {
+        self.temperature(coordinate, time)
+    }
+}
+
 impl ProfileReference for HeatConduction {
     fn value(&self, coordinate: f64, time: f64) -> f64 {
         self.temperature(coordinate, time)

@@ -19,7 +19,7 @@ pub use couette_startup::CouetteStartup;
 pub use discharge_fit::DischargeFit;
 pub use error_function::{error_function, error_function_complement};
 pub use gas_state::GasState;
-pub use heat_conduction::HeatConduction;
+pub use heat_conduction::{HeatConduction, PeriodicHotLayer};
 pub use hydrostatic::Hydrostatic;
 pub use poiseuille_startup::PoiseuilleStartup;
 pub use sod_shock_tube::SodShockTube;
