@@ -208,8 +208,43 @@ fn unknown_key(
     accepted: &[String],
     shown: &dyn Fn(&str) -> String,
 ) -> UsageError {
-    // The keys of the deepest table of the path that exists (siblings, not all keys).
     let segments: Vec<&str> = path.split('.').collect();
+    // An element that does not exist: name the ones that do.
+    for depth in 0..segments.len() {
+        let (name, Some(_)) = segment_parts(segments[depth]) else {
+            continue;
+        };
+        let element = segments[..=depth].join(".");
+        if accepted
+            .iter()
+            .any(|key| key.starts_with(&format!("{element}.")))
+        {
+            continue;
+        }
+        let array = [&segments[..depth], &[name]].concat().join(".");
+        let count = (0..)
+            .take_while(|index| {
+                accepted
+                    .iter()
+                    .any(|key| key.starts_with(&format!("{array}[{index}].")))
+            })
+            .count();
+        return UsageError::new(
+            shown(path),
+            &item.value,
+            format!(
+                "an element that exists: {count} in `{}`{}",
+                shown(&array),
+                if count > 0 {
+                    format!(" (indices 0 to {})", count - 1)
+                } else {
+                    String::new()
+                }
+            ),
+            "use an existing index, or add the block to the scene file",
+        );
+    }
+    // The keys of the deepest table of the path that exists (siblings, not all keys).
     let mut parent = segments.len().saturating_sub(1);
     let siblings = loop {
         let head = segments[..parent].join(".");
@@ -429,6 +464,7 @@ mod tests {
             error.to_string().contains("scene.block[2].velocity"),
             "{error}"
         );
+        assert!(error.to_string().contains("indices 0 to 1"), "{error}");
     }
 
     #[test]

@@ -48,6 +48,13 @@ impl AnalyticField {
         }
     }
 
+    /// The flow's `kind` as a scene file spells it.
+    pub fn kind_name(spec: &AnalyticFlow) -> &'static str {
+        match spec {
+            AnalyticFlow::TaylorGreen { .. } => "taylor-green",
+        }
+    }
+
     /// The flow's speed scale, m/s.
     pub fn speed(spec: &AnalyticFlow) -> f64 {
         match *spec {

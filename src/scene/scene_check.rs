@@ -117,8 +117,10 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
                 return Err(UsageError::new(
                     format!("{key}.initial"),
                     format!(
-                        "{flow:?} with velocity = {:?}, hydrostatic = {}",
-                        block.velocity, block.hydrostatic
+                        "\"{}\" with velocity = {:?}, hydrostatic = {}",
+                        AnalyticField::kind_name(flow),
+                        block.velocity,
+                        block.hydrostatic
                     ),
                     "an initial flow alone: it sets the velocity and the density",
                     "remove `velocity` and `hydrostatic` from the block, or the `initial` flow",
@@ -645,7 +647,7 @@ fn analytic_flow(key: &str, flow: &AnalyticFlow, dimension: usize) -> Result<(),
     if written != dimension {
         return Err(UsageError::new(
             format!("{key}.kind"),
-            format!("{flow:?}"),
+            format!("\"{}\"", AnalyticField::kind_name(flow)),
             format!("a flow of the scene's dimension {dimension} (this one is {written}D)"),
             "set `dimension` to the flow's, or name another flow",
         ));
