@@ -5,9 +5,13 @@
 //! It runs in the case, between solver steps, on the public particle arrays with its own
 //! neighbour grid; the integrator's cached rates are then invalidated.
 
+use rayon::prelude::*;
 use sph_core::kernel::Kernel;
 use sph_core::neighbor_grid::{Domain, NeighborGrid};
 use sph_core::{ConfigError, ParticleKind, Particles, Vector};
+
+/// Particles per parallel task of the shifting loops (each costs a neighbour sum).
+const PARTICLES_PER_TASK: usize = 1024;
 
 /// Skillen, Lind, Stansby & Rogers (2013, CMAME 265) eq. 12–13:
 /// δrᵢ = −D ∇Cᵢ, ∇Cᵢ = Σⱼ (mⱼ/ρⱼ) ∇ᵢWᵢⱼ, D = A h |vᵢ| dt; then vᵢ += (δrᵢ·∇)vᵢ and
@@ -51,47 +55,56 @@ impl<const D: usize> ParticleShifting<D> {
         self.shifts.clear();
         self.shifts.resize(n, Vector::<D>::zeros());
         let h = kernel.smoothing_length();
-        for i in 0..n {
-            if particles.kind[i] != ParticleKind::Fluid {
-                continue;
-            }
-            let mut concentration_gradient = Vector::<D>::zeros();
-            self.grid
-                .for_each_neighbor(i, &particles.position, |j, offset, squared| {
+        // Each particle's sums read the others and write only its own entry, in the grid's
+        // order for that particle: the same bits on any number of threads.
+        let (grid, state) = (&self.grid, &*particles);
+        let coefficient = self.coefficient;
+        self.shifts
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(PARTICLES_PER_TASK)
+            .for_each(|(i, shift)| {
+                if state.kind[i] != ParticleKind::Fluid {
+                    return;
+                }
+                let mut concentration_gradient = Vector::<D>::zeros();
+                grid.for_each_neighbor(i, &state.position, |j, offset, squared| {
                     if j != i {
-                        let volume = particles.mass[j] / particles.density[j];
+                        let volume = state.mass[j] / state.density[j];
                         concentration_gradient +=
                             offset * (volume * kernel.gradient_factor(squared.sqrt()));
                     }
                 });
-            let diffusion = self.coefficient * h * particles.velocity[i].norm() * dt;
-            self.shifts[i] = -concentration_gradient * diffusion;
-        }
+                let diffusion = coefficient * h * state.velocity[i].norm() * dt;
+                *shift = -concentration_gradient * diffusion;
+            });
         // Taylor corrections with the gradients at the old positions.
-        let mut largest: f64 = 0.0;
-        let mut corrections = vec![(Vector::<D>::zeros(), 0.0); n];
-        for i in 0..n {
-            let shift = self.shifts[i];
-            if shift == Vector::<D>::zeros() {
-                continue;
-            }
-            largest = largest.max(shift.norm());
-            let mut velocity_change = Vector::<D>::zeros();
-            let mut density_change = 0.0;
-            self.grid
-                .for_each_neighbor(i, &particles.position, |j, offset, squared| {
+        let shifts = &self.shifts;
+        let corrections: Vec<(Vector<D>, f64)> = (0..n)
+            .into_par_iter()
+            .with_min_len(PARTICLES_PER_TASK)
+            .map(|i| {
+                let shift = shifts[i];
+                let mut velocity_change = Vector::<D>::zeros();
+                let mut density_change = 0.0;
+                if shift == Vector::<D>::zeros() {
+                    return (velocity_change, density_change);
+                }
+                grid.for_each_neighbor(i, &state.position, |j, offset, squared| {
                     if j == i {
                         return;
                     }
-                    let volume = particles.mass[j] / particles.density[j];
+                    let volume = state.mass[j] / state.density[j];
                     // δr·∇ᵢWᵢⱼ, with ∇ᵢWᵢⱼ = F (xᵢ − xⱼ).
                     let projection =
                         volume * kernel.gradient_factor(squared.sqrt()) * shift.dot(&offset);
-                    velocity_change += (particles.velocity[j] - particles.velocity[i]) * projection;
-                    density_change += (particles.density[j] - particles.density[i]) * projection;
+                    velocity_change += (state.velocity[j] - state.velocity[i]) * projection;
+                    density_change += (state.density[j] - state.density[i]) * projection;
                 });
-            corrections[i] = (velocity_change, density_change);
-        }
+                (velocity_change, density_change)
+            })
+            .collect();
+        let largest = shifts.iter().map(|shift| shift.norm()).fold(0.0, f64::max);
         let domain = *self.grid.domain();
         for i in 0..n {
             if particles.kind[i] != ParticleKind::Fluid {
