@@ -49,6 +49,6 @@ pub fn execute() -> Result<ExitCode> {
             crate::shipped_scenes::description(file)
         );
     }
-    outln!("Write your own: see README, \"Scene files\".");
+    outln!("Write your own: see docs/sph-tool.md, \"Scene files\".");
     Ok(ExitCode::SUCCESS)
 }

@@ -88,7 +88,7 @@ impl SceneRun {
     pub fn from_text(spec: &RunSpec, text: String) -> Result<Self, UsageError> {
         let parse_error = |error: String| {
             UsageError::message(format!(
-                "scene file {}: {}; fix: see scenes/*.toml and README (\"Scene files\") for the keys",
+                "scene file {}: {}; fix: see scenes/*.toml and docs/sph-tool.md (\"Scene files\") for the keys",
                 spec.target,
                 error.trim_end()
             ))
