@@ -95,6 +95,9 @@ pub struct CheckSummary {
     /// Largest absolute error.
     #[serde(deserialize_with = "null_as_nan")]
     pub linf: f64,
+    /// Mean absolute error (NaN in a summary written before it was recorded).
+    #[serde(default = "not_recorded", deserialize_with = "null_as_nan")]
+    pub l1: f64,
     /// The scene's bound on one of these norms, when it sets one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gate: Option<GateResult>,
@@ -103,7 +106,7 @@ pub struct CheckSummary {
 /// A check's bound and whether the error kept within it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GateResult {
-    /// The norm bounded (`relative-l2`, `relative-linf`, `l2`, `linf`).
+    /// The norm bounded (`relative-l2`, `relative-linf`, `l2`, `linf`, `l1`).
     pub norm: String,
     /// The largest value that passes.
     pub at_most: f64,
@@ -250,6 +253,7 @@ impl RunSummary {
                     relative_linf: check.error.relative_linf,
                     l2: check.error.l2,
                     linf: check.error.linf,
+                    l1: check.error.l1,
                     gate: None,
                 })
                 .collect(),
@@ -316,6 +320,10 @@ impl RunSummary {
 /// JSON has no NaN: serde_json writes one as `null` (a Reynolds number of a flow with no
 /// viscosity, an error against a reference that is zero); read back, `null` is NaN again, so
 /// a run folder with such a value resumes and reports like any other.
+fn not_recorded() -> f64 {
+    f64::NAN
+}
+
 fn null_as_nan<'de, D: Deserializer<'de>>(deserializer: D) -> Result<f64, D::Error> {
     Ok(Option::<f64>::deserialize(deserializer)?.unwrap_or(f64::NAN))
 }

@@ -31,6 +31,9 @@ pub const SCENES: &[ShippedFile] = shipped![
     "taylor-green.toml",
     "dam-break.toml",
     "heat-conduction.toml",
+    "couette-3d.toml",
+    "poiseuille-3d.toml",
+    "sod-shock-tube.toml",
 ];
 
 /// The data files the scenes' references read.

@@ -110,3 +110,55 @@ fn an_empty_fluid_block_is_refused() {
     );
     assert_refused(&scene, &[], &["fluid[0]", "holds no particle"]);
 }
+
+fn sod_scene() -> String {
+    std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/sod-shock-tube.toml"
+    ))
+    .expect("scene")
+}
+
+#[test]
+fn a_gas_without_its_constants_or_with_a_liquids_is_refused_with_the_key_named() {
+    let gas = sod_scene();
+    assert_refused(
+        &gas,
+        &["--set", "physics.equation_of_state.sound_speed=1.0"],
+        &["physics.equation_of_state.sound_speed", "ideal gas"],
+    );
+    assert_refused(
+        &gas,
+        &["--set", "physics.equation_of_state.adiabatic_index=1.0"],
+        &["physics.equation_of_state.adiabatic_index", "γ > 1"],
+    );
+    assert_refused(
+        &gas.replacen("pressure = 0.1\n", "", 1),
+        &[],
+        &["fluid[1].pressure", "missing"],
+    );
+    assert_refused(
+        &gas,
+        &["--set", "physics.kinematic_viscosity=1e-3"],
+        &["physics.kinematic_viscosity", "thermal term set"],
+    );
+    assert_refused(
+        &gas,
+        &["--set", "fluid[1].spacing=[\"-1 dx\", \"1 dx\"]"],
+        &["fluid[1].spacing[0]", "positive"],
+    );
+    // A liquid's block takes no pressure; a bound names a check the reference makes.
+    assert_refused(
+        &couette_scene(),
+        &["--set", "fluid[0].pressure=1.0"],
+        &["fluid[0].pressure", "ideal gas"],
+    );
+    assert_refused(
+        &gas.replace("bounds.pressure =", "bounds.energy ="),
+        &[],
+        &[
+            "output.field.bounds.energy",
+            "density, velocity_x, pressure",
+        ],
+    );
+}

@@ -90,3 +90,19 @@ fn tank_scene_matches_the_built_in_case() {
         ],
     );
 }
+
+#[test]
+fn couette_slab_scene_matches_the_built_in_3d_case() {
+    assert_same(
+        &["scenes/couette-3d.toml", "--resolution", "10"],
+        &["couette-3d", "--resolution", "10", "--scheme", "adami"],
+    );
+}
+
+#[test]
+fn poiseuille_slab_scene_matches_the_built_in_3d_case() {
+    assert_same(
+        &["scenes/poiseuille-3d.toml", "--resolution", "10"],
+        &["poiseuille-3d", "--resolution", "10", "--scheme", "adami"],
+    );
+}

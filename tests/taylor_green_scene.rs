@@ -192,8 +192,8 @@ fn shifting_and_the_initial_flow_are_refused_where_they_cannot_hold() {
         ),
         (
             original.clone(),
-            set("output.field.bound={ norm = \"l2\", at_most = 0.1, times = [0.3] }"),
-            "output.field.bound.times",
+            set("output.field.bounds.velocity={ norm = \"l2\", at_most = 0.1, times = [0.3] }"),
+            "output.field.bounds.velocity.times",
         ),
         (
             original

@@ -4,8 +4,7 @@ use sph_core::ConfigError;
 
 use crate::channel::ChannelFlow;
 use crate::hard::{
-    DamBreak, HeatConductionSlab, LongPoiseuille, SodShockTubeCase, StillWater, TaylorGreenVortex,
-    TimeStepSweep,
+    DamBreak, HeatConductionSlab, LongPoiseuille, StillWater, TaylorGreenVortex, TimeStepSweep,
 };
 use crate::run::CaseRun;
 use crate::scheme::Scheme;
@@ -90,11 +89,6 @@ pub fn catalogue() -> Vec<CaseInfo> {
             default_resolution: 160,
         },
         CaseInfo {
-            name: "sod-shock-tube",
-            description: "Sod's shock tube in a quasi-1D strip (ideal gas, energy equation) vs the exact Riemann solution",
-            default_resolution: 400,
-        },
-        CaseInfo {
             name: "taylor-green",
             description: "periodic Taylor–Green vortex at Re = 100 to t = 2 L/U: energy decay rate and velocity error",
             default_resolution: 50,
@@ -132,7 +126,6 @@ pub fn run_case(name: &str, resolution: usize, scheme: &Scheme) -> Result<CaseRu
         "tank-drainage" => TankDrainage::default().run(resolution, scheme)?,
         "still-water" => StillWater::default().run(resolution, scheme)?,
         "heat-conduction" => HeatConductionSlab::default().run(resolution, scheme)?,
-        "sod-shock-tube" => SodShockTubeCase::default().run(resolution, scheme)?,
         "taylor-green" => TaylorGreenVortex::default().run(resolution, scheme)?,
         "taylor-green-plain" => TaylorGreenVortex::plain().run(resolution, scheme)?,
         "time-step-sweep" => TimeStepSweep::default().run(resolution, scheme)?,

@@ -52,6 +52,8 @@ pub struct CheckError {
     pub l2: f64,
     /// Largest absolute error.
     pub linf: f64,
+    /// Mean absolute error.
+    pub l1: f64,
 }
 
 impl From<ErrorNorms> for CheckError {
@@ -61,6 +63,7 @@ impl From<ErrorNorms> for CheckError {
             relative_linf: norms.relative_linf,
             l2: norms.l2,
             linf: norms.linf,
+            l1: norms.l1,
         }
     }
 }

@@ -31,11 +31,15 @@ pub struct PreRunSummary {
 
 impl std::fmt::Display for PreRunSummary {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "{}: Re = {:.3e}, Ma = {:.3e}",
-            self.case, self.reynolds, self.mach
-        )?;
+        // No viscosity (an inviscid scene, a gas) leaves no Reynolds number to tell.
+        match self.reynolds.is_nan() {
+            true => write!(f, "{}: inviscid, Ma = {:.3e}", self.case, self.mach)?,
+            false => write!(
+                f,
+                "{}: Re = {:.3e}, Ma = {:.3e}",
+                self.case, self.reynolds, self.mach
+            )?,
+        }
         if let Some(froude) = self.froude {
             write!(f, ", Fr = {froude:.3e}")?;
         }

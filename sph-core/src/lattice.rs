@@ -9,13 +9,20 @@ pub fn cubic_lattice<const D: usize>(
     upper: Vector<D>,
     spacing: f64,
 ) -> Vec<Vector<D>> {
-    let counts: Vec<usize> = (0..D)
-        .map(|axis| {
-            (((upper[axis] - lower[axis]) / spacing) + 1e-9)
-                .floor()
-                .max(0.0) as usize
-        })
-        .collect();
+    let counts: [usize; D] = std::array::from_fn(|axis| {
+        (((upper[axis] - lower[axis]) / spacing) + 1e-9)
+            .floor()
+            .max(0.0) as usize
+    });
+    cell_centres(lower, counts, Vector::<D>::from_element(spacing))
+}
+
+/// The centres of `counts` cells of `widths` from `lower`, axis 0 fastest.
+fn cell_centres<const D: usize>(
+    lower: Vector<D>,
+    counts: [usize; D],
+    widths: Vector<D>,
+) -> Vec<Vector<D>> {
     let total: usize = counts.iter().product();
     let mut points = Vec::with_capacity(total);
     for flat in 0..total {
@@ -24,11 +31,33 @@ pub fn cubic_lattice<const D: usize>(
         for axis in 0..D {
             let k = rest % counts[axis];
             rest /= counts[axis];
-            point[axis] = lower[axis] + (k as f64 + 0.5) * spacing;
+            point[axis] = lower[axis] + (k as f64 + 0.5) * widths[axis];
         }
         points.push(point);
     }
     points
+}
+
+/// A rectangular lattice fitted to the box [`lower`, `upper`): along each axis
+/// round(extent/`spacing`) cells (at least one), each as wide as the extent over their count,
+/// a point at each cell's centre, axis 0 fastest. Returns the points and the cell widths.
+pub fn fitted_lattice<const D: usize>(
+    lower: Vector<D>,
+    upper: Vector<D>,
+    spacing: Vector<D>,
+) -> (Vec<Vector<D>>, Vector<D>) {
+    let mut counts = [0usize; D];
+    let mut widths = Vector::<D>::zeros();
+    for axis in 0..D {
+        let extent = upper[axis] - lower[axis];
+        counts[axis] = if extent > 0.0 {
+            ((extent / spacing[axis]).round() as usize).max(1)
+        } else {
+            0
+        };
+        widths[axis] = extent / counts[axis].max(1) as f64;
+    }
+    (cell_centres(lower, counts, widths), widths)
 }
 
 /// Moves every point by a uniform random offset in [−`amplitude`, `amplitude`]·`scale` per
@@ -117,6 +146,22 @@ pub fn hexagonal_lattice(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_fitted_lattice_has_whole_cells_that_fill_the_box() {
+        let (points, widths) = fitted_lattice(
+            Vector::<2>::new(0.5, 0.0),
+            Vector::<2>::new(1.5, 0.3),
+            Vector::<2>::new(0.13, 0.1),
+        );
+        // round(1/0.13) = 8 columns of 0.125, round(0.3/0.1) = 3 rows of 0.1.
+        assert_eq!(points.len(), 24);
+        assert!((widths[0] - 0.125).abs() < 1e-15 && (widths[1] - 0.1).abs() < 1e-15);
+        assert!((points[0] - Vector::<2>::new(0.5625, 0.05)).norm() < 1e-15);
+        assert!((points[23] - Vector::<2>::new(1.4375, 0.25)).norm() < 1e-15);
+        // Axis 0 fastest, as the cubic lattice.
+        assert!((points[1][0] - 0.6875).abs() < 1e-15 && points[1][1] == points[0][1]);
+    }
 
     #[test]
     fn a_perturbation_stays_within_its_amplitude_and_is_the_same_for_the_same_seed() {

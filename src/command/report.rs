@@ -143,16 +143,22 @@ pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
         studies.push(study);
     }
     // Shipped scenes that are no built-in case, with their own scheme.
-    let cavity = |resolutions: &[usize]| CaseStudyConfig {
-        case: "lid-driven-cavity".to_string(),
+    let scene = |name: &str, resolutions: &[usize]| CaseStudyConfig {
+        case: name.to_string(),
         resolutions: resolutions.to_vec(),
         schemes: vec![None],
         overrides: Vec::new(),
     };
     match size {
         ReportSize::Quick => {}
-        ReportSize::Default => studies.push(cavity(&[20, 40])),
-        ReportSize::Full => studies.push(cavity(&[20, 40, 80])),
+        ReportSize::Default => studies.extend([
+            scene("sod-shock-tube", &[100, 200, 400]),
+            scene("lid-driven-cavity", &[20, 40]),
+        ]),
+        ReportSize::Full => studies.extend([
+            scene("sod-shock-tube", &[100, 200, 400, 800]),
+            scene("lid-driven-cavity", &[20, 40, 80]),
+        ]),
     }
     studies
 }

@@ -1,14 +1,24 @@
 //! The analytic flows a scene names, for an initial state and a reference field.
 
-use sph_verify::analytic::TaylorGreen;
+use sph_verify::analytic::{GasState, SodShockTube, TaylorGreen};
 
-use super::scene_file::{AnalyticFlow, SceneFile};
+use super::scene_file::{AnalyticFlow, GasStateSpec, SceneFile};
 
 /// An [`AnalyticFlow`] with the scene's viscosity, evaluated at a particle's position.
 #[derive(Debug, Clone, Copy)]
 pub enum AnalyticField {
     /// The Taylor–Green vortex.
     TaylorGreen(TaylorGreen),
+    /// The Riemann problem of an ideal gas along x.
+    ShockTube(SodShockTube),
+}
+
+fn gas_state(spec: GasStateSpec) -> GasState {
+    GasState {
+        density: spec.density,
+        velocity: spec.velocity,
+        pressure: spec.pressure,
+    }
 }
 
 impl AnalyticField {
@@ -24,6 +34,7 @@ impl AnalyticField {
                 length,
                 kinematic_viscosity,
             }),
+            AnalyticFlow::ShockTube { .. } => Self::new_gas(spec),
         }
     }
 
@@ -31,6 +42,11 @@ impl AnalyticField {
     pub fn velocity(&self, position: &[f64], t: f64) -> Vec<f64> {
         match self {
             AnalyticField::TaylorGreen(flow) => flow.velocity(position[0], position[1], t).to_vec(),
+            AnalyticField::ShockTube(tube) => {
+                let mut velocity = vec![0.0; position.len()];
+                velocity[0] = tube.state(position[0], t).1;
+                velocity
+            }
         }
     }
 
@@ -38,13 +54,32 @@ impl AnalyticField {
     pub fn pressure(&self, density: f64, position: &[f64], t: f64) -> f64 {
         match self {
             AnalyticField::TaylorGreen(flow) => flow.pressure(density, position[0], position[1], t),
+            AnalyticField::ShockTube(tube) => tube.state(position[0], t).2,
         }
     }
 
-    /// The kinetic energy at `t` relative to t = 0.
+    /// The density at `position` and time `t` where the flow sets it (a gas), kg/m³; `None`
+    /// for a liquid's flow (its density follows from the pressure).
+    pub fn density(&self, position: &[f64], t: f64) -> Option<f64> {
+        match self {
+            AnalyticField::TaylorGreen(_) => None,
+            AnalyticField::ShockTube(tube) => Some(tube.state(position[0], t).0),
+        }
+    }
+
+    /// The checks the field observer makes against the flow, by name.
+    pub fn check_names(spec: &AnalyticFlow) -> &'static [&'static str] {
+        match spec {
+            AnalyticFlow::TaylorGreen { .. } => &["velocity", "kinetic_energy_ratio"],
+            AnalyticFlow::ShockTube { .. } => &["density", "velocity_x", "pressure"],
+        }
+    }
+
+    /// The kinetic energy at `t` relative to t = 0 (NaN where the flow does not decay).
     pub fn kinetic_energy_ratio(&self, t: f64) -> f64 {
         match self {
             AnalyticField::TaylorGreen(flow) => flow.kinetic_energy_ratio(t),
+            AnalyticField::ShockTube(_) => f64::NAN,
         }
     }
 
@@ -52,6 +87,7 @@ impl AnalyticField {
     pub fn kind_name(spec: &AnalyticFlow) -> &'static str {
         match spec {
             AnalyticFlow::TaylorGreen { .. } => "taylor-green",
+            AnalyticFlow::ShockTube { .. } => "shock-tube",
         }
     }
 
@@ -59,13 +95,42 @@ impl AnalyticField {
     pub fn speed(spec: &AnalyticFlow) -> f64 {
         match *spec {
             AnalyticFlow::TaylorGreen { velocity_scale, .. } => velocity_scale.abs(),
+            // The fastest of the states and the star region's speed (the gas behind a wave).
+            AnalyticFlow::ShockTube { .. } => {
+                let AnalyticField::ShockTube(tube) = AnalyticField::new_gas(spec) else {
+                    unreachable!("a shock tube")
+                };
+                let star = tube.star_state().map_or(0.0, |star| star.velocity.abs());
+                star.max(tube.left.velocity.abs())
+                    .max(tube.right.velocity.abs())
+            }
         }
     }
 
-    /// The dimensions the flow is written for.
-    pub fn dimension(spec: &AnalyticFlow) -> usize {
+    /// The dimensions the flow is written for (a shock tube: a quasi-1D strip or slab in
+    /// any).
+    pub fn dimension(spec: &AnalyticFlow) -> Option<usize> {
         match spec {
-            AnalyticFlow::TaylorGreen { .. } => 2,
+            AnalyticFlow::TaylorGreen { .. } => Some(2),
+            AnalyticFlow::ShockTube { .. } => None,
+        }
+    }
+
+    /// A gas flow's field (its parameters need no scene).
+    fn new_gas(spec: &AnalyticFlow) -> Self {
+        match *spec {
+            AnalyticFlow::ShockTube {
+                interface,
+                adiabatic_index,
+                left,
+                right,
+            } => AnalyticField::ShockTube(SodShockTube {
+                gamma: adiabatic_index,
+                left: gas_state(left),
+                right: gas_state(right),
+                interface,
+            }),
+            AnalyticFlow::TaylorGreen { .. } => unreachable!("a gas flow"),
         }
     }
 }

@@ -6,6 +6,7 @@
 
 use sph_cases::ProfileRow;
 use sph_cases::hard::fluid_kinetic_energy;
+use sph_core::equation_of_state::EquationOfState;
 use sph_core::{ParticleKind, Particles};
 use sph_verify::ProfileReference;
 use sph_verify::analytic::{CouetteStartup, PeriodicHotLayer, PoiseuilleStartup, Torricelli};
@@ -15,9 +16,10 @@ use sph_verify::norms::ErrorNorms;
 use super::analytic_flow::AnalyticField;
 use super::length::{Length, LengthScale};
 use super::reference_table::ReferenceTable;
+use super::scene_build::equation_of_state;
 use super::scene_file::{
-    BoundSpec, DrainageOutput, ErrorNorm, FieldOutput, FrontOutput, ProfileOutput, ProfileQuantity,
-    ReferenceSpec, SceneFile,
+    BoundSpec, DrainageOutput, ErrorNorm, FieldOutput, FrontOutput, OutputSpec, ProfileOutput,
+    ProfileQuantity, ReferenceSpec, SceneFile,
 };
 use crate::run_summary::{CheckSummary, GateResult};
 
@@ -63,6 +65,42 @@ pub fn reference(spec: &ReferenceSpec) -> Option<Box<dyn ProfileReference + Send
     })
 }
 
+/// The scene's outputs with only the bounds that apply at `resolution`, and a remark for each
+/// bound dropped (it starts at a finer resolution).
+pub fn bounds_at(output: &OutputSpec, resolution: usize) -> (OutputSpec, Vec<String>) {
+    let mut output = output.clone();
+    let mut remarks = Vec::new();
+    let mut keep = |key: String, bound: &mut Option<BoundSpec>| {
+        if let Some(from) = bound.as_ref().and_then(|bound| bound.from_resolution)
+            && resolution < from
+        {
+            remarks.push(format!(
+                "{key}: applies from resolution {from}; at {resolution} the error is reported, \
+                 not gated"
+            ));
+            *bound = None;
+        }
+    };
+    if let Some(profile) = &mut output.profile {
+        keep("output.profile.bound".into(), &mut profile.bound);
+    }
+    if let Some(field) = &mut output.field {
+        for (name, bound) in std::mem::take(&mut field.bounds) {
+            let mut bound = Some(bound);
+            keep(format!("output.field.bounds.{name}"), &mut bound);
+            if let Some(bound) = bound {
+                field.bounds.insert(name, bound);
+            }
+        }
+    }
+    if let Some(front) = &mut output.front {
+        for (index, data) in front.data.iter_mut().enumerate() {
+            keep(format!("output.front.data[{index}].bound"), &mut data.bound);
+        }
+    }
+    (output, remarks)
+}
+
 /// The gate of a scene's bound on these norms at `time`, if it applies then.
 fn gate(bound: Option<&BoundSpec>, norms: &ErrorNorms, time: f64) -> Option<GateResult> {
     let bound = bound?;
@@ -72,6 +110,7 @@ fn gate(bound: Option<&BoundSpec>, norms: &ErrorNorms, time: f64) -> Option<Gate
             ErrorNorm::RelativeLinf => norms.relative_linf,
             ErrorNorm::L2 => norms.l2,
             ErrorNorm::Linf => norms.linf,
+            ErrorNorm::L1 => norms.l1,
         };
         GateResult {
             norm: bound.norm.name().to_string(),
@@ -96,26 +135,42 @@ fn check_summary(
         relative_linf: norms.relative_linf,
         l2: norms.l2,
         linf: norms.linf,
+        l1: norms.l1,
         gate: gate(bound, norms, time),
     }
 }
 
-/// Records every fluid particle's velocity against an analytic flow, and the fluid's kinetic
-/// energy against the flow's, at the field's times.
+/// Records the fluid's state against an analytic flow at the field's times: a vortex's
+/// velocity and kinetic energy, a shock tube's density, velocity and pressure.
 pub struct FieldObserver {
     spec: FieldOutput,
     flow: AnalyticField,
     initial_energy: f64,
+    equation_of_state: EquationOfState,
+    region: Option<(Vec<f64>, Vec<f64>)>,
+    spacing: f64,
 }
 
 impl FieldObserver {
-    /// The observer of `spec` in `scene`; `initial_energy` is the fluid's kinetic energy at
-    /// t = 0, J (per unit length or area in 2D or 1D).
-    pub fn new(spec: &FieldOutput, scene: &SceneFile, initial_energy: f64) -> Self {
+    /// The observer of `spec` in `scene` at `scale`; `initial_energy` is the fluid's kinetic
+    /// energy at t = 0, J (per unit length or area in 2D or 1D).
+    pub fn new(
+        spec: &FieldOutput,
+        scene: &SceneFile,
+        scale: LengthScale,
+        initial_energy: f64,
+    ) -> Self {
+        let at = |values: &[Length]| values.iter().map(|v| v.at(scale)).collect::<Vec<f64>>();
         Self {
             spec: spec.clone(),
             flow: AnalyticField::new(&spec.reference, scene),
             initial_energy,
+            equation_of_state: equation_of_state(scene),
+            region: spec
+                .region
+                .as_ref()
+                .map(|region| (at(&region.lower), at(&region.upper))),
+            spacing: scale.spacing,
         }
     }
 
@@ -124,9 +179,27 @@ impl FieldObserver {
         self.spec.times.contains(&time)
     }
 
-    /// Records at `time`: the kinetic-energy ratio row and the checks `velocity` (every
-    /// component of every fluid particle against the flow at its position) and
-    /// `kinetic_energy_ratio`.
+    /// The fluid particles inside the region (all without one).
+    fn compared<'a, const D: usize>(
+        &'a self,
+        particles: &'a Particles<D>,
+    ) -> impl Iterator<Item = usize> + 'a {
+        (0..particles.len()).filter(move |&i| {
+            particles.kind[i] == ParticleKind::Fluid
+                && self.region.as_ref().is_none_or(|(lower, upper)| {
+                    particles.position[i]
+                        .iter()
+                        .zip(lower.iter().zip(upper))
+                        .all(|(x, (low, high))| (*low..=*high).contains(x))
+                })
+        })
+    }
+
+    fn check(&self, name: &str, time: f64, norms: &ErrorNorms) -> CheckSummary {
+        check_summary(name, time, norms, self.spec.bounds.get(name))
+    }
+
+    /// Records at `time` the flow's checks and rows.
     pub fn record<const D: usize>(
         &self,
         particles: &Particles<D>,
@@ -134,12 +207,38 @@ impl FieldObserver {
         rows: &mut Vec<ProfileRow>,
         checks: &mut Vec<CheckSummary>,
     ) {
-        let (mut values, mut references) = (Vec::new(), Vec::new());
-        for i in 0..particles.len() {
-            if particles.kind[i] == ParticleKind::Fluid {
-                values.extend(particles.velocity[i].iter().copied());
-                references.extend(self.flow.velocity(particles.position[i].as_slice(), time));
+        match self.flow {
+            AnalyticField::TaylorGreen(_) => self.record_vortex(particles, time, rows, checks),
+            AnalyticField::ShockTube(_) => self.record_gas(particles, time, rows, checks),
+        }
+    }
+
+    /// The scalars of the run's checks: a shock tube's L1 errors at its last sample,
+    /// `<check>_l1`.
+    pub fn finish(&self, checks: &[CheckSummary], scalars: &mut Vec<(String, f64)>) {
+        if !matches!(self.flow, AnalyticField::ShockTube(_)) {
+            return;
+        }
+        for name in AnalyticField::check_names(&self.spec.reference) {
+            if let Some(check) = checks.iter().rev().find(|check| check.name == *name) {
+                scalars.push((format!("{name}_l1"), check.l1));
             }
+        }
+    }
+
+    /// A vortex: the kinetic-energy ratio row and the checks `velocity` (every component of
+    /// every compared particle against the flow at its position) and `kinetic_energy_ratio`.
+    fn record_vortex<const D: usize>(
+        &self,
+        particles: &Particles<D>,
+        time: f64,
+        rows: &mut Vec<ProfileRow>,
+        checks: &mut Vec<CheckSummary>,
+    ) {
+        let (mut values, mut references) = (Vec::new(), Vec::new());
+        for i in self.compared(particles) {
+            values.extend(particles.velocity[i].iter().copied());
+            references.extend(self.flow.velocity(particles.position[i].as_slice(), time));
         }
         let ratio = fluid_kinetic_energy(particles) / self.initial_energy;
         let exact = self.flow.kinetic_energy_ratio(time);
@@ -151,16 +250,85 @@ impl FieldObserver {
             reference: Some(exact),
         });
         if let Ok(norms) = ErrorNorms::compute(&values, &references) {
-            checks.push(check_summary(
-                "velocity",
-                time,
-                &norms,
-                self.spec.bound.as_ref(),
-            ));
+            checks.push(self.check("velocity", time, &norms));
         }
         if let Ok(norms) = ErrorNorms::compute(&[ratio], &[exact]) {
-            let bound = self.spec.energy_bound.as_ref();
-            checks.push(check_summary("kinetic_energy_ratio", time, &norms, bound));
+            checks.push(self.check("kinetic_energy_ratio", time, &norms));
+        }
+    }
+
+    /// A gas along x: the checks `density`, `velocity_x` and `pressure` over the compared
+    /// particles, and the three binned along x at Δx as rows (the exact value at each bin's
+    /// centre).
+    fn record_gas<const D: usize>(
+        &self,
+        particles: &Particles<D>,
+        time: f64,
+        rows: &mut Vec<ProfileRow>,
+        checks: &mut Vec<CheckSummary>,
+    ) {
+        let names = ["density", "velocity_x", "pressure"];
+        let mut coordinates = Vec::new();
+        let mut fields: [(Vec<f64>, Vec<f64>); 3] = Default::default();
+        let exact = |x: &[f64]| {
+            [
+                self.flow.density(x, time).unwrap_or(f64::NAN),
+                self.flow.velocity(x, time)[0],
+                self.flow.pressure(f64::NAN, x, time),
+            ]
+        };
+        for i in self.compared(particles) {
+            let position = particles.position[i].as_slice();
+            let density = particles.density[i];
+            let values = [
+                density,
+                particles.velocity[i][0],
+                self.equation_of_state
+                    .pressure(density, particles.energy[i]),
+            ];
+            coordinates.push(position[0]);
+            for (field, (value, reference)) in fields
+                .iter_mut()
+                .zip(values.into_iter().zip(exact(position)))
+            {
+                field.0.push(value);
+                field.1.push(reference);
+            }
+        }
+        for (name, (values, references)) in names.iter().zip(&fields) {
+            if let Ok(norms) = ErrorNorms::compute(values, references) {
+                checks.push(self.check(name, time, &norms));
+            }
+        }
+        // Bins across the region along x (where it is bounded), else across the particles.
+        let bound = |index: usize, extreme: Option<f64>| {
+            self.region
+                .as_ref()
+                .map(|region| if index == 0 { region.0[0] } else { region.1[0] })
+                .filter(|x| x.is_finite())
+                .or(extreme)
+        };
+        let (Some(lower), Some(upper)) = (
+            bound(0, coordinates.iter().copied().reduce(f64::min)),
+            bound(1, coordinates.iter().copied().reduce(f64::max)),
+        ) else {
+            return;
+        };
+        let count = (((upper - lower) / self.spacing).round() as usize).max(1);
+        let mut position = vec![0.0; D];
+        for (k, (name, (values, _))) in names.iter().zip(&fields).enumerate() {
+            for bin in bin_profile(&coordinates, values, lower, upper, count) {
+                if bin.count > 0 {
+                    position[0] = bin.centre;
+                    rows.push(ProfileRow {
+                        observable: (*name).to_string(),
+                        time,
+                        coordinate: Some(bin.centre),
+                        value: bin.mean,
+                        reference: Some(exact(&position)[k]),
+                    });
+                }
+            }
         }
     }
 }

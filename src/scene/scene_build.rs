@@ -9,14 +9,14 @@ use sph_cases::{
     FlowSetup, FlowTermChoice, FlowTerms, PreRunSummary, SimulationSetup, ThermalSetup,
     ThermalTermChoice, ThermalTerms,
 };
-use sph_core::equation_of_state::{EquationOfState, Linear, Tait};
-use sph_core::lattice::{cubic_lattice, hexagonal_lattice, perturb};
+use sph_core::equation_of_state::{EquationOfState, IdealGas, Linear, Tait};
+use sph_core::lattice::{cubic_lattice, fitted_lattice, hexagonal_lattice, perturb};
 use sph_core::model::{DensityMethod, ModelSettings};
 use sph_core::neighbor_grid::Domain;
 use sph_core::simulation::Stepper;
 use sph_core::terms::{
-    ArtificialViscosity, BackgroundPressure, DensityDiffusion, HydrostaticDensityDiffusion,
-    MorrisViscosity, PairTerm, RegularisedHeatConduction,
+    ArtificialViscosity, BackgroundPressure, DensityDiffusion, EnergyEquation,
+    HydrostaticDensityDiffusion, MorrisViscosity, PairTerm, RegularisedHeatConduction,
 };
 use sph_core::time_step::{
     TimeStepControl, TimeStepFactors, TimeStepInputs, TimeStepLimit, adaptive_step,
@@ -74,22 +74,53 @@ pub fn equation_of_state(scene: &SceneFile) -> EquationOfState {
     let spec = &scene.physics.equation_of_state;
     let tait = Tait {
         reference_density: scene.physics.density,
-        sound_speed: spec.sound_speed,
+        sound_speed: spec.reference_sound_speed(),
     };
     match spec.kind {
         EquationOfStateKind::Tait => EquationOfState::Tait(tait),
         EquationOfStateKind::TaitNonNegative => EquationOfState::TaitNonNegative(tait),
         EquationOfStateKind::Linear => EquationOfState::Linear(Linear {
             reference_density: scene.physics.density,
-            sound_speed: spec.sound_speed,
+            sound_speed: spec.reference_sound_speed(),
+        }),
+        EquationOfStateKind::IdealGas => EquationOfState::IdealGas(IdealGas {
+            adiabatic_index: spec.adiabatic_index.unwrap_or(f64::NAN),
         }),
     }
+}
+
+/// Whether the scene is a gas (an ideal gas with the energy equation).
+pub fn is_gas(scene: &SceneFile) -> bool {
+    scene.physics.equation_of_state.kind == EquationOfStateKind::IdealGas
+}
+
+/// Whether the scene runs the thermal term set (heat, or a gas's energy equation).
+pub fn is_thermal(scene: &SceneFile) -> bool {
+    scene.physics.heat.is_some() || is_gas(scene)
+}
+
+/// The largest sound speed of the scene at rest: a liquid's c0, a gas's largest √(γ p/ρ)
+/// over its blocks.
+pub fn sound_speed_scale(scene: &SceneFile) -> f64 {
+    let spec = &scene.physics.equation_of_state;
+    if !is_gas(scene) {
+        return spec.reference_sound_speed();
+    }
+    let gamma = spec.adiabatic_index.unwrap_or(f64::NAN);
+    scene
+        .fluid
+        .iter()
+        .map(|block| {
+            let density = block.density.unwrap_or(scene.physics.density);
+            (gamma * block.pressure.unwrap_or(0.0) / density).sqrt()
+        })
+        .fold(0.0, f64::max)
 }
 
 /// The terms the scene names; the ones it does not name are `None` and add nothing.
 pub fn scene_terms<const D: usize>(scene: &SceneFile) -> FlowTerms<D> {
     let scheme = &scene.scheme;
-    let sound_speed = scene.physics.equation_of_state.sound_speed;
+    let sound_speed = scene.physics.equation_of_state.reference_sound_speed();
     FlowTermChoice {
         continuity: scheme.density_method == DensityMethod::Continuity,
         viscosity: scene
@@ -125,20 +156,23 @@ pub fn scene_terms<const D: usize>(scene: &SceneFile) -> FlowTerms<D> {
     .terms()
 }
 
-/// The terms of a scene with heat: continuity (or summation), the pressure gradient unless
-/// switched off, artificial viscosity if named, and the conduction term.
+/// The terms of a scene with heat or a gas: continuity (or summation), the pressure gradient
+/// unless switched off, artificial viscosity if named, a gas's energy equation (with the
+/// viscosity's heating) and the conduction term of heat.
 pub fn thermal_terms(scene: &SceneFile) -> ThermalTerms {
     let scheme = &scene.scheme;
-    let heat = scene.physics.heat.expect("a scene with heat");
+    let artificial_viscosity = scheme.artificial_viscosity.map(|spec| ArtificialViscosity {
+        alpha: spec.alpha,
+        epsilon: spec.epsilon,
+    });
     ThermalTermChoice {
         continuity: scheme.density_method == DensityMethod::Continuity,
         pressure_gradient: scheme.pressure_gradient,
-        artificial_viscosity: scheme.artificial_viscosity.map(|spec| ArtificialViscosity {
-            alpha: spec.alpha,
-            epsilon: spec.epsilon,
+        artificial_viscosity,
+        energy: is_gas(scene).then_some(EnergyEquation {
+            artificial_viscosity,
         }),
-        energy: None,
-        heat_conduction: Some(RegularisedHeatConduction {
+        heat_conduction: scene.physics.heat.map(|heat| RegularisedHeatConduction {
             conductivity: heat.conductivity,
             heat_capacity: heat.heat_capacity,
             regularisation: scheme.conduction_regularisation,
@@ -270,7 +304,23 @@ pub fn build_scene<const D: usize>(
         let (block_lower, block_upper) =
             clamp((corner(&block.lower, scale), corner(&block.upper, scale)));
         let velocity = plain::<D>(&block.velocity);
-        let (mut points, volume) = fill(block_lower, block_upper);
+        let (mut points, volume) = if block.spacing.is_empty() {
+            fill(block_lower, block_upper)
+        } else {
+            let block_spacing = corner::<D>(&block.spacing, scale);
+            if let Some(axis) =
+                (0..D).find(|&axis| !(block_spacing[axis].is_finite() && block_spacing[axis] > 0.0))
+            {
+                return Err(UsageError::new(
+                    format!("fluid[{index}].spacing[{axis}]"),
+                    format!("{:.4e} m", block_spacing[axis]),
+                    "a positive spacing",
+                    "give the block's spacing in m or as multiples of dx, e.g. \"2 dx\"",
+                ));
+            }
+            let (points, widths) = fitted_lattice(block_lower, block_upper, block_spacing);
+            (points, widths.iter().product())
+        };
         if let Some(perturbation) = block.perturbation {
             perturb(
                 &mut points,
@@ -285,7 +335,15 @@ pub fn build_scene<const D: usize>(
             points.len(),
             volume,
         ));
-        let mass = density * volume;
+        let block_density = block.density.unwrap_or(density);
+        let mass = block_density * volume;
+        // A gas block's internal energy from its pressure, e = p/((γ − 1)ρ).
+        let gas_energy = match (&eos, block.pressure) {
+            (EquationOfState::IdealGas(gas), Some(pressure)) => {
+                Some(pressure / ((gas.adiabatic_index - 1.0) * block_density))
+            }
+            _ => None,
+        };
         if block.hydrostatic {
             let height = block_upper[1] - block_lower[1];
             fall_speed = fall_speed.max((2.0 * body_force[1].abs() * height).sqrt());
@@ -317,7 +375,7 @@ pub fn build_scene<const D: usize>(
                 let pressure = density * gravity * (block_upper[1] - position[1]);
                 (velocity, eos.density_from_pressure(pressure, 0.0), mass)
             } else {
-                (velocity, density, mass)
+                (velocity, block_density, mass)
             };
             particles.push(
                 position,
@@ -329,6 +387,9 @@ pub fn build_scene<const D: usize>(
             if let (Some(heat), Some(temperature)) = (scene.physics.heat, block.temperature) {
                 *particles.energy.last_mut().expect("just pushed") =
                     heat.heat_capacity * temperature;
+            }
+            if let Some(energy) = gas_energy {
+                *particles.energy.last_mut().expect("just pushed") = energy;
             }
             block_of.push(index);
         }
@@ -418,16 +479,17 @@ pub fn build_scene<const D: usize>(
         heat_capacity: scene.physics.heat.map_or(1.0, |heat| heat.heat_capacity),
         density_floor: scene.scheme.density_floor,
     };
-    let (mut simulation, diffusivity) = match scene.physics.heat {
-        None => {
+    let (mut simulation, diffusivity) = match is_thermal(scene) {
+        false => {
             let terms = scene_terms::<D>(scene);
             let diffusivity = PairTerm::<D>::diffusivity(&terms, density);
             let setup: FlowSetup<D> =
                 simulation_setup(scene, smoothing_length, terms, settings, domain, particles);
             (setup.build()?, diffusivity)
         }
-        // With heat the scene is 2D (its check): the thermal term set is built in 2D only.
-        Some(_) => {
+        // With heat or a gas the scene is 2D (its check): the thermal term set is built in 2D
+        // only.
+        true => {
             let terms = thermal_terms(scene);
             let diffusivity = PairTerm::<2>::diffusivity(&terms, density);
             let setup: Box<dyn Any> = Box::new(simulation_setup(
@@ -440,11 +502,11 @@ pub fn build_scene<const D: usize>(
             ));
             let setup = setup
                 .downcast::<ThermalSetup<2>>()
-                .expect("a scene with heat is 2D");
+                .expect("a thermal scene is 2D");
             let built: Box<dyn Any> = Box::new(setup.build()?);
             let simulation = built
                 .downcast::<Box<dyn Stepper<D>>>()
-                .expect("a scene with heat is 2D");
+                .expect("a thermal scene is 2D");
             (*simulation, diffusivity)
         }
     };
@@ -474,7 +536,7 @@ pub fn build_scene<const D: usize>(
         }
     };
     // A fixed step above the default adaptive limit at the start is rejected.
-    let sound_speed = scene.physics.equation_of_state.sound_speed;
+    let sound_speed = sound_speed_scale(scene);
     let max_speed = particles
         .velocity
         .iter()
@@ -521,6 +583,11 @@ pub fn build_scene<const D: usize>(
             sph_core::boundary::Sink { lower, upper }
         })
         .collect();
+    if is_gas(scene) {
+        // A gas has no reference sound speed: the fields are filled once so the first step
+        // sees each particle's c.
+        simulation.evaluate_rates();
+    }
     let (first_step, first_limit) = simulation.proposed_step();
     let summary = pre_run_summary(
         scene,
@@ -628,6 +695,9 @@ fn speed_scale(scene: &SceneFile, fall_speed: f64) -> f64 {
             speed = speed.max(AnalyticField::speed(flow));
         }
     }
+    if let Some(field) = &scene.output.field {
+        speed = speed.max(AnalyticField::speed(&field.reference));
+    }
     for block in &scene.wall {
         speed = speed
             .max(norm(&block.velocity))
@@ -665,7 +735,7 @@ fn check_mach(
     fall_speed: f64,
     summary: &mut PreRunSummary,
 ) -> Result<(), UsageError> {
-    let sound_speed = scene.physics.equation_of_state.sound_speed;
+    let sound_speed = sound_speed_scale(scene);
     let speed = speed_scale(scene, fall_speed);
     if speed <= 0.0 {
         return Ok(());
@@ -673,6 +743,10 @@ fn check_mach(
     let mach = speed / sound_speed;
     if !summary.mach.is_finite() || mach > summary.mach {
         summary.mach = mach;
+    }
+    // A gas is compressible by design: its Mach number is told, not bounded.
+    if is_gas(scene) {
+        return Ok(());
     }
     if mach >= 1.0 {
         return Err(UsageError::new(
@@ -756,7 +830,7 @@ fn pre_run_summary(
     time_step: f64,
     time_step_limit: TimeStepLimit,
 ) -> PreRunSummary {
-    let sound_speed = scene.physics.equation_of_state.sound_speed;
+    let sound_speed = sound_speed_scale(scene);
     let viscosity = scene.physics.kinematic_viscosity.unwrap_or(f64::NAN);
     let (reynolds, mach, froude, diffusion_time, mut remarks) =
         match (&scene.output.profile, &scene.output.drainage) {
@@ -813,9 +887,9 @@ fn pre_run_summary(
             }
         };
     let mut terms = Vec::new();
-    match scene.physics.heat {
-        None => PairTerm::<2>::names(&scene_terms::<2>(scene), &mut terms),
-        Some(_) => PairTerm::<2>::names(&thermal_terms(scene), &mut terms),
+    match is_thermal(scene) {
+        false => PairTerm::<2>::names(&scene_terms::<2>(scene), &mut terms),
+        true => PairTerm::<2>::names(&thermal_terms(scene), &mut terms),
     }
     remarks.push(format!("scene terms: {}", terms.join(", ")));
     PreRunSummary {
@@ -868,7 +942,13 @@ pub fn particle_estimate(scene: &SceneFile, scale: LengthScale) -> Option<f64> {
     };
     let mut total = 0.0;
     for block in &scene.fluid {
-        total += cells(&evaluate(&block.lower), &evaluate(&block.upper));
+        // A block of its own spacing holds one particle per cell of that spacing.
+        let per_cell: f64 = evaluate(&block.spacing)
+            .iter()
+            .take(block.spacing.len())
+            .map(|spacing| scale.spacing / spacing)
+            .product();
+        total += cells(&evaluate(&block.lower), &evaluate(&block.upper)) * per_cell;
     }
     for block in &scene.wall {
         let (low, high) = (evaluate(&block.lower), evaluate(&block.upper));

@@ -6,8 +6,8 @@ use sph_core::model::DensityMethod;
 use super::analytic_flow::AnalyticField;
 use super::length::Length;
 use super::scene_file::{
-    AnalyticFlow, BoundSpec, LatticeKind, ProfileQuantity, ReferenceSpec, SceneFile,
-    SmoothingRatioSpec, TimeStepSpec,
+    AnalyticFlow, BoundSpec, EquationOfStateKind, LatticeKind, ProfileQuantity, ReferenceSpec,
+    SceneFile, SmoothingRatioSpec, TimeStepSpec,
 };
 use crate::usage_error::UsageError;
 
@@ -16,6 +16,14 @@ fn positive(key: &str, value: f64, fix: &str) -> Result<(), UsageError> {
         Ok(())
     } else {
         Err(UsageError::new(key, value, "a finite number > 0", fix))
+    }
+}
+
+fn finite(key: &str, value: f64, fix: &str) -> Result<(), UsageError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(UsageError::new(key, value, "a finite number", fix))
     }
 }
 
@@ -127,6 +135,31 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
                 ));
             }
         }
+        if let Some(density) = block.density {
+            positive(
+                &format!("{key}.density"),
+                density,
+                "ρ of the block in kg/m³",
+            )?;
+        }
+        if !block.spacing.is_empty() {
+            if block.spacing.len() != dimension {
+                return Err(UsageError::new(
+                    format!("{key}.spacing"),
+                    format!("{} values", block.spacing.len()),
+                    format!("one spacing per axis ({dimension})"),
+                    "give e.g. spacing = [\"2 dx\", \"2 dx\"]",
+                ));
+            }
+            if scene.lattice != LatticeKind::Square {
+                return Err(UsageError::new(
+                    format!("{key}.spacing"),
+                    "set on a hexagonal lattice",
+                    "a block's own spacing on the square lattice",
+                    "remove the block's spacing, or set lattice = \"square\"",
+                ));
+            }
+        }
         if let Some(perturbation) = block.perturbation
             && !(0.0..0.5).contains(&perturbation.amplitude)
         {
@@ -191,11 +224,7 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
         )?;
     }
     components("physics.body_force", &physics.body_force, dimension, true)?;
-    positive(
-        "physics.equation_of_state.sound_speed",
-        physics.equation_of_state.sound_speed,
-        "give c0 in m/s, at least 10 × the largest flow speed",
-    )?;
+    check_equation_of_state(scene)?;
     let scheme = &scene.scheme;
     match scheme.smoothing_ratio {
         SmoothingRatioSpec::Fixed(ratio) => positive(
@@ -409,11 +438,24 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
     if let Some(field) = &scene.output.field {
         times("output.field.times", &field.times, scene.end_time)?;
         analytic_flow("output.field.reference", &field.reference, dimension)?;
-        if let Some(bound) = &field.bound {
-            check_bound("output.field.bound", bound, &field.times)?;
+        if let Some(box_) = &field.region {
+            region("output.field.region", &box_.lower, &box_.upper, dimension)?;
         }
-        if let Some(bound) = &field.energy_bound {
-            check_bound("output.field.energy_bound", bound, &field.times)?;
+        let names = AnalyticField::check_names(&field.reference);
+        for (name, bound) in &field.bounds {
+            if !names.contains(&name.as_str()) {
+                return Err(UsageError::new(
+                    format!("output.field.bounds.{name}"),
+                    "a bound",
+                    format!(
+                        "a bound on a check of the \"{}\" reference: {}",
+                        AnalyticField::kind_name(&field.reference),
+                        names.join(", ")
+                    ),
+                    "name the check the bound is on",
+                ));
+            }
+            check_bound(&format!("output.field.bounds.{name}"), bound, &field.times)?;
         }
     }
     if let Some(drainage) = &scene.output.drainage {
@@ -592,31 +634,7 @@ fn check_heat(scene: &SceneFile) -> Result<(), UsageError> {
             "add temperature = … to the block",
         ));
     }
-    for (key, named) in [
-        (
-            "physics.kinematic_viscosity",
-            scene.physics.kinematic_viscosity.is_some(),
-        ),
-        (
-            "scheme.density_diffusion",
-            scheme.density_diffusion.is_some(),
-        ),
-        (
-            "scheme.background_pressure",
-            scheme.background_pressure.is_some(),
-        ),
-    ] {
-        if named {
-            return Err(UsageError::new(
-                key,
-                "set",
-                "with physics.heat only continuity, the pressure gradient, artificial \
-                 viscosity and conduction (the thermal term set)",
-                "remove the key, or physics.heat",
-            ));
-        }
-    }
-    Ok(())
+    thermal_set_only(scene, "physics.heat", "physics.heat")
 }
 
 /// A bound's times are sample times of its observation and its value a number ≥ 0.
@@ -643,8 +661,9 @@ fn check_bound(key: &str, bound: &BoundSpec, sample_times: &[f64]) -> Result<(),
 
 /// An analytic flow of the scene's dimension with positive scales.
 fn analytic_flow(key: &str, flow: &AnalyticFlow, dimension: usize) -> Result<(), UsageError> {
-    let written = AnalyticField::dimension(flow);
-    if written != dimension {
+    if let Some(written) = AnalyticField::dimension(flow)
+        && written != dimension
+    {
         return Err(UsageError::new(
             format!("{key}.kind"),
             format!("\"{}\"", AnalyticField::kind_name(flow)),
@@ -660,7 +679,168 @@ fn analytic_flow(key: &str, flow: &AnalyticFlow, dimension: usize) -> Result<(),
             positive(&format!("{key}.velocity_scale"), velocity_scale, "U in m/s")?;
             positive(&format!("{key}.length"), length, "the box side L in m")
         }
+        AnalyticFlow::ShockTube {
+            interface,
+            adiabatic_index,
+            left,
+            right,
+        } => {
+            finite(
+                &format!("{key}.interface"),
+                interface,
+                "x of the diaphragm in m",
+            )?;
+            if !(adiabatic_index.is_finite() && adiabatic_index > 1.0) {
+                return Err(UsageError::new(
+                    format!("{key}.adiabatic_index"),
+                    adiabatic_index,
+                    "γ > 1",
+                    "1.4 for air",
+                ));
+            }
+            for (side, state) in [("left", left), ("right", right)] {
+                positive(
+                    &format!("{key}.{side}.density"),
+                    state.density,
+                    "ρ in kg/m³",
+                )?;
+                positive(&format!("{key}.{side}.pressure"), state.pressure, "p in Pa")?;
+                finite(
+                    &format!("{key}.{side}.velocity"),
+                    state.velocity,
+                    "u in m/s",
+                )?;
+            }
+            Ok(())
+        }
     }
+}
+
+/// The equation of state's constants for its kind: a liquid's sound speed, a gas's γ and the
+/// pressure of every fluid block (and only what the gas's term set holds).
+fn check_equation_of_state(scene: &SceneFile) -> Result<(), UsageError> {
+    let spec = &scene.physics.equation_of_state;
+    let gas = spec.kind == EquationOfStateKind::IdealGas;
+    if !gas {
+        let Some(sound_speed) = spec.sound_speed else {
+            return Err(UsageError::new(
+                "physics.equation_of_state.sound_speed",
+                "missing",
+                "c0 in m/s for a liquid's equation of state",
+                "add sound_speed = …, at least 10 × the largest flow speed",
+            ));
+        };
+        positive(
+            "physics.equation_of_state.sound_speed",
+            sound_speed,
+            "give c0 in m/s, at least 10 × the largest flow speed",
+        )?;
+        if let Some(index) = scene
+            .fluid
+            .iter()
+            .position(|block| block.pressure.is_some())
+        {
+            return Err(UsageError::new(
+                format!("fluid[{index}].pressure"),
+                "set",
+                "an initial pressure only for an ideal gas (it sets the internal energy)",
+                "a liquid's pressure follows from its density: set the block's `density`, or \
+                 remove `pressure`",
+            ));
+        }
+        if spec.adiabatic_index.is_some() {
+            return Err(UsageError::new(
+                "physics.equation_of_state.adiabatic_index",
+                "set",
+                "γ only with kind = \"ideal-gas\"",
+                "remove it, or set kind = \"ideal-gas\"",
+            ));
+        }
+        return Ok(());
+    }
+    if spec.sound_speed.is_some() {
+        return Err(UsageError::new(
+            "physics.equation_of_state.sound_speed",
+            "set",
+            "no sound speed for an ideal gas: it is √(γ p/ρ) of the state",
+            "remove sound_speed",
+        ));
+    }
+    let gamma = spec.adiabatic_index.unwrap_or(f64::NAN);
+    if !(gamma.is_finite() && gamma > 1.0) {
+        return Err(UsageError::new(
+            "physics.equation_of_state.adiabatic_index",
+            spec.adiabatic_index
+                .map_or("missing".to_string(), |g| g.to_string()),
+            "γ > 1 for an ideal gas",
+            "e.g. adiabatic_index = 1.4 (air)",
+        ));
+    }
+    if scene.dimension != 2 {
+        return Err(UsageError::new(
+            "physics.equation_of_state.kind",
+            format!("\"ideal-gas\" in a {}D scene", scene.dimension),
+            "a gas in 2D scenes (the energy equation's term set is built in 2D)",
+            "set dimension = 2 (a quasi-1D strip is periodic across)",
+        ));
+    }
+    for (index, block) in scene.fluid.iter().enumerate() {
+        let key = format!("fluid[{index}]");
+        match block.pressure {
+            None => {
+                return Err(UsageError::new(
+                    format!("{key}.pressure"),
+                    "missing",
+                    "an initial pressure in Pa for every block of an ideal gas",
+                    "add pressure = … to the block",
+                ));
+            }
+            Some(pressure) => positive(&format!("{key}.pressure"), pressure, "p in Pa")?,
+        }
+        if block.hydrostatic || block.initial.is_some() || block.temperature.is_some() {
+            return Err(UsageError::new(
+                format!("{key}.pressure"),
+                "with hydrostatic, initial or temperature",
+                "a gas block's uniform state: density, velocity and pressure",
+                "remove hydrostatic, initial and temperature from the block",
+            ));
+        }
+    }
+    thermal_set_only(scene, "an ideal gas", "physics.equation_of_state.kind")
+}
+
+/// Keys the thermal term set (continuity, pressure gradient, artificial viscosity, energy,
+/// conduction) has no term for are refused for a scene that needs it (`why`).
+fn thermal_set_only(scene: &SceneFile, why: &str, cause: &str) -> Result<(), UsageError> {
+    let scheme = &scene.scheme;
+    for (key, named) in [
+        (
+            "physics.kinematic_viscosity",
+            scene.physics.kinematic_viscosity.is_some(),
+        ),
+        (
+            "scheme.density_diffusion",
+            scheme.density_diffusion.is_some(),
+        ),
+        (
+            "scheme.background_pressure",
+            scheme.background_pressure.is_some(),
+        ),
+    ] {
+        if named {
+            return Err(UsageError::new(
+                key,
+                "set",
+                format!(
+                    "with {why} only continuity or summation density, the pressure gradient, \
+                     artificial viscosity, the energy equation and conduction (the thermal \
+                     term set)"
+                ),
+                format!("remove the key, or {cause}"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn times(key: &str, values: &[f64], end_time: f64) -> Result<(), UsageError> {

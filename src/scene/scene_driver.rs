@@ -13,13 +13,16 @@ use sph_cases::ProfileRow;
 use sph_cases::hard::fluid_kinetic_energy;
 use sph_cases::hard::particle_shifting::minimum_separation;
 use sph_cases::step_hook::particle_shifting;
+use sph_core::error::StepFailure;
 use sph_core::integrator::IntegratorChoice;
 use sph_core::terms::ParticleRate;
 use sph_core::time_step::{TimeStepControl, TimeStepLimit};
-use sph_core::{Particles, Vector};
+use sph_core::{Particles, StepError, Vector};
 
 use super::length::LengthScale;
-use super::observation::{DrainageObserver, FieldObserver, FrontObserver, ProfileObserver};
+use super::observation::{
+    DrainageObserver, FieldObserver, FrontObserver, ProfileObserver, bounds_at,
+};
 use super::scene_build::BuiltScene;
 use super::time_series::{SeriesRecorder, limit_name};
 use super::{RunControls, SceneRun};
@@ -106,6 +109,21 @@ fn rate_state<const D: usize>(
     Some(state)
 }
 
+/// A negative internal energy has no sound speed (c = √(γ(γ−1)e)): a gas's run has broken
+/// even though every value is finite. Reported as a non-finite energy (the solver's failure
+/// kinds have no "non-physical" entry); the step and time are the caller's.
+fn negative_energy<const D: usize>(particles: &Particles<D>) -> Option<StepError> {
+    let k = (0..particles.len()).find(|&k| particles.energy[k] < 0.0)?;
+    Some(StepError {
+        step: 0,
+        time: f64::NAN,
+        particle: particles.id[k],
+        field: "energy".into(),
+        failure: StepFailure::NonFinite,
+        detail: format!("negative internal energy e = {:.3e}", particles.energy[k]),
+    })
+}
+
 /// Runs `built` to the scene's end time (or from `checkpoint`).
 pub fn drive<const D: usize>(
     run: &SceneRun,
@@ -131,7 +149,9 @@ pub fn drive<const D: usize>(
         times.dedup();
         times
     };
-    let profile = scene.output.profile.as_ref().map(|spec| {
+    // The bounds that apply at this resolution (a bound may start at a finer one).
+    let (gated, ungated_remarks) = bounds_at(&scene.output, run.resolution);
+    let profile = gated.profile.as_ref().map(|spec| {
         let support = simulation.support_radius();
         ProfileObserver::new(
             spec,
@@ -141,12 +161,15 @@ pub fn drive<const D: usize>(
         )
     });
     // E(0) of the scene as built, before a checkpoint's state replaces it.
-    let field =
-        scene.output.field.as_ref().map(|spec| {
-            FieldObserver::new(spec, scene, fluid_kinetic_energy(simulation.particles()))
-        });
-    let front = scene
-        .output
+    let field = gated.field.as_ref().map(|spec| {
+        FieldObserver::new(
+            spec,
+            scene,
+            LengthScale::new(run.spacing, simulation.support_radius()),
+            fluid_kinetic_energy(simulation.particles()),
+        )
+    });
+    let front = gated
         .front
         .as_ref()
         .map(|spec| FrontObserver::new(spec, &run.front_tables, run.spacing, scene.end_time));
@@ -163,7 +186,7 @@ pub fn drive<const D: usize>(
             )
         })
         .transpose()?;
-    let mut observation_remarks: Vec<String> = Vec::new();
+    let mut observation_remarks: Vec<String> = ungated_remarks;
     let mut series = scene
         .output
         .series
@@ -287,6 +310,7 @@ pub fn drive<const D: usize>(
     let mut last_limit = summary.time_step_limit;
     let mut last_dt = 0.0;
     let integrator_choice = scene.scheme.integrator;
+    let gas = super::scene_build::is_gas(scene);
     // A checkpoint taken on the step that reached a stop precedes that stop's outputs, so a
     // resumed run starts with the stop at its time (it takes no step there, only records).
     let first_stop = stops
@@ -393,7 +417,13 @@ pub fn drive<const D: usize>(
             let removed_at_start = simulation.removed().count;
             particle_steps += simulation.particles().len() as f64;
             simulation.set_time_step(TimeStepControl::Fixed(dt));
-            let result = simulation.step_until(f64::INFINITY);
+            let mut result = simulation.step_until(f64::INFINITY);
+            if result.is_ok()
+                && gas
+                && let Some(error) = negative_energy(simulation.particles())
+            {
+                result = Err(error);
+            }
             simulation.set_time_step(real_control);
             if let (Ok(_), Some(hook)) = (&result, after_step.as_mut()) {
                 hook.after_step(simulation.as_mut(), dt);
@@ -534,6 +564,9 @@ pub fn drive<const D: usize>(
     }
     if let Some(observer) = &front {
         observer.finish(time, &profile_rows, &mut checks, &mut scalars);
+    }
+    if let Some(observer) = &field {
+        observer.finish(&checks, &mut scalars);
     }
     if field.is_some() {
         // Clumping, the failure a vortex shows first (a lattice has Δx).

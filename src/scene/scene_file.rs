@@ -116,6 +116,19 @@ pub struct FluidBlock {
     /// Initial temperature, K (with `physics.heat`: the particles' internal energy c_v T).
     #[serde(default)]
     pub temperature: Option<f64>,
+    /// The block's density, kg/m³ (default `physics.density`); its particles' mass is this
+    /// times their lattice cell.
+    #[serde(default)]
+    pub density: Option<f64>,
+    /// Initial pressure, Pa: an ideal gas's internal energy p/((γ − 1)ρ).
+    #[serde(default)]
+    pub pressure: Option<f64>,
+    /// The block's own lattice spacing per axis (default dx on every axis), fitted to the
+    /// block: whole cells along each axis (round(extent/spacing)), each as wide as the extent
+    /// over their count — equal-mass gases of different densities are lattices of different
+    /// spacing. Square lattice only.
+    #[serde(default)]
+    pub spacing: Vec<Length>,
 }
 
 /// An analytic flow, for an initial state and a reference field.
@@ -131,6 +144,31 @@ pub enum AnalyticFlow {
         /// The box side L, m.
         length: f64,
     },
+    /// The Riemann problem of an ideal gas along x (Toro 2009 ch. 4): two uniform states
+    /// meeting at `interface` at t = 0; the exact self-similar solution after.
+    ShockTube {
+        /// The initial discontinuity's x, m.
+        interface: f64,
+        /// γ.
+        adiabatic_index: f64,
+        /// The state at x < interface.
+        left: GasStateSpec,
+        /// The state at x > interface.
+        right: GasStateSpec,
+    },
+}
+
+/// A uniform gas state.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GasStateSpec {
+    /// ρ, kg/m³.
+    pub density: f64,
+    /// u along x, m/s.
+    #[serde(default)]
+    pub velocity: f64,
+    /// p, Pa.
+    pub pressure: f64,
 }
 
 /// A random start off the lattice.
@@ -200,10 +238,23 @@ pub struct HeatSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EquationOfStateSpec {
-    /// `tait`, `tait-non-negative` or `linear`.
+    /// `tait`, `tait-non-negative`, `linear` or `ideal-gas`.
     pub kind: EquationOfStateKind,
-    /// Sound speed c0, m/s.
-    pub sound_speed: f64,
+    /// Sound speed c0, m/s (the liquids'; an ideal gas has none: its sound speed is
+    /// √(γ p/ρ) of the state).
+    #[serde(default)]
+    pub sound_speed: Option<f64>,
+    /// γ = c_p/c_v of an ideal gas (only with `kind = "ideal-gas"`).
+    #[serde(default)]
+    pub adiabatic_index: Option<f64>,
+}
+
+impl EquationOfStateSpec {
+    /// The reference sound speed c0 of a liquid; NaN for an ideal gas (the check requires
+    /// one for every other kind).
+    pub fn reference_sound_speed(&self) -> f64 {
+        self.sound_speed.unwrap_or(f64::NAN)
+    }
 }
 
 /// Which equation of state.
@@ -216,6 +267,9 @@ pub enum EquationOfStateKind {
     TaitNonNegative,
     /// p = c0²(ρ − ρ0).
     Linear,
+    /// p = (γ − 1) ρ e: a gas, with the energy equation (the fluid blocks give each
+    /// `pressure`).
+    IdealGas,
 }
 
 /// Numerical choices.
@@ -496,9 +550,11 @@ pub struct SelectSpec {
     pub value: String,
 }
 
-/// The velocity field against an analytic flow at given times: a check `velocity` (every
-/// component of every fluid particle against the flow at the particle's position) and a check
-/// `kinetic_energy_ratio` (E(t)/E(0) of the fluid against the flow's), each with its bound.
+/// The fluid's state against an analytic flow at given times, particle by particle at each
+/// one's position. A vortex: a check `velocity` (every component) and `kinetic_energy_ratio`
+/// (E(t)/E(0) of the fluid against the flow's). A shock tube: `density`, `velocity_x` and
+/// `pressure` (rows binned along x at Δx for the plots; the norms over the particles). Each
+/// check may have a bound.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FieldOutput {
@@ -506,11 +562,13 @@ pub struct FieldOutput {
     pub times: Vec<f64>,
     /// The analytic flow.
     pub reference: AnalyticFlow,
-    /// The largest velocity error that passes.
-    pub bound: Option<BoundSpec>,
-    /// The largest kinetic-energy-ratio error that passes (relative norms: |E/E0 − exact| /
-    /// exact).
-    pub energy_bound: Option<BoundSpec>,
+    /// Only the fluid particles inside this box are compared (default: all).
+    #[serde(default)]
+    pub region: Option<Region>,
+    /// A bound per check, by the check's name (`velocity`, `kinetic_energy_ratio` of a vortex;
+    /// `density`, `velocity_x`, `pressure` of a shock tube).
+    #[serde(default)]
+    pub bounds: std::collections::BTreeMap<String, BoundSpec>,
 }
 
 /// A time series of the fluid's kinetic energy, momentum, largest density deviation and
@@ -573,6 +631,10 @@ pub struct BoundSpec {
     /// The sample times it applies to (e.g. the last, for a steady reference); omit for all.
     #[serde(default)]
     pub times: Vec<f64>,
+    /// The coarsest resolution it applies at (omit: every one): a coarser run reports the
+    /// error ungated, as a study's coarse end usually is.
+    #[serde(default)]
+    pub from_resolution: Option<usize>,
 }
 
 /// A norm of the difference between a profile and its reference.
@@ -587,6 +649,8 @@ pub enum ErrorNorm {
     L2,
     /// max |e|, in the profile's units.
     Linf,
+    /// Mean |e|, in the profile's units.
+    L1,
 }
 
 impl ErrorNorm {
@@ -597,6 +661,7 @@ impl ErrorNorm {
             ErrorNorm::RelativeLinf => "relative-linf",
             ErrorNorm::L2 => "l2",
             ErrorNorm::Linf => "linf",
+            ErrorNorm::L1 => "l1",
         }
     }
 }

@@ -4,8 +4,6 @@
 //! - [`still_water::StillWater`]: a tank at rest for 20 √(H/g) (spurious speed, hydrostatic
 //!   pressure, kinetic energy; both wall treatments);
 //! - [`heat_conduction::HeatConductionSlab`]: a temperature step diffusing in a slab vs erf;
-//! - [`sod_shock_tube::SodShockTubeCase`]: Sod's tube in a quasi-1D strip vs the exact
-//!   Riemann solution;
 //! - [`taylor_green::TaylorGreenVortex`]: the periodic decaying vortex at Re = 100, plain
 //!   WCSPH against density diffusion and particle shifting;
 //! - [`time_step_sweep::TimeStepSweep`]: the stability limit of each integrator;
@@ -20,7 +18,6 @@ pub mod dam_break;
 pub mod heat_conduction;
 pub mod long_poiseuille;
 pub mod particle_shifting;
-pub mod sod_shock_tube;
 pub mod still_water;
 pub mod taylor_green;
 pub mod time_step_sweep;
@@ -28,7 +25,6 @@ pub mod time_step_sweep;
 pub use dam_break::DamBreak;
 pub use heat_conduction::HeatConductionSlab;
 pub use long_poiseuille::LongPoiseuille;
-pub use sod_shock_tube::SodShockTubeCase;
 pub use still_water::StillWater;
 pub use taylor_green::TaylorGreenVortex;
 pub use time_step_sweep::TimeStepSweep;
