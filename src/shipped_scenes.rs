@@ -34,6 +34,7 @@ pub const SCENES: &[ShippedFile] = shipped![
     "couette-3d.toml",
     "poiseuille-3d.toml",
     "sod-shock-tube.toml",
+    "long-poiseuille.toml",
 ];
 
 /// The data files the scenes' references read.
