@@ -34,7 +34,9 @@ impl AnalyticField {
                 length,
                 kinematic_viscosity,
             }),
-            AnalyticFlow::ShockTube { .. } => Self::new_gas(spec),
+            AnalyticFlow::ShockTube { .. } => {
+                AnalyticField::ShockTube(Self::shock_tube(spec).expect("a shock tube"))
+            }
         }
     }
 
@@ -58,12 +60,15 @@ impl AnalyticField {
         }
     }
 
-    /// The density at `position` and time `t` where the flow sets it (a gas), kg/m³; `None`
-    /// for a liquid's flow (its density follows from the pressure).
-    pub fn density(&self, position: &[f64], t: f64) -> Option<f64> {
+    /// A gas flow's (density, velocity along x, pressure) at `position` and time `t`, from one
+    /// sampling of its solution; `None` for a liquid's flow.
+    pub fn gas_state(&self, position: &[f64], t: f64) -> Option<[f64; 3]> {
         match self {
             AnalyticField::TaylorGreen(_) => None,
-            AnalyticField::ShockTube(tube) => Some(tube.state(position[0], t).0),
+            AnalyticField::ShockTube(tube) => {
+                let (density, velocity, pressure) = tube.state(position[0], t);
+                Some([density, velocity, pressure])
+            }
         }
     }
 
@@ -97,9 +102,7 @@ impl AnalyticField {
             AnalyticFlow::TaylorGreen { velocity_scale, .. } => velocity_scale.abs(),
             // The fastest of the states and the star region's speed (the gas behind a wave).
             AnalyticFlow::ShockTube { .. } => {
-                let AnalyticField::ShockTube(tube) = AnalyticField::new_gas(spec) else {
-                    unreachable!("a shock tube")
-                };
+                let tube = Self::shock_tube(spec).expect("a shock tube");
                 let star = tube.star_state().map_or(0.0, |star| star.velocity.abs());
                 star.max(tube.left.velocity.abs())
                     .max(tube.right.velocity.abs())
@@ -116,21 +119,22 @@ impl AnalyticField {
         }
     }
 
-    /// A gas flow's field (its parameters need no scene).
-    fn new_gas(spec: &AnalyticFlow) -> Self {
+    /// The Riemann problem a shock tube names (its parameters need no scene); `None` for
+    /// another flow.
+    fn shock_tube(spec: &AnalyticFlow) -> Option<SodShockTube> {
         match *spec {
             AnalyticFlow::ShockTube {
                 interface,
                 adiabatic_index,
                 left,
                 right,
-            } => AnalyticField::ShockTube(SodShockTube {
+            } => Some(SodShockTube {
                 gamma: adiabatic_index,
                 left: gas_state(left),
                 right: gas_state(right),
                 interface,
             }),
-            AnalyticFlow::TaylorGreen { .. } => unreachable!("a gas flow"),
+            AnalyticFlow::TaylorGreen { .. } => None,
         }
     }
 }

@@ -267,16 +267,10 @@ impl FieldObserver {
         rows: &mut Vec<ProfileRow>,
         checks: &mut Vec<CheckSummary>,
     ) {
-        let names = ["density", "velocity_x", "pressure"];
+        let names = AnalyticField::check_names(&self.spec.reference);
         let mut coordinates = Vec::new();
         let mut fields: [(Vec<f64>, Vec<f64>); 3] = Default::default();
-        let exact = |x: &[f64]| {
-            [
-                self.flow.density(x, time).unwrap_or(f64::NAN),
-                self.flow.velocity(x, time)[0],
-                self.flow.pressure(f64::NAN, x, time),
-            ]
-        };
+        let exact = |x: &[f64]| self.flow.gas_state(x, time).unwrap_or([f64::NAN; 3]);
         for i in self.compared(particles) {
             let position = particles.position[i].as_slice();
             let density = particles.density[i];
