@@ -1,10 +1,9 @@
 //! `BuiltInCase`: a case from the `sph-cases` registry by name, with its parameters open to
-//! `--set case.<field>=…` where the case type exposes them (channels, tank drainage, still
-//! water).
+//! `--set case.<field>=…` where the case type exposes them (tank drainage, still water).
 
 use sph_cases::hard::StillWater;
 use sph_cases::registry::{self, CaseInfo};
-use sph_cases::{CaseRun, ChannelFlow, Scheme, TankDrainage};
+use sph_cases::{CaseRun, Scheme, TankDrainage};
 
 use crate::overrides::{Override, apply_overrides};
 use crate::usage_error::UsageError;
@@ -12,13 +11,6 @@ use crate::usage_error::UsageError;
 /// The case's set-up: a parameter struct where the case type has one, else the registry name.
 #[derive(Debug, Clone, PartialEq)]
 pub enum CaseSetup {
-    /// A channel flow in 2 or 3 dimensions.
-    Channel {
-        /// Its parameters.
-        flow: ChannelFlow,
-        /// Spatial dimension.
-        dimension: usize,
-    },
     /// The tank drainage.
     Tank(TankDrainage),
     /// The still-water tank.
@@ -53,22 +45,6 @@ impl BuiltInCase {
             ));
         };
         let setup = match name {
-            "couette" => CaseSetup::Channel {
-                flow: ChannelFlow::couette(),
-                dimension: 2,
-            },
-            "couette-3d" => CaseSetup::Channel {
-                flow: ChannelFlow::couette(),
-                dimension: 3,
-            },
-            "poiseuille" => CaseSetup::Channel {
-                flow: ChannelFlow::poiseuille(),
-                dimension: 2,
-            },
-            "poiseuille-3d" => CaseSetup::Channel {
-                flow: ChannelFlow::poiseuille(),
-                dimension: 3,
-            },
             "tank-drainage" => CaseSetup::Tank(TankDrainage::default()),
             "still-water" => CaseSetup::StillWater(StillWater::default()),
             _ => CaseSetup::Registry,
@@ -80,10 +56,6 @@ impl BuiltInCase {
     /// an error.
     pub fn with_overrides(mut self, overrides: &[Override]) -> Result<Self, UsageError> {
         self.setup = match self.setup {
-            CaseSetup::Channel { flow, dimension } => CaseSetup::Channel {
-                flow: apply_overrides(&flow, "case", overrides)?,
-                dimension,
-            },
             CaseSetup::Tank(tank) => CaseSetup::Tank(apply_overrides(&tank, "case", overrides)?),
             CaseSetup::StillWater(case) => {
                 CaseSetup::StillWater(apply_overrides(&case, "case", overrides)?)
@@ -109,7 +81,6 @@ impl BuiltInCase {
     /// The parameters as JSON (for summary.json), `null` when not exposed.
     pub fn parameters(&self) -> serde_json::Value {
         match &self.setup {
-            CaseSetup::Channel { flow, .. } => serde_json::to_value(flow),
             CaseSetup::Tank(tank) => serde_json::to_value(tank),
             CaseSetup::StillWater(case) => serde_json::to_value(case),
             CaseSetup::Registry => Ok(serde_json::Value::Null),
@@ -120,7 +91,6 @@ impl BuiltInCase {
     /// The case's own parameter check at `resolution` (what its run would reject first).
     pub fn validate(&self, resolution: usize) -> Result<(), UsageError> {
         match &self.setup {
-            CaseSetup::Channel { flow, .. } => flow.validate(resolution)?,
             CaseSetup::Tank(tank) => tank.validate(resolution)?,
             CaseSetup::StillWater(case) => case.validate(resolution)?,
             CaseSetup::Registry => {}
@@ -131,8 +101,6 @@ impl BuiltInCase {
     /// Runs the case at `resolution` with `scheme`. Bad parameters are usage errors.
     pub fn run(&self, resolution: usize, scheme: &Scheme) -> Result<CaseRun, UsageError> {
         let run = match &self.setup {
-            CaseSetup::Channel { flow, dimension: 3 } => flow.run::<3>(resolution, scheme)?,
-            CaseSetup::Channel { flow, .. } => flow.run::<2>(resolution, scheme)?,
             CaseSetup::Tank(tank) => tank.run(resolution, scheme)?,
             CaseSetup::StillWater(case) => case.run(resolution, scheme)?,
             CaseSetup::Registry => registry::run_case(self.info.name, resolution, scheme)?,

@@ -56,6 +56,9 @@ pub struct Checkpoint {
     pub target: String,
     /// Resolution.
     pub resolution: usize,
+    /// The scheme preset laid on the scene (`--scheme`), `None` for its own scheme.
+    #[serde(default)]
+    pub scheme_key: Option<String>,
     /// `--set` overrides as (key, value).
     pub overrides: Vec<(String, String)>,
     /// The scene file's text when the run started.

@@ -263,8 +263,17 @@ fn unknown_key(
         .map(|key| (strsim::levenshtein(key, path), key))
         .min_by_key(|(distance, _)| *distance)
         .filter(|(distance, key)| *distance <= 2.max(key.len() / 3));
+    // Else the keys that end in the same name (`case.lid_speed` on a scene:
+    // `output.profile.reference.lid_speed`).
+    let last = path.rsplit('.').next().unwrap_or(path);
+    let same_name: Vec<String> = accepted
+        .iter()
+        .filter(|key| key.rsplit('.').next() == Some(last) && key.as_str() != path)
+        .map(|key| format!("`{}`", shown(key)))
+        .collect();
     let fix = match nearest {
         Some((_, key)) => format!("did you mean `{}`?", shown(key)),
+        None if !same_name.is_empty() => format!("did you mean {}?", same_name.join(" or ")),
         None => "check the spelling of the key".to_string(),
     };
     UsageError::new(
@@ -514,7 +523,7 @@ mod tests {
     #[test]
     fn a_nan_override_is_refused_with_its_key_not_dropped() {
         let error = apply_overrides(
-            &sph_cases::ChannelFlow::poiseuille(),
+            &sph_cases::TankDrainage::default(),
             "case",
             &[set("case.kinematic_viscosity=nan")],
         )
@@ -524,7 +533,7 @@ mod tests {
             "{error}"
         );
         let error = apply_overrides(
-            &sph_cases::ChannelFlow::poiseuille(),
+            &sph_cases::TankDrainage::default(),
             "case",
             &[set("case.sound_speed=inf")],
         )
@@ -535,16 +544,18 @@ mod tests {
     #[test]
     fn a_float_survives_the_override_path_bit_for_bit() {
         let flow = apply_overrides(
-            &sph_cases::ChannelFlow::poiseuille(),
+            &sph_cases::TankDrainage::default(),
             "case",
-            &[set("case.body_force=1.2345678901234567e-4")],
+            &[set("case.gravity=1.2345678901234567")],
         )
         .expect("valid");
-        assert_eq!(flow.body_force, 1.2345678901234567e-4);
-        assert_eq!(flow, {
-            let mut expected = sph_cases::ChannelFlow::poiseuille();
-            expected.body_force = 1.2345678901234567e-4;
-            expected
-        });
+        assert_eq!(flow.gravity, 1.2345678901234567);
+        assert_eq!(
+            flow,
+            sph_cases::TankDrainage {
+                gravity: 1.2345678901234567,
+                ..Default::default()
+            }
+        );
     }
 }

@@ -47,11 +47,9 @@ impl RunSpec {
             words.push("--resolution".into());
             words.push(resolution.to_string());
         }
-        if !is_scene_path(&self.target)
-            && let Some(key) = &self.scheme_key
-        {
+        if let Some(key) = self.preset_key() {
             words.push("--scheme".into());
-            words.push(key.clone());
+            words.push(key.to_string());
         }
         for item in &self.overrides {
             words.push("--set".into());
@@ -64,6 +62,15 @@ impl RunSpec {
             .map(|word| shell_quote(word))
             .collect::<Vec<_>>()
             .join(" ")
+    }
+
+    /// The preset asked for by name: `None` when no preset is named, or for a scene file
+    /// when the key is [`SCENE_SCHEME`](crate::study::study_plan::SCENE_SCHEME) (its own
+    /// scheme).
+    pub fn preset_key(&self) -> Option<&str> {
+        self.scheme_key
+            .as_deref()
+            .filter(|key| *key != crate::study::study_plan::SCENE_SCHEME)
     }
 
     /// Checks the input without running: names, keys, values and the case's own validation.

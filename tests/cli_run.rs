@@ -75,7 +75,9 @@ fn run_writes_a_summary_with_every_documented_field_and_the_profiles() {
     assert_eq!(summary["outcome"]["status"], "completed");
     assert_eq!(summary["time_step"]["limit"], "fixed");
     assert!(summary["particles"]["fluid"].as_u64().expect("count") > 0);
-    assert_eq!(summary["parameters"]["lid_speed"], 2.5e-5);
+    assert_eq!(summary["parameters"]["wall"][1]["velocity"][0], 2.5e-5);
+    assert_eq!(summary["scheme_key"], "lammps");
+    assert_eq!(summary["scheme"]["name"], "lammps-walls");
     let checks = summary["checks"].as_array().expect("checks");
     assert_eq!(checks.len(), 5, "one velocity check per sample time");
     assert!(checks[4]["relative_l2"].as_f64().expect("error") > 0.0);
@@ -92,7 +94,7 @@ fn run_writes_a_summary_with_every_documented_field_and_the_profiles() {
 }
 
 #[test]
-fn set_overrides_reach_the_case_and_the_scheme() {
+fn set_overrides_reach_the_scene_and_the_scheme() {
     let folder = tempfile::tempdir().expect("temp dir");
     let out = folder.path().join("run");
     let output = sph(&[
@@ -101,7 +103,9 @@ fn set_overrides_reach_the_case_and_the_scheme() {
         "--resolution",
         "10",
         "--set",
-        "case.lid_speed=5e-5",
+        "wall[1].velocity=[5e-5, 0.0]",
+        "--set",
+        "output.profile.reference.lid_speed=5e-5",
         "--set",
         "scheme.kernel=wendland-c2",
         "--set",
@@ -114,7 +118,11 @@ fn set_overrides_reach_the_case_and_the_scheme() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
             .expect("JSON");
-    assert_eq!(summary["parameters"]["lid_speed"], 5e-5);
+    assert_eq!(summary["parameters"]["wall"][1]["velocity"][0], 5e-5);
+    assert_eq!(
+        summary["parameters"]["output"]["profile"]["reference"]["lid_speed"],
+        5e-5
+    );
     assert_eq!(summary["scheme"]["kernel"], "wendland-c2");
     assert_eq!(summary["scheme"]["smoothing_ratio"]["fixed"], 1.5);
 }
@@ -265,8 +273,15 @@ fn bad_input_exits_with_code_two_names_the_problem_and_writes_nothing() {
         &["scheme.kernel", "gauss", "quintic-spline"],
     );
     assert_refused(
-        &["run", "couette", "--set", "case.lid_speed=-1"],
-        &["lid_speed", "-1", "> 0"],
+        &["run", "tank-drainage", "--set", "case.gravity=-1"],
+        &["gravity", "-1", "> 0"],
+    );
+    assert_refused(
+        &["run", "couette", "--set", "case.lid_speed=1"],
+        &[
+            "case.lid_speed",
+            "did you mean `output.profile.reference.lid_speed`",
+        ],
     );
     assert_refused(
         &["run", "couette", "--resolution", "2"],
@@ -277,7 +292,7 @@ fn bad_input_exits_with_code_two_names_the_problem_and_writes_nothing() {
         &["--set", "key=value"],
     );
     assert_refused(
-        &["run", "couette", "--set", "lid_speed=1"],
-        &["lid_speed", "scheme.", "case."],
+        &["run", "tank-drainage", "--set", "gravity=1"],
+        &["gravity", "scheme.", "case."],
     );
 }

@@ -1,5 +1,6 @@
 //! The shipped scene files give bit for bit the same profiles and errors as the built-in
-//! cases they describe, at a coarse resolution.
+//! cases they describe, and a scheme preset on a scene the same run as the scene written
+//! with its choices, at a coarse resolution.
 
 use std::process::Command;
 
@@ -41,27 +42,79 @@ fn assert_same(scene: &[&str], case: &[&str]) {
 }
 
 #[test]
-fn couette_scene_matches_the_built_in_case() {
-    assert_same(
-        &["scenes/couette.toml", "--resolution", "10"],
-        &["couette", "--resolution", "10", "--scheme", "adami"],
-    );
+fn the_adami_preset_on_the_couette_scene_is_the_scene_itself() {
+    // The shipped channel scenes are written with the `adami` preset's choices: laying the
+    // preset on them changes no bit.
+    for scene in ["couette", "poiseuille-3d"] {
+        assert_same(
+            &[scene, "--resolution", "10"],
+            &[scene, "--resolution", "10", "--scheme", "adami"],
+        );
+    }
 }
 
 #[test]
-fn poiseuille_scene_matches_the_built_in_case() {
-    assert_same(
-        &["scenes/poiseuille.toml", "--resolution", "10"],
-        &["poiseuille", "--resolution", "10", "--scheme", "adami"],
-    );
-}
-
-#[test]
-fn lammps_deck_scene_matches_the_lammps_scheme_case() {
-    assert_same(
+fn the_lammps_preset_on_the_poiseuille_scene_is_the_lammps_deck() {
+    let folder = tempfile::tempdir().expect("temp dir");
+    let (deck_profiles, deck) = run(
         &["scenes/lammps-poiseuille-80.toml", "--resolution", "10"],
-        &["poiseuille", "--resolution", "10", "--scheme", "lammps"],
+        &folder.path().join("deck"),
     );
+    let (preset_profiles, preset) = run(
+        &["poiseuille", "--resolution", "10", "--scheme", "lammps"],
+        &folder.path().join("preset"),
+    );
+    assert_eq!(deck["steps"], preset["steps"]);
+    assert_eq!(deck["scheme"], preset["scheme"]);
+    assert_eq!(deck["particles"]["fluid"], preset["particles"]["fluid"]);
+    // The deck has 4 wall layers, the scene one support (3 for Lucy at h = 1.3 dx): the
+    // fourth never reaches the fluid, so only the order of the sums changes.
+    assert!(deck["particles"]["wall"].as_u64() > preset["particles"]["wall"].as_u64());
+    let l2 = |summary: &serde_json::Value| -> Vec<f64> {
+        summary["checks"]
+            .as_array()
+            .expect("checks")
+            .iter()
+            .map(|check| check["relative_l2"].as_f64().expect("number"))
+            .collect()
+    };
+    for (a, b) in l2(&deck).iter().zip(l2(&preset)) {
+        assert!((a - b).abs() <= 1e-12 * b.abs(), "{a} vs {b}");
+    }
+    // Row by row (sorted: the particles' order differs), within 1e-12 of each profile's peak.
+    let rows = |text: &str| -> Vec<(String, f64, f64, f64)> {
+        let mut rows: Vec<(String, f64, f64, f64)> = text
+            .lines()
+            .skip(1)
+            .map(|line| {
+                let fields: Vec<&str> = line.split(',').collect();
+                let number = |k: usize| fields[k].parse::<f64>().expect("number");
+                (fields[0].to_string(), number(1), number(2), number(3))
+            })
+            .collect();
+        rows.sort_by(|a, b| {
+            (&a.0, a.1, a.2, a.3)
+                .partial_cmp(&(&b.0, b.1, b.2, b.3))
+                .expect("finite")
+        });
+        rows
+    };
+    let (deck_rows, preset_rows) = (rows(&deck_profiles), rows(&preset_profiles));
+    assert_eq!(deck_rows.len(), preset_rows.len());
+    let peak = |observable: &str, time: f64| {
+        deck_rows
+            .iter()
+            .filter(|row| row.0 == observable && row.1 == time)
+            .map(|row| row.3.abs())
+            .fold(0.0, f64::max)
+    };
+    for (a, b) in deck_rows.iter().zip(&preset_rows) {
+        assert_eq!((&a.0, a.1), (&b.0, b.1));
+        assert!(
+            (a.3 - b.3).abs() <= 1e-12 * peak(&a.0, a.1),
+            "{a:?} vs {b:?}"
+        );
+    }
 }
 
 #[test]
@@ -88,21 +141,5 @@ fn tank_scene_matches_the_built_in_case() {
             "--set",
             &diffusion_set,
         ],
-    );
-}
-
-#[test]
-fn couette_slab_scene_matches_the_built_in_3d_case() {
-    assert_same(
-        &["scenes/couette-3d.toml", "--resolution", "10"],
-        &["couette-3d", "--resolution", "10", "--scheme", "adami"],
-    );
-}
-
-#[test]
-fn poiseuille_slab_scene_matches_the_built_in_3d_case() {
-    assert_same(
-        &["scenes/poiseuille-3d.toml", "--resolution", "10"],
-        &["poiseuille-3d", "--resolution", "10", "--scheme", "adami"],
     );
 }

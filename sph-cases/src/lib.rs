@@ -1,5 +1,6 @@
-//! `sph-cases`: the paper's three scenes (transient Couette, body-force Poiseuille, tank
-//! drainage) and the hard stability cases, each carrying its reference and its checks.
+//! `sph-cases`: the schemes, the boxed simulation every run steps, and the built-in cases that
+//! are not yet scene files (tank drainage and the hard stability cases), each carrying its
+//! reference and its checks.
 //!
 //! A case is built at a resolution with a [`scheme::Scheme`] (kernel × h/Δx × walls ×
 //! integrator), runs to its sample times and returns a [`run::CaseRun`]: the pre-run summary,
@@ -9,7 +10,6 @@
 //! Every case and every scene file runs on a simulation boxed by [`stepper`] over one of the
 //! two [`term_sets`]: the pair loops are compiled there once, for every case.
 
-pub mod channel;
 pub mod hard;
 pub mod kernel_dispatch;
 pub mod registry;
@@ -21,7 +21,6 @@ pub mod summary;
 pub mod tank_drainage;
 pub mod term_sets;
 
-pub use channel::{ChannelDrive, ChannelFlow};
 pub use run::{CaseRun, CheckResult, Outcome, ProfileRow};
 pub use scheme::Scheme;
 pub use stepper::{FlowSetup, SimulationSetup, ThermalSetup};

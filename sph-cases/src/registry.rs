@@ -2,7 +2,6 @@
 
 use sph_core::ConfigError;
 
-use crate::channel::ChannelFlow;
 use crate::hard::{
     DamBreak, HeatConductionSlab, LongPoiseuille, StillWater, TaylorGreenVortex, TimeStepSweep,
 };
@@ -54,26 +53,6 @@ pub enum CaseError {
 pub fn catalogue() -> Vec<CaseInfo> {
     vec![
         CaseInfo {
-            name: "couette",
-            description: "transient Couette start-up, 2D (Morris, Fox & Zhu 1997), vs the Fourier series",
-            default_resolution: 20,
-        },
-        CaseInfo {
-            name: "couette-3d",
-            description: "transient Couette start-up as a 3D slab periodic in x and z",
-            default_resolution: 10,
-        },
-        CaseInfo {
-            name: "poiseuille",
-            description: "body-force Poiseuille start-up, 2D, vs the series and the steady parabola",
-            default_resolution: 20,
-        },
-        CaseInfo {
-            name: "poiseuille-3d",
-            description: "body-force Poiseuille start-up as a 3D slab periodic in x and z",
-            default_resolution: 10,
-        },
-        CaseInfo {
             name: "tank-drainage",
             description: "2D tank draining through a hole strip (paper §3.3), vs Torricelli with fitted Cd",
             default_resolution: 21,
@@ -119,10 +98,6 @@ pub fn catalogue() -> Vec<CaseInfo> {
 /// Runs the built-in case `name`.
 pub fn run_case(name: &str, resolution: usize, scheme: &Scheme) -> Result<CaseRun, CaseError> {
     Ok(match name {
-        "couette" => ChannelFlow::couette().run::<2>(resolution, scheme)?,
-        "couette-3d" => ChannelFlow::couette().run::<3>(resolution, scheme)?,
-        "poiseuille" => ChannelFlow::poiseuille().run::<2>(resolution, scheme)?,
-        "poiseuille-3d" => ChannelFlow::poiseuille().run::<3>(resolution, scheme)?,
         "tank-drainage" => TankDrainage::default().run(resolution, scheme)?,
         "still-water" => StillWater::default().run(resolution, scheme)?,
         "heat-conduction" => HeatConductionSlab::default().run(resolution, scheme)?,

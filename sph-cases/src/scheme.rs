@@ -170,6 +170,10 @@ impl Scheme {
         }
     }
 
+    /// The LAMMPS deck's step as a fraction of Δx²/ν (`timestep` 0.15 Δx²/ν, rounded so an
+    /// output interval is a whole number of steps).
+    pub const LAMMPS_STEP_FRACTION: f64 = 0.15;
+
     /// The presets by name: `lammps`, `adami`, `adami-wendland-c2`, `adami-growing`.
     pub fn preset(name: &str) -> Option<Self> {
         match name {

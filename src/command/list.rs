@@ -28,8 +28,12 @@ pub fn execute() -> Result<ExitCode> {
         "Schemes: lammps, adami, adami-wendland-c2, adami-growing (adjust with --set scheme.<field>=…);"
     );
     outln!(
-        "without --scheme a case runs the recommended scheme listed beside it (the one its gates use)."
+        "without --scheme a case runs the recommended scheme listed beside it (the one its gates use)"
     );
+    outln!(
+        "and a scene file its own [scheme]; a preset on a scene replaces its kernel, h/Δx, density"
+    );
+    outln!("method, walls, integrator, viscosity regularisation and time step.");
     outln!();
     outln!("Shipped scene files (`sph run <name>` from any folder):");
     let names: Vec<String> = crate::shipped_scenes::SCENES

@@ -108,30 +108,29 @@ fn recommended(case: &CaseInfo) -> CaseStudyConfig {
     }
 }
 
-/// The studies of a report of `size`: every case of the catalogue (cases added later run at
-/// their default resolution with their recommended scheme, except in the quick report).
+/// The studies of a report of `size`: the channel scenes under the scheme presets, every case
+/// of the catalogue (cases added later run at their default resolution with their recommended
+/// scheme, except in the quick report), and the shipped scenes studied with their own scheme.
 pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
     let all = ["lammps", "adami", "adami-wendland-c2", "adami-growing"];
     let fixed = ["lammps", "adami"];
+    // The channel scenes under the scheme presets, in 2D and as 3D slabs.
     let mut studies = Vec::new();
+    for (plane, slab) in [("couette", "couette-3d"), ("poiseuille", "poiseuille-3d")] {
+        match size {
+            ReportSize::Quick => studies.push(config(plane, &[10, 20], &fixed, &[])),
+            ReportSize::Default => studies.extend([
+                config(plane, &[10, 20, 40], &all, &[]),
+                config(slab, &[10], &fixed, &[]),
+            ]),
+            ReportSize::Full => studies.extend([
+                config(plane, &[10, 20, 40, 80, 160], &all, &[]),
+                config(slab, &[10, 20], &all, &[]),
+            ]),
+        }
+    }
     for info in catalogue() {
         let study = match (info.name, size) {
-            ("couette" | "poiseuille", ReportSize::Quick) => {
-                config(info.name, &[10, 20], &fixed, &[])
-            }
-            ("couette" | "poiseuille", ReportSize::Default) => {
-                config(info.name, &[10, 20, 40], &all, &[])
-            }
-            ("couette" | "poiseuille", ReportSize::Full) => {
-                config(info.name, &[10, 20, 40, 80, 160], &all, &[])
-            }
-            ("couette-3d" | "poiseuille-3d", ReportSize::Quick) => continue,
-            ("couette-3d" | "poiseuille-3d", ReportSize::Default) => {
-                config(info.name, &[10], &fixed, &[])
-            }
-            ("couette-3d" | "poiseuille-3d", ReportSize::Full) => {
-                config(info.name, &[10, 20], &all, &[])
-            }
             ("tank-drainage", ReportSize::Quick) => {
                 config(info.name, &[21], &["adami"], &[("case.end_time", "0.05")])
             }

@@ -114,7 +114,7 @@ pub fn execute(args: ResumeArgs) -> Result<ExitCode> {
     let spec = RunSpec {
         target: checkpoint.target.clone(),
         resolution: Some(checkpoint.resolution),
-        scheme_key: Some("scene".to_string()),
+        scheme_key: checkpoint.scheme_key.clone(),
         overrides: checkpoint
             .overrides
             .iter()

@@ -21,8 +21,9 @@ pub struct RunArgs {
     /// Particles across the characteristic length (channel width, tank width), ≥ 4.
     #[arg(long, allow_hyphen_values = true, value_parser = parse_resolution)]
     pub resolution: Option<usize>,
-    /// Scheme preset: lammps | adami | adami-wendland-c2 | adami-growing (default: the case's
-    /// recommended scheme, shown by `sph list`; scene files carry their own).
+    /// Scheme preset: lammps | adami | adami-wendland-c2 | adami-growing (default: the scene's
+    /// own [scheme]; a preset replaces its kernel, h/Δx, density method, walls, integrator,
+    /// viscosity regularisation and time step).
     #[arg(long)]
     pub scheme: Option<String>,
     /// Override a parameter: scheme.<field>=… or case.<field>=… (scene files: any key).
@@ -65,17 +66,9 @@ pub fn execute(args: RunArgs) -> Result<ExitCode> {
         out: PathBuf::new(),
     };
     let is_scene = is_scene_path(&spec.target);
-    if is_scene && let Some(scheme) = &spec.scheme_key {
-        return Err(crate::usage_error::UsageError::new(
-            "--scheme",
-            scheme,
-            "no --scheme for a scene file (it runs its own [scheme])",
-            "change the scene's scheme with --set scheme.<key>=…, e.g. --set scheme.kernel=lucy",
-        )
-        .into());
-    }
-    let scheme_label = match &spec.scheme_key {
-        // A scene file runs its own scheme: its default folder takes the scheme's name.
+    let scheme_label = match spec.preset_key() {
+        // A scene file runs its own scheme unless a preset is named: its default folder takes
+        // the scheme's name.
         None if is_scene => scene_scheme_name(&spec),
         _ => spec.scheme_label()?,
     };
@@ -91,7 +84,7 @@ pub fn execute(args: RunArgs) -> Result<ExitCode> {
         PathBuf::from("runs").join(format!("{stem}-{scheme_label}{resolution}"))
     });
     if !args.quiet {
-        let scheme = if is_scene {
+        let scheme = if is_scene && spec.preset_key().is_none() {
             String::new()
         } else {
             format!(" with scheme {scheme_label}")

@@ -1,5 +1,6 @@
-//! `sph score <case> --profile FILE [--format csv | lammps-chunk] [--time T]`: scores another
-//! solver's velocity profile against the case's analytic reference with sph-verify's norms.
+//! `sph score <scene> --profile FILE [--format csv | lammps-chunk] [--time T]`: scores another
+//! solver's velocity profile against a channel scene's analytic reference (its
+//! `output.profile.reference`) with sph-verify's norms.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -10,8 +11,9 @@ use sph_verify::external::{read_csv_profile, read_lammps_chunk, score_profile};
 use sph_verify::table::{Cell, Table};
 
 use crate::atomic_write::write_atomic;
-use crate::built_in_case::{BuiltInCase, CaseSetup};
 use crate::overrides::Override;
+use crate::run_spec::RunSpec;
+use crate::scene::scene_file::ReferenceSpec;
 use crate::usage_error::UsageError;
 
 /// Profile file formats.
@@ -26,7 +28,8 @@ pub enum ProfileFormat {
 /// Arguments of `sph score`.
 #[derive(Debug, Args)]
 pub struct ScoreArgs {
-    /// A channel case: couette, poiseuille (2D or 3D).
+    /// A channel scene (couette, poiseuille, their -3d slabs, or a scene file whose profile
+    /// reference is a channel series).
     pub case: String,
     /// The profile file.
     #[arg(long)]
@@ -38,11 +41,12 @@ pub struct ScoreArgs {
     /// block after t = 0), s.
     #[arg(long)]
     pub time: Option<f64>,
-    /// LAMMPS time step, s (default: the deck's 0.0225 / round(0.0225 / (0.15 Δx²/ν)) with
-    /// Δx = width / number of chunks).
+    /// LAMMPS time step, s (default: the deck's T / round(T / (0.15 Δx²/ν)) with T the scene's
+    /// first profile time and Δx = width / number of chunks).
     #[arg(long)]
     pub time_step: Option<f64>,
-    /// Case parameter overrides (case.<field>=…), e.g. a different lid speed.
+    /// Scene overrides (as `sph run --set`), e.g.
+    /// output.profile.reference.lid_speed=0.01.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
     /// Also write the scores as CSV here.
@@ -79,7 +83,7 @@ fn check_points(
         if coordinate < -margin || coordinate > width + margin {
             return Err(refuse(
                 format!("point {} lies at {coordinate} m", index + 1),
-                "give coordinates in m across the channel (or set case.width)",
+                "give coordinates in m across the channel (or set output.profile.reference.width)",
             ));
         }
     }
@@ -115,16 +119,43 @@ pub fn execute(args: ScoreArgs) -> Result<ExitCode> {
         .iter()
         .map(|text| Override::parse(text))
         .collect::<Result<Vec<_>, _>>()?;
-    let case = BuiltInCase::named(&args.case)?.with_overrides(&overrides)?;
-    let CaseSetup::Channel { flow, .. } = &case.setup else {
-        return Err(UsageError::new(
-            "case",
-            &args.case,
-            "a channel case with a velocity profile reference (couette, poiseuille, …-3d)",
-            "score channel profiles; the drainage head is a time series, not a profile",
-        )
-        .into());
-    };
+    let scene = crate::scene::SceneRun::prepare(&RunSpec {
+        target: args.case.clone(),
+        resolution: None,
+        scheme_key: None,
+        overrides,
+        out: PathBuf::new(),
+    })?
+    .scene;
+    let profile = scene.output.profile.as_ref();
+    let (reference_spec, width, kinematic_viscosity) =
+        match profile.and_then(|profile| profile.reference.as_ref()) {
+            Some(
+                spec @ (ReferenceSpec::CouetteStartup {
+                    width,
+                    kinematic_viscosity,
+                    ..
+                }
+                | ReferenceSpec::PoiseuilleStartup {
+                    width,
+                    kinematic_viscosity,
+                    ..
+                }),
+            ) => (spec, *width, *kinematic_viscosity),
+            _ => {
+                return Err(UsageError::new(
+                    "case",
+                    &args.case,
+                    "a scene whose output.profile.reference is a channel series (couette, \
+                     poiseuille, …-3d)",
+                    "score channel profiles; other flows are scored by their own scene runs",
+                )
+                .into());
+            }
+        };
+    let interval = profile
+        .and_then(|profile| profile.times.first().copied())
+        .unwrap_or(scene.end_time);
     for (flag, value) in [("--time", args.time), ("--time-step", args.time_step)] {
         if let Some(value) = value
             && !(value.is_finite() && value > 0.0)
@@ -141,7 +172,9 @@ pub fn execute(args: ScoreArgs) -> Result<ExitCode> {
     if let Some(out) = &args.out {
         check_score_out(out)?;
     }
-    let reference = flow.reference();
+    let Some(reference) = crate::scene::observation::reference(reference_spec) else {
+        return Err(anyhow::anyhow!("{}: no reference profile", args.case));
+    };
     let text = std::fs::read_to_string(&args.profile).map_err(|error| {
         UsageError::new(
             "--profile",
@@ -165,7 +198,7 @@ pub fn execute(args: ScoreArgs) -> Result<ExitCode> {
             let points = read_csv_profile(&text).map_err(|error| {
                 UsageError::message(format!("{}: {error}", args.profile.display()))
             })?;
-            check_points(&args.profile, &points, flow.width)?;
+            check_points(&args.profile, &points, width)?;
             let norms = score_profile(&points, reference.as_ref(), time)
                 .map_err(|error| UsageError::message(format!("scoring: {error}")))?;
             scores.push((time, points.len(), norms));
@@ -176,13 +209,14 @@ pub fn execute(args: ScoreArgs) -> Result<ExitCode> {
             })?;
             for block in &blocks {
                 let chunks = block.coordinates.len().max(1);
-                let spacing = flow.width / chunks as f64;
+                let spacing = width / chunks as f64;
                 let time_step = args.time_step.unwrap_or_else(|| {
-                    let per_output = (0.0225
-                        / (0.15 * spacing * spacing / flow.kinematic_viscosity))
+                    let per_output = (interval
+                        / (sph_cases::Scheme::LAMMPS_STEP_FRACTION * spacing * spacing
+                            / kinematic_viscosity))
                         .round()
                         .max(1.0);
-                    0.0225 / per_output
+                    interval / per_output
                 });
                 let time = block.timestep as f64 * time_step;
                 let wanted = match args.time {
@@ -193,7 +227,7 @@ pub fn execute(args: ScoreArgs) -> Result<ExitCode> {
                     continue;
                 }
                 let points = block.profile(0);
-                check_points(&args.profile, &points, flow.width)?;
+                check_points(&args.profile, &points, width)?;
                 if let Ok(norms) = score_profile(&points, reference.as_ref(), time) {
                     scores.push((time, points.len(), norms));
                 }

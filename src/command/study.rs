@@ -14,7 +14,6 @@ use crate::run_spec::shell_quote;
 use crate::scheme_preset::parse_refinement;
 use crate::study::case_section::write_case_section;
 use crate::study::study_plan::{StudyPlan, parse_resolutions};
-use crate::usage_error::UsageError;
 
 /// Arguments of `sph study`.
 #[derive(Debug, Args)]
@@ -28,8 +27,8 @@ pub struct StudyArgs {
     /// own).
     #[arg(long)]
     pub refinement: Option<String>,
-    /// Scheme presets, comma-separated (default: lammps,adami,adami-wendland-c2,adami-growing;
-    /// a scene file runs its own scheme and takes none).
+    /// Scheme presets, comma-separated (default: a scene file's own scheme; a built-in case's
+    /// lammps,adami,adami-wendland-c2,adami-growing).
     #[arg(long)]
     pub schemes: Option<String>,
     /// Override a parameter in every run (as `sph run --set`).
@@ -59,24 +58,15 @@ pub fn plan_from(args: &StudyArgs) -> Result<StudyPlan> {
             .collect::<Result<Vec<_>, _>>()?,
         None => Vec::new(),
     };
-    if let Some(schemes) = &args.schemes
-        && crate::run_spec::is_scene_path(&args.target)
-    {
-        return Err(UsageError::new(
-            "--schemes",
-            schemes,
-            "no --schemes for a scene file (it runs its own [scheme])",
-            "study each variant as its own scene, or vary it with --set scheme.<key>=…",
-        )
-        .into());
-    }
-    let presets: Vec<Option<String>> = args
-        .schemes
-        .as_deref()
-        .unwrap_or("lammps,adami,adami-wendland-c2,adami-growing")
-        .split(',')
-        .map(|part| Some(part.trim().to_string()))
-        .collect();
+    // A scene file runs its own scheme unless presets are named; a built-in case runs them all.
+    let presets: Vec<Option<String>> = match args.schemes.as_deref() {
+        None if crate::run_spec::is_scene_path(&args.target) => vec![None],
+        schemes => schemes
+            .unwrap_or("lammps,adami,adami-wendland-c2,adami-growing")
+            .split(',')
+            .map(|part| Some(part.trim().to_string()))
+            .collect(),
+    };
     let overrides = args
         .sets
         .iter()

@@ -11,6 +11,7 @@ pub mod scene_build;
 pub mod scene_check;
 pub mod scene_driver;
 pub mod scene_file;
+pub mod scene_preset;
 pub mod time_series;
 
 use anyhow::Result;
@@ -104,7 +105,24 @@ impl SceneRun {
             .iter()
             .map(|item| (item.key.as_str(), item))
             .collect();
-        let accepted = accepted_keys(&scene, "");
+        // A scheme preset replaces the scene's numerical choices; it is laid on the scene as
+        // overridden (its profile times set the LAMMPS step's interval), then the overrides
+        // adjust it.
+        let (document, accepted) = match preset_of(spec)? {
+            None => (document, accepted_keys(&scene, "")),
+            Some(preset) => {
+                let overridden = apply_to_document::<SceneFile>(
+                    document.clone(),
+                    &accepted_keys(&scene, ""),
+                    &overrides,
+                    str::to_string,
+                )?;
+                let overridden: SceneFile = deserialize(overridden, &parse_error)?;
+                let document = scene_preset::with_preset(document, &preset, &overridden)?;
+                let preset_scene: SceneFile = deserialize(document.clone(), &parse_error)?;
+                (document, accepted_keys(&preset_scene, ""))
+            }
+        };
         let document =
             apply_to_document::<SceneFile>(document, &accepted, &overrides, str::to_string)?;
         check_finite(&document, &|path| path.to_string(), &is_length_slot)?;
@@ -236,6 +254,13 @@ impl SceneRun {
             }
         }
     }
+}
+
+/// The scheme preset `spec` lays on its scene; `None`: the scene's own scheme.
+fn preset_of(spec: &RunSpec) -> Result<Option<Scheme>, UsageError> {
+    spec.preset_key()
+        .map(crate::scheme_preset::preset)
+        .transpose()
 }
 
 /// The shipped scene `spec` runs by name (not a file on disk).

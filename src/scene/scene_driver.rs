@@ -336,6 +336,7 @@ pub fn drive<const D: usize>(
             format: CHECKPOINT_FORMAT.to_string(),
             target: run.spec.target.clone(),
             resolution: run.resolution,
+            scheme_key: run.spec.preset_key().map(str::to_string),
             overrides: run
                 .spec
                 .overrides
@@ -604,7 +605,11 @@ pub fn drive<const D: usize>(
         case: scene.name.clone(),
         dimension: D,
         parameters: serde_json::to_value(scene).unwrap_or(serde_json::Value::Null),
-        scheme_key: "scene".to_string(),
+        scheme_key: run
+            .spec
+            .preset_key()
+            .unwrap_or(crate::study::study_plan::SCENE_SCHEME)
+            .to_string(),
         scheme: run.scheme.clone(),
         scheme_description: run.scheme.describe(run.resolution),
         refinement: refinement_key(refinement_of(&run.scheme)).to_string(),

@@ -2,8 +2,6 @@
 //! sph-verify's tests) scored against the Morris et al. (1997) series, beside our run of the
 //! LAMMPS scheme (Lucy kernel, fixed wall particles, LAMMPS integrator) on the same bins.
 
-use sph_cases::ChannelFlow;
-use sph_cases::channel::MORRIS_SAMPLE_TIMES;
 use sph_verify::ProfileReference;
 use sph_verify::external::{ChunkBlock, read_lammps_chunk, score_profile};
 use sph_verify::table::{Cell, Table};
@@ -16,6 +14,9 @@ pub const LAMMPS_POISEUILLE_N40: &str =
 /// LAMMPS Couette profiles, N = 40.
 pub const LAMMPS_COUETTE_N40: &str =
     include_str!("../../sph-verify/tests/fixtures/lammps/prof_couette_N40.dat");
+/// The sample times of Morris, Fox & Zhu (1997), at which the shipped channel scenes are
+/// scored.
+pub const MORRIS_SAMPLE_TIMES: [f64; 5] = [0.0225, 0.045, 0.1125, 0.225, 1.125];
 /// Time step of the fixture runs: block n is at t = n · 9.375e-5 s.
 pub const LAMMPS_FIXTURE_TIME_STEP: f64 = 9.375e-5;
 
@@ -65,18 +66,14 @@ pub fn cross_check_table(runs: &[RunResult]) -> Table {
             "ours / LAMMPS",
         ],
     );
-    for (case, text, flow) in [
-        ("couette-2d", LAMMPS_COUETTE_N40, ChannelFlow::couette()),
-        (
-            "poiseuille-2d",
-            LAMMPS_POISEUILLE_N40,
-            ChannelFlow::poiseuille(),
-        ),
+    for (case, text, scene) in [
+        ("couette-2d", LAMMPS_COUETTE_N40, "couette"),
+        ("poiseuille-2d", LAMMPS_POISEUILLE_N40, "poiseuille"),
     ] {
-        let Ok(blocks) = read_lammps_chunk(text) else {
+        let (Ok(blocks), Some(reference)) = (read_lammps_chunk(text), scene_reference(scene))
+        else {
             continue;
         };
-        let reference = flow.reference();
         let run = ours(case);
         for time in MORRIS_SAMPLE_TIMES {
             let lammps = block_at(&blocks, time, LAMMPS_FIXTURE_TIME_STEP).and_then(|block| {
@@ -99,4 +96,12 @@ pub fn cross_check_table(runs: &[RunResult]) -> Table {
         }
     }
     table
+}
+
+/// The profile reference of the shipped scene `name` (the deck's series: the same channel,
+/// lid speed or body force, and viscosity).
+fn scene_reference(name: &str) -> Option<Box<dyn ProfileReference + Send + Sync>> {
+    let file = crate::shipped_scenes::scene(name)?;
+    let scene: crate::scene::scene_file::SceneFile = toml::from_str(file.text).ok()?;
+    crate::scene::observation::reference(scene.output.profile?.reference.as_ref()?)
 }

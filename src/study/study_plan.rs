@@ -77,14 +77,15 @@ impl StudyPlan {
         resolutions.sort_unstable();
         resolutions.dedup();
         let mut schemes = Vec::new();
-        // A scene file carries its own scheme: one "preset", the scene's.
-        let scene_presets = [Some(SCENE_SCHEME.to_string())];
-        let presets = if is_scene_path(target) {
-            &scene_presets[..]
-        } else {
-            presets
-        };
-        for name in presets {
+        // A scene file's own scheme goes by the "preset" SCENE_SCHEME.
+        let presets: Vec<Option<String>> = presets
+            .iter()
+            .map(|name| match name {
+                None if is_scene_path(target) => Some(SCENE_SCHEME.to_string()),
+                other => other.clone(),
+            })
+            .collect();
+        for name in &presets {
             let scheme = base_scheme(target, name.as_deref())?;
             let base_label = name.clone().unwrap_or_else(|| scheme_label(&scheme));
             if refinements.is_empty() {
@@ -208,14 +209,14 @@ impl StudyPlan {
 /// The preset name a scene file's own scheme goes by.
 pub const SCENE_SCHEME: &str = "scene";
 
-/// The scheme of preset `name` (`None`: the case's recommended scheme), or of the scene file
-/// `target`.
+/// The scheme of preset `name` (`None`: the case's recommended scheme, or the scene's own),
+/// on the scene file `target` when it is one.
 fn base_scheme(target: &str, name: Option<&str>) -> Result<sph_cases::Scheme, UsageError> {
     if is_scene_path(target) {
         let spec = RunSpec {
             target: target.to_string(),
             resolution: None,
-            scheme_key: Some(SCENE_SCHEME.to_string()),
+            scheme_key: Some(name.unwrap_or(SCENE_SCHEME).to_string()),
             overrides: Vec::new(),
             out: PathBuf::new(),
         };

@@ -8,12 +8,28 @@ use std::path::Path;
 use std::process::{Command, Output};
 use std::sync::{Arc, Mutex, OnceLock};
 
-use sph_cases::channel::MORRIS_SAMPLE_TIMES;
-use sph_cases::{CaseRun, ChannelFlow, Scheme};
+use sph_cases::ProfileRow;
 use sph_verify::table::{Cell, Table};
 
 type Key = (String, String, usize, usize);
-static RUNS: OnceLock<Mutex<HashMap<Key, Arc<OnceLock<CaseRun>>>>> = OnceLock::new();
+static RUNS: OnceLock<Mutex<HashMap<Key, Arc<OnceLock<ChannelRun>>>>> = OnceLock::new();
+
+/// The sample times of Morris, Fox & Zhu (1997), the channel scenes' own.
+const MORRIS_SAMPLE_TIMES: [f64; 5] = [0.0225, 0.045, 0.1125, 0.225, 1.125];
+
+/// A channel scene's run as its folder gives it back: the scheme, the profile rows and the
+/// relative L2 of each check.
+#[derive(Debug, Clone)]
+pub struct ChannelRun {
+    /// The scheme's name.
+    pub scheme_name: String,
+    /// Particles across.
+    pub resolution: usize,
+    /// `profiles.csv`.
+    pub profiles: Vec<ProfileRow>,
+    /// (check, time, relative L2) from `summary.json`.
+    pub checks: Vec<(String, f64, f64)>,
+}
 
 /// Runs the `sph` tool with `arguments` in `folder`.
 pub fn sph_in(folder: &Path, arguments: &[&str]) -> Output {
@@ -67,27 +83,16 @@ pub fn lammps_block_times() -> Vec<f64> {
     (1..=50).map(|k| k as f64 * 240.0 * 9.375e-5).collect()
 }
 
-/// The scheme preset by name.
-pub fn scheme(name: &str) -> Scheme {
-    Scheme::preset(name).unwrap_or_else(|| panic!("no scheme preset {name}"))
-}
-
-/// The channel case by name, sampled at the Morris times (the LAMMPS scheme additionally at
-/// every output block of the LAMMPS fixture, so the cross-check sees every block).
-pub fn channel(case: &str, scheme_name: &str) -> ChannelFlow {
-    let mut flow = match case {
-        "couette" => ChannelFlow::couette(),
-        "poiseuille" => ChannelFlow::poiseuille(),
-        other => panic!("no channel case {other}"),
-    };
-    if scheme_name == "lammps" {
-        flow.sample_times = lammps_block_times();
-    }
-    flow
-}
-
-/// Runs (once) and returns the channel case at `resolution` in `dimension` D.
-pub fn channel_run(case: &str, scheme_name: &str, resolution: usize, dimension: usize) -> CaseRun {
+/// Runs (once per test binary) the channel scene `case` (`couette`, `poiseuille`; `-3d` for
+/// `dimension` 3) with the scheme preset `scheme_name` at `resolution`, sampled at the Morris
+/// times (the LAMMPS scheme at every output block of the LAMMPS fixture as well, so the
+/// cross-check sees every block).
+pub fn channel_run(
+    case: &str,
+    scheme_name: &str,
+    resolution: usize,
+    dimension: usize,
+) -> ChannelRun {
     let key = (
         case.to_string(),
         scheme_name.to_string(),
@@ -102,29 +107,93 @@ pub fn channel_run(case: &str, scheme_name: &str, resolution: usize, dimension: 
         runs.entry(key).or_default().clone()
     };
     cell.get_or_init(|| {
-        let flow = channel(case, scheme_name);
-        let scheme = scheme(scheme_name);
-        let run = match dimension {
-            2 => flow.run::<2>(resolution, &scheme),
-            3 => flow.run::<3>(resolution, &scheme),
+        let scene = match dimension {
+            2 => case.to_string(),
+            3 => format!("{case}-3d"),
             other => panic!("dimension {other}"),
-        }
-        .expect("valid set-up");
-        assert!(
-            run.outcome.is_completed(),
-            "{case} {scheme_name} N={resolution}: {:?}",
-            run.outcome
+        };
+        let times: Vec<f64> = if scheme_name == "lammps" {
+            lammps_block_times()
+        } else {
+            MORRIS_SAMPLE_TIMES.to_vec()
+        };
+        let times = format!(
+            "[{}]",
+            times
+                .iter()
+                .map(|t| format!("{t:?}"))
+                .collect::<Vec<_>>()
+                .join(", ")
         );
-        run
+        let folder = tempfile::tempdir().expect("temp dir");
+        let out = folder.path().join("run");
+        let resolution_text = resolution.to_string();
+        let output = run_scene(
+            &scene,
+            &out,
+            &[
+                "--scheme",
+                scheme_name,
+                "--resolution",
+                &resolution_text,
+                "--set",
+                &format!("output.profile.times={times}"),
+            ],
+        );
+        assert!(
+            output.status.success(),
+            "{scene} {scheme_name} N={resolution}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let summary = read_summary(&out);
+        let checks = summary["checks"]
+            .as_array()
+            .expect("checks")
+            .iter()
+            .map(|check| {
+                (
+                    check["name"].as_str().expect("name").to_string(),
+                    check["time"].as_f64().expect("time"),
+                    check["relative_l2"].as_f64().expect("relative_l2"),
+                )
+            })
+            .collect();
+        let text = std::fs::read_to_string(out.join("profiles.csv")).expect("profiles.csv");
+        let number = |field: &str| field.parse::<f64>().ok();
+        let profiles = text
+            .lines()
+            .skip(1)
+            .map(|line| {
+                let fields: Vec<&str> = line.split(',').collect();
+                ProfileRow {
+                    observable: fields[0].to_string(),
+                    time: number(fields[1]).expect("time"),
+                    coordinate: number(fields[2]),
+                    value: number(fields[3]).expect("value"),
+                    reference: number(fields[4]),
+                }
+            })
+            .collect();
+        ChannelRun {
+            scheme_name: summary["scheme"]["name"]
+                .as_str()
+                .expect("scheme name")
+                .to_string(),
+            resolution,
+            profiles,
+            checks,
+        }
     })
     .clone()
 }
 
 /// Relative L2 velocity error of `run` at `time`.
-pub fn velocity_error(run: &CaseRun, time: f64) -> f64 {
-    let check = run.check("velocity_x", time).expect("velocity check");
-    assert!((check.time - time).abs() < 1e-9, "no sample at {time}");
-    check.error.relative_l2
+pub fn velocity_error(run: &ChannelRun, time: f64) -> f64 {
+    run.checks
+        .iter()
+        .find(|(name, at, _)| name == "velocity_x" && (at - time).abs() < 1e-9)
+        .unwrap_or_else(|| panic!("no velocity check at {time}"))
+        .2
 }
 
 /// The Morris sample times.
@@ -133,7 +202,7 @@ pub fn sample_times() -> [f64; 5] {
 }
 
 /// Error table (relative L2 of the velocity) over schemes × resolutions × sample times.
-pub fn error_table(title: &str, runs: &[CaseRun]) -> Table {
+pub fn error_table(title: &str, runs: &[ChannelRun]) -> Table {
     let mut columns = vec!["scheme", "N"];
     let labels: Vec<String> = sample_times()
         .iter()
@@ -143,7 +212,7 @@ pub fn error_table(title: &str, runs: &[CaseRun]) -> Table {
     let mut table = Table::new(title, &columns);
     for run in runs {
         let mut row = vec![
-            Cell::Text(run.scheme.name.clone()),
+            Cell::Text(run.scheme_name.clone()),
             Cell::Integer(run.resolution as i64),
         ];
         row.extend(
