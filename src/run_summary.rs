@@ -198,6 +198,10 @@ pub struct RunSummary {
     /// spacings, …), one sentence each.
     #[serde(default)]
     pub adjustments: Vec<String>,
+    /// The values a study's `--vary` gave this run, as (key, value) in the study's order
+    /// (empty for a run outside a varied study).
+    #[serde(default)]
+    pub variant: Vec<(String, String)>,
 }
 
 impl RunSummary {
@@ -262,6 +266,7 @@ impl RunSummary {
             tool_version: env!("CARGO_PKG_VERSION").to_string(),
             run_id: String::new(),
             adjustments: Vec::new(),
+            variant: Vec::new(),
         }
     }
 

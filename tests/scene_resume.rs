@@ -96,6 +96,13 @@ fn a_resumed_lammps_integrator_run_ends_where_an_uninterrupted_one_does() {
 }
 
 #[test]
+fn a_resumed_run_keeps_the_scheme_preset_it_was_started_with() {
+    // The Couette scene under the LAMMPS preset: the resumed half must run the preset's Lucy
+    // kernel, fixed walls and LAMMPS integrator, not the scene's own scheme.
+    assert_resume_matches("couette", "10", &["--scheme", "lammps"], "0.3");
+}
+
+#[test]
 fn a_resumed_tank_run_with_sinks_ends_where_an_uninterrupted_one_does() {
     assert_resume_matches(
         "scenes/tank-drainage.toml",

@@ -2,9 +2,7 @@
 
 use sph_core::ConfigError;
 
-use crate::hard::{
-    DamBreak, HeatConductionSlab, LongPoiseuille, StillWater, TaylorGreenVortex, TimeStepSweep,
-};
+use crate::hard::{DamBreak, HeatConductionSlab, LongPoiseuille, StillWater, TaylorGreenVortex};
 use crate::run::CaseRun;
 use crate::scheme::Scheme;
 use crate::tank_drainage::TankDrainage;
@@ -78,11 +76,6 @@ pub fn catalogue() -> Vec<CaseInfo> {
             default_resolution: 50,
         },
         CaseInfo {
-            name: "time-step-sweep",
-            description: "stability map: largest stable multiple of the default step per integrator (Poiseuille, dam break)",
-            default_resolution: 10,
-        },
-        CaseInfo {
             name: "long-poiseuille",
             description: "Poiseuille flow at Re = 100 for 5 diffusion times vs the steady parabola",
             default_resolution: 20,
@@ -103,7 +96,6 @@ pub fn run_case(name: &str, resolution: usize, scheme: &Scheme) -> Result<CaseRu
         "heat-conduction" => HeatConductionSlab::default().run(resolution, scheme)?,
         "taylor-green" => TaylorGreenVortex::default().run(resolution, scheme)?,
         "taylor-green-plain" => TaylorGreenVortex::plain().run(resolution, scheme)?,
-        "time-step-sweep" => TimeStepSweep::default().run(resolution, scheme)?,
         "long-poiseuille" => LongPoiseuille::default().run(resolution, scheme)?,
         "dam-break" => DamBreak::default().run(resolution, scheme)?,
         _ => {

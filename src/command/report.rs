@@ -17,7 +17,7 @@ use crate::overrides::Override;
 use crate::run_folder::{RunResult, find_run_folders};
 use crate::study::case_section::{file_label, write_case_section};
 use crate::study::lammps_cross_check::cross_check_table;
-use crate::study::study_plan::StudyPlan;
+use crate::study::study_plan::{StudyPlan, Variation};
 
 /// Arguments of `sph report`.
 #[derive(Debug, Args)]
@@ -75,6 +75,11 @@ pub struct CaseStudyConfig {
     pub schemes: Vec<Option<String>>,
     /// Overrides for every run.
     pub overrides: Vec<Override>,
+    /// Keys varied over values (a stability map), empty for a convergence study.
+    pub variations: Vec<Variation>,
+    /// The section's name and folder when it is not the case's own (a second study of the
+    /// same scene).
+    pub title: Option<String>,
 }
 
 fn config(
@@ -94,6 +99,8 @@ fn config(
                 value: value.to_string(),
             })
             .collect(),
+        variations: Vec::new(),
+        title: None,
     }
 }
 
@@ -105,6 +112,8 @@ fn recommended(case: &CaseInfo) -> CaseStudyConfig {
         resolutions: vec![case.default_resolution],
         schemes: vec![None],
         overrides: Vec::new(),
+        variations: Vec::new(),
+        title: None,
     }
 }
 
@@ -147,7 +156,12 @@ pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
         resolutions: resolutions.to_vec(),
         schemes: vec![None],
         overrides: Vec::new(),
+        variations: Vec::new(),
+        title: None,
     };
+    if size != ReportSize::Quick {
+        studies.extend(time_step_sweeps());
+    }
     match size {
         ReportSize::Quick => {}
         ReportSize::Default => studies.extend([
@@ -160,6 +174,65 @@ pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
         ]),
     }
     studies
+}
+
+/// The time-step sweep: on three scenes whose step different limits set — the Morris channel
+/// (viscous, to 0.5 L²/ν), the Re = 100 channel (acoustic, to 0.01 L²/ν) and the dam break
+/// (acoustic and force, to T = t √(2g/a) = 1) — every integrator at multiples of the default
+/// step factors from 0.25 to 8, at 10 across. A channel run holds while its profile stays
+/// within 50 % relative L2 of the start-up series.
+pub fn time_step_sweeps() -> Vec<CaseStudyConfig> {
+    let variations = vec![
+        Variation {
+            key: "scheme.integrator".into(),
+            values: ["kick-drift-kick", "predictor-corrector", "lammps-verlet"]
+                .map(str::to_string)
+                .to_vec(),
+        },
+        Variation {
+            key: "scheme.time_step.scale".into(),
+            values: ["0.25", "0.5", "1", "2", "2.5", "3", "4", "6", "8"]
+                .map(str::to_string)
+                .to_vec(),
+        },
+    ];
+    let bound = (
+        "output.profile.bound",
+        "{ norm = \"relative-l2\", at_most = 0.5 }",
+    );
+    [
+        (
+            "poiseuille",
+            "time-step-sweep-viscous",
+            vec![
+                ("end_time", "0.5"),
+                ("output.profile.times", "[0.5]"),
+                bound,
+            ],
+        ),
+        (
+            "scenes/long-poiseuille.toml",
+            "time-step-sweep-acoustic",
+            vec![
+                ("end_time", "0.01"),
+                ("output.profile.times", "[0.01]"),
+                bound,
+            ],
+        ),
+        (
+            "scenes/dam-break.toml",
+            "time-step-sweep-dam-break",
+            vec![("end_time", "0.08627")],
+        ),
+    ]
+    .into_iter()
+    .map(|(scene, title, overrides)| CaseStudyConfig {
+        schemes: vec![None],
+        variations: variations.clone(),
+        title: Some(title.to_string()),
+        ..config(scene, &[10], &[], &overrides)
+    })
+    .collect()
 }
 
 /// Runs (or collects) and writes the report.
@@ -215,8 +288,9 @@ fn run_studies(size: ReportSize, args: &ReportArgs) -> Result<Vec<CaseGroup>> {
                 &study.schemes,
                 &[],
                 study.overrides.clone(),
-                &args.out.join(&study.case),
-            )
+                &args.out.join(study.title.as_ref().unwrap_or(&study.case)),
+            )?
+            .with_variations(study.variations.clone())
         })
         .collect::<Result<Vec<_>, _>>()?;
     for plan in &plans {
@@ -225,14 +299,16 @@ fn run_studies(size: ReportSize, args: &ReportArgs) -> Result<Vec<CaseGroup>> {
         }
     }
     let mut groups = Vec::new();
-    for plan in &plans {
+    for (plan, study) in plans.iter().zip(&configuration) {
         let results = plan.execute(args.jobs, args.quiet)?;
-        let case = results
-            .first()
-            .map_or(plan.target.clone(), |run| run.summary.case.clone());
+        let case = study.title.clone().unwrap_or_else(|| {
+            results
+                .first()
+                .map_or(plan.target.clone(), |run| run.summary.case.clone())
+        });
         groups.push(CaseGroup {
             case,
-            folder: plan.target.clone(),
+            folder: study.title.clone().unwrap_or_else(|| plan.target.clone()),
             runs: results,
         });
     }

@@ -13,7 +13,7 @@ use crate::overrides::Override;
 use crate::run_spec::shell_quote;
 use crate::scheme_preset::parse_refinement;
 use crate::study::case_section::write_case_section;
-use crate::study::study_plan::{StudyPlan, parse_resolutions};
+use crate::study::study_plan::{StudyPlan, Variation, parse_resolutions};
 
 /// Arguments of `sph study`.
 #[derive(Debug, Args)]
@@ -34,6 +34,11 @@ pub struct StudyArgs {
     /// Override a parameter in every run (as `sph run --set`).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
+    /// Vary a key over values (repeatable: every combination runs, the last key fastest),
+    /// e.g. --vary scheme.time_step.scale=0.5,1,2,4; the study adds a stability table: how
+    /// each run ended and the largest value of the last key up to which every run held.
+    #[arg(long = "vary", value_name = "KEY=V1,V2,…")]
+    pub vary: Vec<String>,
     /// Study folder.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -80,6 +85,11 @@ pub fn plan_from(args: &StudyArgs) -> Result<StudyPlan> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("studies").join(stem));
+    let variations = args
+        .vary
+        .iter()
+        .map(|text| Variation::parse(text))
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(StudyPlan::new(
         &args.target,
         resolutions,
@@ -87,7 +97,8 @@ pub fn plan_from(args: &StudyArgs) -> Result<StudyPlan> {
         &refinements,
         overrides,
         &out,
-    )?)
+    )?
+    .with_variations(variations)?)
 }
 
 /// Runs the study, or prints its plan.

@@ -646,6 +646,7 @@ pub fn drive<const D: usize>(
         tool_version: env!("CARGO_PKG_VERSION").to_string(),
         run_id: controls.run_id.clone(),
         adjustments: adjustments.clone(),
+        variant: Vec::new(),
     };
     Ok(RunResult {
         summary: run_summary,

@@ -168,6 +168,23 @@ pub fn write_case_section(
         text.push_str(&demote(&gates.to_markdown()));
         text.push('\n');
     }
+    if let Some((every, largest)) = super::stability::stability_tables(case, runs) {
+        text.push_str(&format!(
+            "{sub} Stability
+
+"
+        ));
+        text.push_str(
+            "A run held when it completed and every bounded check passed; the varied values \
+             are taken in the order the study lists them.\n\n",
+        );
+        write_atomic(&file("stability.csv"), every.to_csv())?;
+        write_atomic(&file("stability-limits.csv"), largest.to_csv())?;
+        text.push_str(&demote(&largest.to_markdown()));
+        text.push('\n');
+        text.push_str(&demote(&every.to_markdown()));
+        text.push('\n');
+    }
     let failed = failed_runs_markdown(runs);
     if failed.is_empty() {
         text.push_str("Every run completed.\n\n");
@@ -218,9 +235,10 @@ fn parameters_table(parameters: &serde_json::Value) -> Option<Table> {
             continue;
         }
         let cell = match value {
-            Some(serde_json::Value::Number(number)) => {
-                number.as_f64().map_or(Cell::Missing, Cell::Float)
-            }
+            Some(serde_json::Value::Number(number)) => match number.as_i64() {
+                Some(integer) => Cell::Integer(integer),
+                None => number.as_f64().map_or(Cell::Missing, Cell::Float),
+            },
             Some(serde_json::Value::String(text)) => Cell::Text(text.clone()),
             Some(serde_json::Value::Bool(flag)) => Cell::Flag(*flag),
             Some(serde_json::Value::Array(items)) => Cell::Text(

@@ -6,5 +6,6 @@ pub mod case_section;
 pub mod convergence_tables;
 pub mod lammps_cross_check;
 pub mod plots;
+pub mod stability;
 pub mod study_plan;
 pub mod work_precision_tables;

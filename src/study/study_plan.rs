@@ -39,6 +39,100 @@ impl StudyScheme {
     }
 }
 
+/// One `--vary KEY=V1,V2,…`: a key of `--set` and the values the study's runs take in turn
+/// (a stability map: the time-step scale, the integrator, the sound speed, …).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variation {
+    /// The dotted key, as `--set` takes it.
+    pub key: String,
+    /// Its values, in the order given (TOML, as `--set` takes them).
+    pub values: Vec<String>,
+}
+
+impl Variation {
+    /// Parses `KEY=V1,V2,…`; commas inside brackets, braces or quotes belong to a value.
+    pub fn parse(text: &str) -> Result<Self, UsageError> {
+        let refuse = |fix: &str| {
+            UsageError::new(
+                "--vary",
+                format!("`{text}`"),
+                "KEY=V1,V2,… with a key as --set takes it and at least one value",
+                fix,
+            )
+        };
+        let Some((key, list)) = text.split_once('=') else {
+            return Err(refuse("e.g. --vary scheme.time_step.scale=0.5,1,2,4"));
+        };
+        let key = key.trim();
+        if key.is_empty() {
+            return Err(refuse("name the key before `=`"));
+        }
+        let mut values = Vec::new();
+        let (mut depth, mut quoted, mut current) = (0i32, false, String::new());
+        for c in list.chars() {
+            match c {
+                '"' => quoted = !quoted,
+                '[' | '{' if !quoted => depth += 1,
+                ']' | '}' if !quoted => depth -= 1,
+                ',' if !quoted && depth == 0 => {
+                    values.push(current.trim().to_string());
+                    current.clear();
+                    continue;
+                }
+                _ => {}
+            }
+            current.push(c);
+        }
+        values.push(current.trim().to_string());
+        if values.iter().any(String::is_empty) {
+            return Err(refuse("give a value between every pair of commas"));
+        }
+        let mut seen = values.clone();
+        seen.sort();
+        seen.dedup();
+        if seen.len() != values.len() {
+            return Err(refuse("list each value once"));
+        }
+        Ok(Self {
+            key: key.to_string(),
+            values,
+        })
+    }
+}
+
+/// The last segment of a dotted key.
+pub fn short_key(key: &str) -> &str {
+    key.rsplit('.').next().unwrap_or(key)
+}
+
+/// Every combination of the variations' values (the last varies fastest); one empty
+/// combination when there are none.
+fn combinations(variations: &[Variation]) -> Vec<Vec<(String, String)>> {
+    let mut all = vec![Vec::new()];
+    for variation in variations {
+        all = all
+            .into_iter()
+            .flat_map(|combination: Vec<(String, String)>| {
+                variation.values.iter().map(move |value| {
+                    let mut next = combination.clone();
+                    next.push((variation.key.clone(), value.clone()));
+                    next
+                })
+            })
+            .collect();
+    }
+    all
+}
+
+/// A combination as a label (`integrator=lammps-verlet scale=2`).
+pub fn variant_label(variant: &[(String, String)]) -> String {
+    variant
+        .iter()
+        .map(|(key, value)| format!("{}={}", short_key(key), value.trim_matches('"')))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 /// A study: every scheme at every resolution.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StudyPlan {
@@ -50,6 +144,8 @@ pub struct StudyPlan {
     pub schemes: Vec<StudyScheme>,
     /// Extra overrides for every run (e.g. a shorter end time).
     pub overrides: Vec<Override>,
+    /// Keys varied over every combination of their values, per scheme and resolution.
+    pub variations: Vec<Variation>,
     /// Study folder; runs go to `out/runs/<scheme>-n<N>`.
     pub out: PathBuf,
 }
@@ -109,43 +205,100 @@ impl StudyPlan {
             resolutions,
             schemes,
             overrides,
+            variations: Vec::new(),
             out: out.to_path_buf(),
         })
     }
 
+    /// The plan with `variations` (checked: each key once, none a key the study sets itself).
+    pub fn with_variations(mut self, variations: Vec<Variation>) -> Result<Self, UsageError> {
+        for (index, variation) in variations.iter().enumerate() {
+            if variations[..index]
+                .iter()
+                .any(|other| other.key == variation.key)
+                || matches!(variation.key.as_str(), "scheme.name" | "resolution")
+            {
+                return Err(UsageError::new(
+                    "--vary",
+                    &variation.key,
+                    "each key once, and not scheme.name or resolution",
+                    "list all values of a key in one --vary; vary the resolution with \
+                     --resolutions",
+                ));
+            }
+        }
+        self.variations = variations;
+        Ok(self)
+    }
+
     /// One spec per (scheme, resolution), schemes outer, resolutions coarse → fine.
     pub fn runs(&self) -> Vec<RunSpec> {
+        self.expanded().into_iter().map(|(spec, _)| spec).collect()
+    }
+
+    /// Every run with the variant it takes: schemes outer, then the combinations of the
+    /// varied values (the last key fastest), then resolutions coarse → fine. A varied run's
+    /// scheme name carries its variant (`adami-quintic scale=2`), so tables keep them apart.
+    pub fn expanded(&self) -> Vec<(RunSpec, Vec<(String, String)>)> {
         let coarsest = self.resolutions[0];
         let mut runs = Vec::new();
         for scheme in &self.schemes {
-            for &resolution in &self.resolutions {
-                let mut overrides = self.overrides.clone();
-                if let Some(path) = scheme.refinement
-                    && let Ok(base) = base_scheme(&self.target, scheme.preset.as_deref())
-                {
-                    let moved = on_refinement(&base, path, coarsest);
-                    let ratio = serde_json::to_value(moved.smoothing_ratio)
-                        .map(|value| inline_toml(&value))
-                        .unwrap_or_default();
-                    overrides.push(Override {
-                        key: "scheme.smoothing_ratio".into(),
-                        value: ratio,
-                    });
-                    overrides.push(Override {
-                        key: "scheme.name".into(),
-                        value: moved.name.clone(),
-                    });
+            let base = base_scheme(&self.target, scheme.preset.as_deref()).ok();
+            for variant in combinations(&self.variations) {
+                for &resolution in &self.resolutions {
+                    let mut overrides = self.overrides.clone();
+                    let mut name = base.as_ref().map(|base| base.name.clone());
+                    if let Some(path) = scheme.refinement
+                        && let Some(base) = &base
+                    {
+                        let moved = on_refinement(base, path, coarsest);
+                        let ratio = serde_json::to_value(moved.smoothing_ratio)
+                            .map(|value| inline_toml(&value))
+                            .unwrap_or_default();
+                        overrides.push(Override {
+                            key: "scheme.smoothing_ratio".into(),
+                            value: ratio,
+                        });
+                        name = Some(moved.name.clone());
+                    }
+                    overrides.extend(variant.iter().map(|(key, value)| Override {
+                        key: key.clone(),
+                        value: value.clone(),
+                    }));
+                    let label = variant_label(&variant);
+                    if let Some(name) = name
+                        && (scheme.refinement.is_some() || !variant.is_empty())
+                    {
+                        let name = if label.is_empty() {
+                            name
+                        } else {
+                            format!("{name} {label}")
+                        };
+                        overrides.push(Override {
+                            key: "scheme.name".into(),
+                            value: name,
+                        });
+                    }
+                    let folder = if label.is_empty() {
+                        format!("{}-n{resolution}", scheme.label())
+                    } else {
+                        format!(
+                            "{}-{}-n{resolution}",
+                            scheme.label(),
+                            crate::study::case_section::file_label(&label.replace('=', "-"))
+                        )
+                    };
+                    runs.push((
+                        RunSpec {
+                            target: self.target.clone(),
+                            resolution: Some(resolution),
+                            scheme_key: scheme.preset.clone(),
+                            overrides,
+                            out: self.out.join("runs").join(folder),
+                        },
+                        variant.clone(),
+                    ));
                 }
-                runs.push(RunSpec {
-                    target: self.target.clone(),
-                    resolution: Some(resolution),
-                    scheme_key: scheme.preset.clone(),
-                    overrides,
-                    out: self
-                        .out
-                        .join("runs")
-                        .join(format!("{}-n{resolution}", scheme.label())),
-                });
             }
         }
         runs
@@ -155,8 +308,8 @@ impl StudyPlan {
     /// back in plan order, whatever the thread count. Every spec is checked first, so input
     /// errors stop the study before anything runs or is written.
     pub fn execute(&self, jobs: usize, quiet: bool) -> Result<Vec<RunResult>> {
-        let runs = self.runs();
-        for spec in &runs {
+        let runs = self.expanded();
+        for (spec, _) in &runs {
             spec.check()?;
         }
         let total = runs.len();
@@ -168,7 +321,7 @@ impl StudyPlan {
         let results: Vec<Result<RunResult>> = pool.install(|| {
             runs.par_iter()
                 .with_max_len(1)
-                .map(|spec| {
+                .map(|(spec, variant)| {
                     // A study owns its run folders: an earlier study's run is replaced.
                     let claim = RunFolderClaim::claim(
                         &spec.out,
@@ -178,6 +331,7 @@ impl StudyPlan {
                     )?;
                     let mut result = spec.execute(true)?;
                     result.summary.run_id = claim.run_id.clone();
+                    result.summary.variant = variant.clone();
                     result.write(&spec.out)?;
                     let done = counter.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                     if !quiet {
@@ -271,5 +425,69 @@ pub fn inline_toml(value: &serde_json::Value) -> String {
                 .collect::<Vec<_>>()
                 .join(", ")
         ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_variation_keeps_commas_inside_brackets_and_refuses_repeats_and_gaps() {
+        let variation = Variation::parse("fluid[0].velocity=[1.0, 0.0],[2.0, 0.0]").expect("ok");
+        assert_eq!(variation.key, "fluid[0].velocity");
+        assert_eq!(variation.values, ["[1.0, 0.0]", "[2.0, 0.0]"]);
+        for bad in ["scale", "=1,2", "scheme.time_step.scale=1,,2", "x=1,1"] {
+            let error = Variation::parse(bad).expect_err(bad);
+            assert!(error.message.contains("--vary"), "{error}");
+        }
+    }
+
+    #[test]
+    fn a_varied_plan_runs_every_combination_with_the_last_key_fastest() {
+        let folder = tempfile::tempdir().expect("temp dir");
+        let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/couette.toml");
+        let plan = StudyPlan::new(scene, vec![20, 10], &[None], &[], Vec::new(), folder.path())
+            .expect("plan")
+            .with_variations(vec![
+                Variation::parse("scheme.integrator=kick-drift-kick,lammps-verlet").expect("ok"),
+                Variation::parse("scheme.time_step.scale=1,2").expect("ok"),
+            ])
+            .expect("variations");
+        let runs = plan.expanded();
+        assert_eq!(runs.len(), 8);
+        let labels: Vec<String> = runs
+            .iter()
+            .map(|(spec, variant)| {
+                format!("{} {}", variant_label(variant), spec.resolution.unwrap())
+            })
+            .collect();
+        assert_eq!(
+            labels[..4],
+            [
+                "integrator=kick-drift-kick scale=1 10",
+                "integrator=kick-drift-kick scale=1 20",
+                "integrator=kick-drift-kick scale=2 10",
+                "integrator=kick-drift-kick scale=2 20",
+            ]
+        );
+        let (spec, _) = &runs[7];
+        assert!(
+            spec.out
+                .ends_with("runs/scene-integrator-lammps-verlet_scale-2-n20")
+        );
+        let name = spec.overrides.last().expect("the name");
+        assert_eq!(
+            (name.key.as_str(), name.value.as_str()),
+            (
+                "scheme.name",
+                "adami-quintic integrator=lammps-verlet scale=2"
+            )
+        );
+        let error = plan
+            .clone()
+            .with_variations(vec![Variation::parse("resolution=10,20").expect("ok")])
+            .expect_err("the resolution is --resolutions");
+        assert!(error.message.contains("--resolutions"), "{error}");
     }
 }

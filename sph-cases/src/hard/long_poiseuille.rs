@@ -2,8 +2,7 @@
 //! unstable on long Poiseuille runs, Song et al. 2018): the profile against the start-up series
 //! of Morris, Fox & Zhu (1997) and its steady parabola u = F y (L − y)/(2ν).
 //!
-//! Walls at y = 0 and y = L are Adami (or fixed) particle layers, periodic along x. The same
-//! set-up, run for a few hundred steps, is the Poiseuille half of the time-step sweep.
+//! Walls at y = 0 and y = L are Adami (or fixed) particle layers, periodic along x.
 //!
 //! Why the profile wanders (measured, quintic h = Δx, N = 10, Ma 0.1): while the particles
 //! stay on their square lattice (to t ≈ 0.3 L²/ν) the profile follows the start-up series
@@ -123,16 +122,6 @@ impl Default for LongPoiseuille {
 }
 
 impl LongPoiseuille {
-    /// The Morris et al. (1997) start-up channel (Re = 0.025, c0 = 5e-3 m/s): viscous-limited
-    /// steps, for the time-step sweep.
-    pub fn morris() -> Self {
-        Self {
-            centre_speed: 2.5e-5,
-            sound_speed: 5e-3,
-            ..Self::default()
-        }
-    }
-
     /// Body force per unit mass F = 8 ν u_max / L², m/s².
     pub fn body_force(&self) -> f64 {
         8.0 * self.kinematic_viscosity * self.centre_speed / (self.width * self.width)

@@ -6,7 +6,6 @@
 //! - [`heat_conduction::HeatConductionSlab`]: a temperature step diffusing in a slab vs erf;
 //! - [`taylor_green::TaylorGreenVortex`]: the periodic decaying vortex at Re = 100, plain
 //!   WCSPH against density diffusion and particle shifting;
-//! - [`time_step_sweep::TimeStepSweep`]: the stability limit of each integrator;
 //! - [`long_poiseuille::LongPoiseuille`]: Poiseuille flow at Re = 100 for many diffusion times;
 //! - [`dam_break::DamBreak`]: the collapse of a water column vs Martin & Moyce (1952) and
 //!   Koshizuka & Oka (1996).
@@ -20,14 +19,12 @@ pub mod long_poiseuille;
 pub mod particle_shifting;
 pub mod still_water;
 pub mod taylor_green;
-pub mod time_step_sweep;
 
 pub use dam_break::DamBreak;
 pub use heat_conduction::HeatConductionSlab;
 pub use long_poiseuille::LongPoiseuille;
 pub use still_water::StillWater;
 pub use taylor_green::TaylorGreenVortex;
-pub use time_step_sweep::TimeStepSweep;
 
 use sph_core::{ParticleKind, Particles};
 
