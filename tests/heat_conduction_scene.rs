@@ -1,29 +1,36 @@
 //! The heat-conduction scene (`scenes/heat-conduction.toml`): a hot layer diffusing in a
 //! periodic slab against the erf solution with its images (Carslaw & Jaeger 1959) — the
-//! particles' temperatures read back from profiles.csv — converging with resolution, as the
-//! built-in heat-conduction case does; heat is refused where the thermal term set cannot hold.
+//! particles' temperatures read back from profiles.csv — converging with resolution; heat is
+//! refused where the thermal term set cannot hold.
 
 mod common;
 
-use std::path::Path;
+use std::sync::OnceLock;
 
-use sph_cases::Scheme;
-use sph_cases::hard::HeatConductionSlab;
 use sph_verify::analytic::PeriodicHotLayer;
+use sph_verify::convergence::least_squares_order;
 
 const END: f64 = 25.0;
+const RESOLUTIONS: [usize; 3] = [40, 80, 160];
+const EXACT: PeriodicHotLayer = PeriodicHotLayer {
+    length: 1.0,
+    lower: 0.25,
+    upper: 0.75,
+    cold_temperature: 300.0,
+    hot_temperature: 400.0,
+    diffusivity: 1e-4,
+};
 
-/// The largest |T − T_exact| (K) over the particles at the end, from the run's profile rows.
-fn largest_error(out: &Path) -> f64 {
-    let exact = PeriodicHotLayer {
-        length: 1.0,
-        lower: 0.25,
-        upper: 0.75,
-        cold_temperature: 300.0,
-        hot_temperature: 400.0,
-        diffusivity: 1e-4,
-    };
-    let text = std::fs::read_to_string(out.join("profiles.csv")).expect("profiles.csv");
+/// At the end of a run: the largest |T − T_exact| (K) over the particles, and the relative L2
+/// of the temperature excess T − T_cold over the particles within 6 √(αt) of a front (where
+/// the layer has changed), from the run's profile rows.
+#[derive(Debug, Clone, Copy)]
+struct Errors {
+    largest: f64,
+    excess_relative_l2: f64,
+}
+
+fn errors(text: &str) -> Errors {
     let header: Vec<&str> = text.lines().next().expect("header").split(',').collect();
     let column = |name: &str| header.iter().position(|&h| h == name).expect(name);
     let (observable, time, x, value) = (
@@ -32,8 +39,8 @@ fn largest_error(out: &Path) -> f64 {
         column("coordinate"),
         column("value"),
     );
-    let mut largest: f64 = 0.0;
-    let mut rows = 0;
+    let zone = 6.0 * (EXACT.diffusivity * END).sqrt();
+    let (mut largest, mut error, mut norm, mut rows) = (0.0f64, 0.0, 0.0, 0);
     for line in text.lines().skip(1) {
         let fields: Vec<&str> = line.split(',').collect();
         if fields[observable] != "temperature" || fields[time].parse::<f64>().unwrap() != END {
@@ -41,55 +48,63 @@ fn largest_error(out: &Path) -> f64 {
         }
         let (x, temperature): (f64, f64) =
             (fields[x].parse().unwrap(), fields[value].parse().unwrap());
-        largest = largest.max((temperature - exact.temperature(x, END)).abs());
+        let exact = EXACT.temperature(x, END);
+        largest = largest.max((temperature - exact).abs());
+        if (x - EXACT.lower).abs() <= zone || (x - EXACT.upper).abs() <= zone {
+            error += (temperature - exact).powi(2);
+            norm += (exact - EXACT.cold_temperature).powi(2);
+        }
         rows += 1;
     }
     assert!(rows > 0, "no temperature rows at t = {END}");
-    largest
+    Errors {
+        largest,
+        excess_relative_l2: (error / norm).sqrt(),
+    }
 }
 
-fn run(resolution: &str) -> (tempfile::TempDir, f64) {
-    let folder = tempfile::tempdir().expect("temp dir");
-    let out = folder.path().join("run");
-    let output = common::run_scene(
-        "scenes/heat-conduction.toml",
-        &out,
-        &["--resolution", resolution],
-    );
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let error = largest_error(&out);
-    (folder, error)
+/// The scene's errors at each of [`RESOLUTIONS`] (run once per test binary).
+fn runs() -> &'static [Errors; 3] {
+    static RUNS: OnceLock<[Errors; 3]> = OnceLock::new();
+    RUNS.get_or_init(|| {
+        RESOLUTIONS.map(|n| {
+            let folder = tempfile::tempdir().expect("temp dir");
+            let out = folder.path().join("run");
+            let output =
+                common::run_scene("heat-conduction", &out, &["--resolution", &n.to_string()]);
+            assert!(
+                output.status.success(),
+                "{}",
+                String::from_utf8_lossy(&output.stderr)
+            );
+            let found =
+                errors(&std::fs::read_to_string(out.join("profiles.csv")).expect("profiles.csv"));
+            eprintln!("N = {n}: {found:?}");
+            found
+        })
+    })
 }
 
 #[test]
-fn the_layer_diffuses_as_the_erf_solution_and_converges_with_resolution() {
-    let (_coarse, coarse) = run("80");
-    let (_fine, fine) = run("160");
-    let order = (coarse / fine).log2();
-    eprintln!("largest error 80: {coarse:.3e} K, 160: {fine:.3e} K, order {order:.2}");
-    // Measured 0.073 K and 0.012 K of a 100 K jump: order 2.6.
+fn the_layer_diffuses_as_the_erf_solution_within_a_thousandth_of_the_jump() {
+    // Measured 0.073 K and 0.012 K of a 100 K jump at 80 and 160 across: order 2.6.
+    let [_, coarse, fine] = runs().map(|errors| errors.largest);
     assert!(fine <= 0.1, "largest error {fine:.3e} K at 160 across");
-    assert!(order >= 1.5, "observed order {order:.2}");
+    let order = (coarse / fine).log2();
+    assert!(order >= 1.5, "observed order {order:.2} (80 → 160)");
 }
 
 #[test]
-fn the_scene_finds_the_built_in_case_error() {
-    let (folder, scene) = run("80");
-    let case = HeatConductionSlab::default()
-        .run(80, &Scheme::adami())
-        .expect("valid set-up");
-    let built_in = case.scalar("max_error_over_jump").expect("scalar") * 100.0;
-    // The same particles, terms and steps (128 of 0.125 h²/α): the same largest error.
+fn the_temperature_excess_is_within_one_percent_and_converges_at_order_one_and_a_half() {
+    let errors = runs().map(|errors| errors.excess_relative_l2);
+    let finest = errors[2];
     assert!(
-        (scene - built_in).abs() <= 1e-9 * built_in,
-        "scene {scene:.6e} K, case {built_in:.6e} K"
+        finest <= 0.01,
+        "relative L2 of the excess {finest:.3e} at 160"
     );
-    let summary = common::read_summary(&folder.path().join("run"));
-    assert_eq!(summary["steps"].as_u64(), Some(case.steps));
+    let spacings = RESOLUTIONS.map(|n| 1.0 / n as f64);
+    let order = least_squares_order(&spacings, &errors).expect("three positive errors");
+    assert!(order >= 1.5, "observed order {order:.2}: errors {errors:?}");
 }
 
 #[test]

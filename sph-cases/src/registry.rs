@@ -2,7 +2,7 @@
 
 use sph_core::ConfigError;
 
-use crate::hard::{DamBreak, HeatConductionSlab, LongPoiseuille, StillWater, TaylorGreenVortex};
+use crate::hard::{DamBreak, LongPoiseuille, StillWater, TaylorGreenVortex};
 use crate::run::CaseRun;
 use crate::scheme::Scheme;
 use crate::tank_drainage::TankDrainage;
@@ -61,11 +61,6 @@ pub fn catalogue() -> Vec<CaseInfo> {
             default_resolution: 30,
         },
         CaseInfo {
-            name: "heat-conduction",
-            description: "temperature step diffusing in a periodic slab vs the erf solution",
-            default_resolution: 160,
-        },
-        CaseInfo {
             name: "taylor-green",
             description: "periodic Taylor–Green vortex at Re = 100 to t = 2 L/U: energy decay rate and velocity error",
             default_resolution: 50,
@@ -93,7 +88,6 @@ pub fn run_case(name: &str, resolution: usize, scheme: &Scheme) -> Result<CaseRu
     Ok(match name {
         "tank-drainage" => TankDrainage::default().run(resolution, scheme)?,
         "still-water" => StillWater::default().run(resolution, scheme)?,
-        "heat-conduction" => HeatConductionSlab::default().run(resolution, scheme)?,
         "taylor-green" => TaylorGreenVortex::default().run(resolution, scheme)?,
         "taylor-green-plain" => TaylorGreenVortex::plain().run(resolution, scheme)?,
         "long-poiseuille" => LongPoiseuille::default().run(resolution, scheme)?,

@@ -165,10 +165,12 @@ pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
     match size {
         ReportSize::Quick => {}
         ReportSize::Default => studies.extend([
+            scene("heat-conduction", &[40, 80, 160]),
             scene("sod-shock-tube", &[100, 200, 400]),
             scene("lid-driven-cavity", &[20, 40]),
         ]),
         ReportSize::Full => studies.extend([
+            scene("heat-conduction", &[40, 80, 160, 320]),
             scene("sod-shock-tube", &[100, 200, 400, 800]),
             scene("lid-driven-cavity", &[20, 40, 80]),
         ]),

@@ -3,7 +3,6 @@
 //!
 //! - [`still_water::StillWater`]: a tank at rest for 20 √(H/g) (spurious speed, hydrostatic
 //!   pressure, kinetic energy; both wall treatments);
-//! - [`heat_conduction::HeatConductionSlab`]: a temperature step diffusing in a slab vs erf;
 //! - [`taylor_green::TaylorGreenVortex`]: the periodic decaying vortex at Re = 100, plain
 //!   WCSPH against density diffusion and particle shifting;
 //! - [`long_poiseuille::LongPoiseuille`]: Poiseuille flow at Re = 100 for many diffusion times;
@@ -14,14 +13,12 @@
 //! particle and field, and its measures cover the time it reached.
 
 pub mod dam_break;
-pub mod heat_conduction;
 pub mod long_poiseuille;
 pub mod particle_shifting;
 pub mod still_water;
 pub mod taylor_green;
 
 pub use dam_break::DamBreak;
-pub use heat_conduction::HeatConductionSlab;
 pub use long_poiseuille::LongPoiseuille;
 pub use still_water::StillWater;
 pub use taylor_green::TaylorGreenVortex;
