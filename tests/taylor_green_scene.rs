@@ -1,7 +1,7 @@
-//! The Taylor–Green scene (`scenes/taylor-green.toml`): the vortex as a scene file runs the
-//! built-in case's physics bit for bit, and meets the exact solution of Taylor & Green (1937)
-//! — the velocity field recomputed here from the particles of the last snapshot, independently
-//! of the tool's checks.
+//! The Taylor–Green vortex (`scenes/taylor-green.toml`) against the exact solution of Taylor &
+//! Green (1937): the velocity field recomputed here from the particles of the last snapshot,
+//! and the kinetic energy's decay rate fitted here to the run's time series, independently of
+//! the tool's checks; plain WCSPH (δ = 0) clumps and decays too fast.
 
 use std::f64::consts::PI;
 mod common;
@@ -9,9 +9,6 @@ mod common;
 use std::path::Path;
 use std::process::Output;
 use std::sync::OnceLock;
-
-use sph_cases::Scheme;
-use sph_cases::hard::TaylorGreenVortex;
 
 const KINEMATIC_VISCOSITY: f64 = 0.01;
 
@@ -56,52 +53,87 @@ fn minimum_separation(summary: &serde_json::Value) -> f64 {
         .expect("minimum separation")
 }
 
-#[test]
-fn the_scene_runs_the_built_in_vortex_bit_for_bit() {
-    // The built-in case sampled at the scene's times (the samples end the steps that reach
-    // them, so the two take the same steps).
-    let case = TaylorGreenVortex {
-        sample_interval_units: 0.25,
-        ..TaylorGreenVortex::default()
-    };
-    let built_in = case.run(50, &Scheme::adami()).expect("valid set-up");
-    let velocity: Vec<(f64, f64)> = built_in
-        .checks
-        .iter()
-        .filter(|check| check.name == "velocity")
-        .map(|check| (check.time, check.error.relative_l2))
-        .collect();
-    assert_eq!(velocity.len(), 8);
-    assert_eq!(checks("velocity"), velocity);
-    let energy: Vec<(f64, f64)> = built_in
-        .profiles
-        .iter()
-        .filter(|row| row.observable == "kinetic_energy_ratio")
-        .map(|row| (row.time, row.value))
-        .collect();
-    let scene_rows = std::fs::read_to_string(scene_run().join("profiles.csv")).expect("csv");
-    let header: Vec<&str> = scene_rows
-        .lines()
-        .next()
-        .expect("header")
-        .split(',')
-        .collect();
+/// The exact decay rate of the kinetic energy, 4 ν k², k = 2π/L (L = 1 m).
+fn exact_decay_rate() -> f64 {
+    4.0 * KINEMATIC_VISCOSITY * (2.0 * PI).powi(2)
+}
+
+/// The decay rate −d ln E / dt, least squares over the run's time series (every 0.05 L/U).
+fn fitted_decay_rate(out: &Path) -> f64 {
+    let text = std::fs::read_to_string(out.join("timeseries.csv")).expect("timeseries.csv");
+    let header: Vec<&str> = text.lines().next().expect("header").split(',').collect();
     let column = |name: &str| header.iter().position(|&h| h == name).expect(name);
-    let (observable, time, value) = (column("observable"), column("time"), column("value"));
-    let scene_energy: Vec<(f64, f64)> = scene_rows
+    let (time, energy) = (column("time"), column("kinetic_energy"));
+    let points: Vec<(f64, f64)> = text
         .lines()
         .skip(1)
-        .map(|line| line.split(',').collect::<Vec<_>>())
-        .filter(|fields| fields[observable] == "kinetic_energy_ratio")
-        .map(|fields| {
-            (
-                fields[time].parse().unwrap(),
-                fields[value].parse().unwrap(),
-            )
+        .map(|line| {
+            let fields: Vec<f64> = line
+                .split(',')
+                .map(|field| field.parse().unwrap_or(f64::NAN))
+                .collect();
+            (fields[time], fields[energy].ln())
         })
         .collect();
-    assert_eq!(scene_energy, energy);
-    assert_eq!(summary()["steps"].as_u64(), Some(built_in.steps));
+    assert!(points.len() >= 40, "{} series rows", points.len());
+    let n = points.len() as f64;
+    let (mean_t, mean_y) = points
+        .iter()
+        .fold((0.0, 0.0), |(t, y), p| (t + p.0 / n, y + p.1 / n));
+    let (covariance, variance) = points.iter().fold((0.0, 0.0), |(c, v), p| {
+        (
+            c + (p.0 - mean_t) * (p.1 - mean_y),
+            v + (p.0 - mean_t).powi(2),
+        )
+    });
+    -covariance / variance
+}
+
+#[test]
+fn kinetic_energy_decays_within_five_percent_of_the_analytic_rate_with_density_diffusion() {
+    // Measured +1.8 %.
+    let error = fitted_decay_rate(scene_run()) / exact_decay_rate() - 1.0;
+    assert!(
+        error.abs() <= 0.05,
+        "decay-rate error {:+.2} %",
+        100.0 * error
+    );
+}
+
+#[test]
+fn plain_wcsph_clumps_and_decays_far_too_fast() {
+    // δ = 0: the same scene without density diffusion. Its gates fail (exit 4); what it shows
+    // is the failure: measured +22 % decay rate, 31 % velocity error, particles 1e-3 Δx apart.
+    let folder = tempfile::tempdir().expect("temp dir");
+    let out = folder.path().join("plain");
+    let output = run(&out, &["--set", "scheme.density_diffusion.delta=0"]);
+    assert_eq!(
+        output.status.code(),
+        Some(4),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let plain = common::read_summary(&out);
+    assert_eq!(plain["outcome"]["status"], "completed");
+    let error = fitted_decay_rate(&out) / exact_decay_rate() - 1.0;
+    let separation = minimum_separation(&plain);
+    let fixed = minimum_separation(&summary());
+    assert!(
+        error > 0.1,
+        "plain WCSPH decay-rate error only {:+.2} %",
+        100.0 * error
+    );
+    assert!(
+        separation < 0.1 && fixed > 0.2,
+        "min separation plain {separation:.3} Δx, δ-SPH {fixed:.3} Δx"
+    );
+}
+
+#[test]
+fn the_run_records_its_initial_arrangement() {
+    let perturbation = &summary()["parameters"]["fluid"][0]["perturbation"];
+    assert_eq!(perturbation["amplitude"], 0.2);
+    assert!(perturbation["seed"].as_u64().is_some(), "{perturbation}");
 }
 
 #[test]
@@ -127,7 +159,7 @@ fn every_particle_velocity_is_within_five_percent_of_the_exact_vortex_at_two_tim
     }
     assert_eq!(count, 2500);
     let relative_l2 = (error / norm).sqrt();
-    // Measured 4.3 %, as the built-in case.
+    // Measured 4.3 %.
     assert!(
         relative_l2 <= 0.05,
         "velocity relative L2 {relative_l2:.3e}"

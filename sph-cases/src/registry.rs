@@ -2,7 +2,7 @@
 
 use sph_core::ConfigError;
 
-use crate::hard::{DamBreak, LongPoiseuille, StillWater, TaylorGreenVortex};
+use crate::hard::{DamBreak, LongPoiseuille, StillWater};
 use crate::run::CaseRun;
 use crate::scheme::Scheme;
 use crate::tank_drainage::TankDrainage;
@@ -61,16 +61,6 @@ pub fn catalogue() -> Vec<CaseInfo> {
             default_resolution: 30,
         },
         CaseInfo {
-            name: "taylor-green",
-            description: "periodic Taylor–Green vortex at Re = 100 to t = 2 L/U: energy decay rate and velocity error",
-            default_resolution: 50,
-        },
-        CaseInfo {
-            name: "taylor-green-plain",
-            description: "the Taylor–Green vortex with plain WCSPH (no density diffusion): what breaks",
-            default_resolution: 50,
-        },
-        CaseInfo {
             name: "long-poiseuille",
             description: "Poiseuille flow at Re = 100 for 5 diffusion times vs the steady parabola",
             default_resolution: 20,
@@ -88,8 +78,6 @@ pub fn run_case(name: &str, resolution: usize, scheme: &Scheme) -> Result<CaseRu
     Ok(match name {
         "tank-drainage" => TankDrainage::default().run(resolution, scheme)?,
         "still-water" => StillWater::default().run(resolution, scheme)?,
-        "taylor-green" => TaylorGreenVortex::default().run(resolution, scheme)?,
-        "taylor-green-plain" => TaylorGreenVortex::plain().run(resolution, scheme)?,
         "long-poiseuille" => LongPoiseuille::default().run(resolution, scheme)?,
         "dam-break" => DamBreak::default().run(resolution, scheme)?,
         _ => {

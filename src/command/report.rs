@@ -166,16 +166,37 @@ pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
         ReportSize::Quick => {}
         ReportSize::Default => studies.extend([
             scene("heat-conduction", &[40, 80, 160]),
+            scene("taylor-green", &[25, 50]),
+            plain_vortex(&[25, 50]),
             scene("sod-shock-tube", &[100, 200, 400]),
             scene("lid-driven-cavity", &[20, 40]),
         ]),
         ReportSize::Full => studies.extend([
             scene("heat-conduction", &[40, 80, 160, 320]),
+            scene("taylor-green", &[25, 50, 100]),
+            plain_vortex(&[25, 50, 100]),
             scene("sod-shock-tube", &[100, 200, 400, 800]),
             scene("lid-driven-cavity", &[20, 40, 80]),
         ]),
     }
     studies
+}
+
+/// The Taylor–Green vortex with plain WCSPH (δ = 0): what breaks without density diffusion.
+fn plain_vortex(resolutions: &[usize]) -> CaseStudyConfig {
+    CaseStudyConfig {
+        schemes: vec![None],
+        title: Some("taylor-green-plain".to_string()),
+        ..config(
+            "taylor-green",
+            resolutions,
+            &[],
+            &[
+                ("scheme.density_diffusion.delta", "0"),
+                ("scheme.name", "wendland-c2-2-plain"),
+            ],
+        )
+    }
 }
 
 /// The time-step sweep: on three scenes whose step different limits set — the Morris channel

@@ -135,14 +135,14 @@ pub fn scene_terms<const D: usize>(scene: &SceneFile) -> FlowTerms<D> {
             epsilon: spec.epsilon,
         }),
         density_diffusion: scheme
-            .density_diffusion
+            .density_diffusion_on()
             .filter(|spec| !spec.hydrostatic)
             .map(|spec| DensityDiffusion {
                 delta: spec.delta,
                 sound_speed,
             }),
         hydrostatic_density_diffusion: scheme
-            .density_diffusion
+            .density_diffusion_on()
             .filter(|spec| spec.hydrostatic)
             .map(|spec| HydrostaticDensityDiffusion {
                 delta: spec.delta,

@@ -274,11 +274,14 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
         )?;
     }
     if let Some(diffusion) = scheme.density_diffusion {
-        positive(
-            "scheme.density_diffusion.delta",
-            diffusion.delta,
-            "δ = 0.1 is usual",
-        )?;
+        if !(diffusion.delta.is_finite() && diffusion.delta >= 0.0) {
+            return Err(UsageError::new(
+                "scheme.density_diffusion.delta",
+                diffusion.delta,
+                "a finite number ≥ 0 (0: off)",
+                "δ = 0.1 is usual",
+            ));
+        }
         if diffusion.hydrostatic && scene.physics.body_force.iter().all(|&g| g == 0.0) {
             return Err(UsageError::new(
                 "scheme.density_diffusion.hydrostatic",
@@ -820,7 +823,7 @@ fn thermal_set_only(scene: &SceneFile, why: &str, cause: &str) -> Result<(), Usa
         ),
         (
             "scheme.density_diffusion",
-            scheme.density_diffusion.is_some(),
+            scheme.density_diffusion_on().is_some(),
         ),
         (
             "scheme.background_pressure",

@@ -320,6 +320,13 @@ pub struct SchemeSpec {
     pub time_step: TimeStepSpec,
 }
 
+impl SchemeSpec {
+    /// The δ-SPH term the scheme runs: none when omitted or δ = 0.
+    pub fn density_diffusion_on(&self) -> Option<DensityDiffusionSpec> {
+        self.density_diffusion.filter(|spec| spec.delta > 0.0)
+    }
+}
+
 /// Particle shifting.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -379,7 +386,7 @@ fn default_epsilon() -> f64 {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DensityDiffusionSpec {
-    /// δ.
+    /// δ (0: off, plain WCSPH — so that a study can `--vary` it from 0).
     pub delta: f64,
     /// Diffuse only the departure from the hydrostatic density under the body force
     /// (Antuono et al. 2012), so that a column at rest is not driven towards uniform density.

@@ -3,8 +3,6 @@
 //!
 //! - [`still_water::StillWater`]: a tank at rest for 20 √(H/g) (spurious speed, hydrostatic
 //!   pressure, kinetic energy; both wall treatments);
-//! - [`taylor_green::TaylorGreenVortex`]: the periodic decaying vortex at Re = 100, plain
-//!   WCSPH against density diffusion and particle shifting;
 //! - [`long_poiseuille::LongPoiseuille`]: Poiseuille flow at Re = 100 for many diffusion times;
 //! - [`dam_break::DamBreak`]: the collapse of a water column vs Martin & Moyce (1952) and
 //!   Koshizuka & Oka (1996).
@@ -16,12 +14,10 @@ pub mod dam_break;
 pub mod long_poiseuille;
 pub mod particle_shifting;
 pub mod still_water;
-pub mod taylor_green;
 
 pub use dam_break::DamBreak;
 pub use long_poiseuille::LongPoiseuille;
 pub use still_water::StillWater;
-pub use taylor_green::TaylorGreenVortex;
 
 use sph_core::{ParticleKind, Particles};
 
