@@ -1,15 +1,13 @@
 //! The dam-break scene (`scenes/dam-break.toml`): the column collapses to T = 6 with no particle
 //! through a wall, and its surge front leads the experiments of Martin & Moyce (1952) and
-//! Koshizuka & Oka (1996) as the built-in dam-break case's does — by less than 20 % — the worst
-//! error recomputed here from the front rows and the data file, independently of the tool.
+//! Koshizuka & Oka (1996) by less than 20 % — within 10 % of Martin & Moyce's from T = 2, past
+//! their gate's release — the errors recomputed here from the front rows and the data file,
+//! independently of the tool.
 
 mod common;
 
 use std::path::Path;
 use std::sync::OnceLock;
-
-use sph_cases::Scheme;
-use sph_cases::hard::DamBreak;
 
 const COLUMN: f64 = 0.146;
 const TIME_UNIT: f64 = 0.08626347048704283;
@@ -52,9 +50,9 @@ fn data(dataset: &str) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// The scene's front rows as (T, Z/a).
-fn front() -> Vec<(f64, f64)> {
-    let text = std::fs::read_to_string(scene_run().join("profiles.csv")).expect("profiles");
+/// The front rows of the run in `out` as (T, Z/a).
+fn front(out: &Path) -> Vec<(f64, f64)> {
+    let text = std::fs::read_to_string(out.join("profiles.csv")).expect("profiles");
     let header: Vec<&str> = text.lines().next().expect("header").split(',').collect();
     let column = |name: &str| header.iter().position(|&h| h == name).expect(name);
     let (observable, time, value) = (column("observable"), column("time"), column("value"));
@@ -70,15 +68,14 @@ fn front() -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// The largest |Z/Z_data − 1| (signed) over the data points inside the sampled times and
-/// short of the far wall (Z/a ≤ 3.8), and how many points that is.
-fn worst_error(dataset: &str) -> (f64, usize) {
-    let front = front();
+/// The largest |Z/Z_data − 1| (signed) over the data points inside the sampled times, from
+/// T = `from` on and short of the far wall (Z/a ≤ 3.8), and how many points that is.
+fn worst_error_of(front: &[(f64, f64)], dataset: &str, from: f64) -> (f64, usize) {
     let (first, last) = (front[0].0, front[front.len() - 1].0);
     let mut worst: f64 = 0.0;
     let mut points = 0;
     for (time, expected) in data(dataset) {
-        if !(first..=last).contains(&time) || expected > 3.8 * (1.0 + 1e-12) {
+        if !(first.max(from)..=last).contains(&time) || expected > 3.8 * (1.0 + 1e-12) {
             continue;
         }
         let k = front.partition_point(|&(t, _)| t < time).max(1);
@@ -91,6 +88,11 @@ fn worst_error(dataset: &str) -> (f64, usize) {
         points += 1;
     }
     (worst, points)
+}
+
+/// [`worst_error_of`] the scene's run over the whole data range.
+fn worst_error(dataset: &str) -> (f64, usize) {
+    worst_error_of(&front(scene_run()), dataset, 0.0)
 }
 
 #[test]
@@ -130,21 +132,61 @@ fn the_surge_front_leads_every_experiment_by_less_than_twenty_percent() {
 }
 
 #[test]
-fn the_scene_and_the_built_in_case_find_the_same_lead_within_half_a_point() {
-    // The scene gives each particle of the hydrostatic column the mass ρ0 dx², the built-in
-    // case ρ dx² (and its walls their hydrostatic density): the same physics to within the
-    // start's compression (measured 0.04 points apart for every experiment).
-    let built_in = DamBreak::default()
-        .run(20, &Scheme::adami())
-        .expect("valid set-up");
-    for dataset in DATASETS {
-        let case = built_in
-            .scalar(&format!("{dataset}.worst_relative_error"))
-            .expect("built-in scalar");
-        let scene = scalar(&format!("front.{dataset}.worst_relative_error"));
+fn martin_moyce_within_ten_percent_past_the_gate_release() {
+    // A sub-range, not the whole data range: from T = 2 on, past the early times where Martin &
+    // Moyce's front is still slow from the diaphragm's release (dZ/dT 0.55 against the
+    // simulation's 0.9), the front is within 10 % of both of their series (measured +8 %).
+    // Koshizuka & Oka's lead there is reported, not gated (+15 % at T = 2.72, where their own
+    // front is 11 % behind Martin & Moyce's).
+    let front = front(scene_run());
+    let mut compared = 0;
+    for dataset in ["martin-moyce-1.125in", "martin-moyce-2.25in"] {
+        let (worst, points) = worst_error_of(&front, dataset, 2.0);
+        assert!(points >= 1, "{dataset}: {points} points");
+        compared += points;
         assert!(
-            (scene - case).abs() <= 0.005,
-            "{dataset}: scene {scene:+.4}, case {case:+.4}"
+            worst.abs() <= 0.1,
+            "{dataset}: worst {:+.1} % from T = 2",
+            100.0 * worst
+        );
+    }
+    assert!(compared >= 3, "{compared} points from T = 2");
+    let (worst, _) = worst_error_of(&front, "koshizuka-oka-1996", 2.0);
+    eprintln!(
+        "koshizuka-oka-1996 from T = 2: worst {:+.1} % (not gated)",
+        100.0 * worst
+    );
+}
+
+#[test]
+fn the_density_floor_lets_the_wider_kernel_run_to_six_time_units() {
+    // Without the scene's floor (ρ ≥ ρ0), h = 1.25 Δx stops at T = 5.1: a particle thrown into
+    // the one-particle run-up jet on the far wall keeps the kernel's missing neighbours as a
+    // continuity density deficit and reaches the check's 0.5 ρ0. With it the run completes and
+    // the lead stays (measured +14.6 / +12.6 / +14.6 %).
+    let folder = tempfile::tempdir().expect("temp dir");
+    let out = folder.path().join("wide");
+    let output = common::run_scene(
+        "scenes/dam-break.toml",
+        &out,
+        &["--set", "scheme.smoothing_ratio=1.25"],
+    );
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let summary = common::read_summary(&out);
+    assert_eq!(summary["outcome"]["status"], "completed");
+    let reached = summary["simulated_time"].as_f64().expect("time") / TIME_UNIT;
+    assert!(reached >= 6.0, "reached T = {reached}");
+    let front = front(&out);
+    for dataset in DATASETS {
+        let (worst, _) = worst_error_of(&front, dataset, 0.0);
+        assert!(
+            (0.0..0.2).contains(&worst),
+            "{dataset}: worst {:+.1} %",
+            100.0 * worst
         );
     }
 }

@@ -30,7 +30,7 @@ fn sweep() -> &'static Vec<SweepRun> {
                     "scenes/long-poiseuille.toml",
                     vec!["end_time=0.01", "output.profile.times=[0.01]", bound],
                 ),
-                ("scenes/dam-break.toml", vec!["end_time=0.08627"]),
+                ("dam-break", vec!["end_time=0.08627"]),
             ];
             let mut rows = Vec::new();
             for (scene, sets) in scenes {

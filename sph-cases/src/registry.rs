@@ -2,7 +2,7 @@
 
 use sph_core::ConfigError;
 
-use crate::hard::{DamBreak, LongPoiseuille, StillWater};
+use crate::hard::{LongPoiseuille, StillWater};
 use crate::run::CaseRun;
 use crate::scheme::Scheme;
 use crate::tank_drainage::TankDrainage;
@@ -65,11 +65,6 @@ pub fn catalogue() -> Vec<CaseInfo> {
             description: "Poiseuille flow at Re = 100 for 5 diffusion times vs the steady parabola",
             default_resolution: 20,
         },
-        CaseInfo {
-            name: "dam-break",
-            description: "2D dam break (a × 2a column): surge front vs Martin & Moyce 1952 and Koshizuka & Oka 1996",
-            default_resolution: 20,
-        },
     ]
 }
 
@@ -79,7 +74,6 @@ pub fn run_case(name: &str, resolution: usize, scheme: &Scheme) -> Result<CaseRu
         "tank-drainage" => TankDrainage::default().run(resolution, scheme)?,
         "still-water" => StillWater::default().run(resolution, scheme)?,
         "long-poiseuille" => LongPoiseuille::default().run(resolution, scheme)?,
-        "dam-break" => DamBreak::default().run(resolution, scheme)?,
         _ => {
             return Err(CaseError::Unknown {
                 name: name.to_string(),

@@ -165,6 +165,7 @@ pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
     match size {
         ReportSize::Quick => {}
         ReportSize::Default => studies.extend([
+            scene("dam-break", &[20]),
             scene("heat-conduction", &[40, 80, 160]),
             scene("taylor-green", &[25, 50]),
             plain_vortex(&[25, 50]),
@@ -172,6 +173,7 @@ pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
             scene("lid-driven-cavity", &[20, 40]),
         ]),
         ReportSize::Full => studies.extend([
+            scene("dam-break", &[20, 40]),
             scene("heat-conduction", &[40, 80, 160, 320]),
             scene("taylor-green", &[25, 50, 100]),
             plain_vortex(&[25, 50, 100]),
@@ -243,7 +245,7 @@ pub fn time_step_sweeps() -> Vec<CaseStudyConfig> {
             ],
         ),
         (
-            "scenes/dam-break.toml",
+            "dam-break",
             "time-step-sweep-dam-break",
             vec![("end_time", "0.08627")],
         ),

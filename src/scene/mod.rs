@@ -4,6 +4,7 @@
 //! one, with progress, snapshots, checkpoints, Ctrl-C and resume.
 
 pub mod analytic_flow;
+pub mod front;
 pub mod length;
 pub mod observation;
 pub mod reference_table;

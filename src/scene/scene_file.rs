@@ -9,8 +9,8 @@ use sph_core::integrator::IntegratorChoice;
 use sph_core::kernel::KernelChoice;
 use sph_core::model::DensityMethod;
 
+pub use super::front::FrontDefinition;
 use super::length::Length;
-pub use sph_cases::hard::dam_break::FrontDefinition;
 
 /// A whole scene file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

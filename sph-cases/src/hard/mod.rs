@@ -4,18 +4,14 @@
 //! - [`still_water::StillWater`]: a tank at rest for 20 √(H/g) (spurious speed, hydrostatic
 //!   pressure, kinetic energy; both wall treatments);
 //! - [`long_poiseuille::LongPoiseuille`]: Poiseuille flow at Re = 100 for many diffusion times;
-//! - [`dam_break::DamBreak`]: the collapse of a water column vs Martin & Moyce (1952) and
-//!   Koshizuka & Oka (1996).
 //!
 //! A run that blows up is a result: it ends as [`crate::Outcome::Failed`] with the step, time,
 //! particle and field, and its measures cover the time it reached.
 
-pub mod dam_break;
 pub mod long_poiseuille;
 pub mod particle_shifting;
 pub mod still_water;
 
-pub use dam_break::DamBreak;
 pub use long_poiseuille::LongPoiseuille;
 pub use still_water::StillWater;
 
