@@ -1,9 +1,9 @@
 //! `BuiltInCase`: a case from the `sph-cases` registry by name, with its parameters open to
-//! `--set case.<field>=…` where the case type exposes them (tank drainage, still water).
+//! `--set case.<field>=…` where the case type exposes them (still water).
 
 use sph_cases::hard::StillWater;
 use sph_cases::registry::{self, CaseInfo};
-use sph_cases::{CaseRun, Scheme, TankDrainage};
+use sph_cases::{CaseRun, Scheme};
 
 use crate::overrides::{Override, apply_overrides};
 use crate::usage_error::UsageError;
@@ -11,8 +11,6 @@ use crate::usage_error::UsageError;
 /// The case's set-up: a parameter struct where the case type has one, else the registry name.
 #[derive(Debug, Clone, PartialEq)]
 pub enum CaseSetup {
-    /// The tank drainage.
-    Tank(TankDrainage),
     /// The still-water tank.
     StillWater(StillWater),
     /// A registry case whose parameters are not exposed here (runs with its defaults).
@@ -45,7 +43,6 @@ impl BuiltInCase {
             ));
         };
         let setup = match name {
-            "tank-drainage" => CaseSetup::Tank(TankDrainage::default()),
             "still-water" => CaseSetup::StillWater(StillWater::default()),
             _ => CaseSetup::Registry,
         };
@@ -56,7 +53,6 @@ impl BuiltInCase {
     /// an error.
     pub fn with_overrides(mut self, overrides: &[Override]) -> Result<Self, UsageError> {
         self.setup = match self.setup {
-            CaseSetup::Tank(tank) => CaseSetup::Tank(apply_overrides(&tank, "case", overrides)?),
             CaseSetup::StillWater(case) => {
                 CaseSetup::StillWater(apply_overrides(&case, "case", overrides)?)
             }
@@ -81,7 +77,6 @@ impl BuiltInCase {
     /// The parameters as JSON (for summary.json), `null` when not exposed.
     pub fn parameters(&self) -> serde_json::Value {
         match &self.setup {
-            CaseSetup::Tank(tank) => serde_json::to_value(tank),
             CaseSetup::StillWater(case) => serde_json::to_value(case),
             CaseSetup::Registry => Ok(serde_json::Value::Null),
         }
@@ -91,7 +86,6 @@ impl BuiltInCase {
     /// The case's own parameter check at `resolution` (what its run would reject first).
     pub fn validate(&self, resolution: usize) -> Result<(), UsageError> {
         match &self.setup {
-            CaseSetup::Tank(tank) => tank.validate(resolution)?,
             CaseSetup::StillWater(case) => case.validate(resolution)?,
             CaseSetup::Registry => {}
         }
@@ -101,7 +95,6 @@ impl BuiltInCase {
     /// Runs the case at `resolution` with `scheme`. Bad parameters are usage errors.
     pub fn run(&self, resolution: usize, scheme: &Scheme) -> Result<CaseRun, UsageError> {
         let run = match &self.setup {
-            CaseSetup::Tank(tank) => tank.run(resolution, scheme)?,
             CaseSetup::StillWater(case) => case.run(resolution, scheme)?,
             CaseSetup::Registry => registry::run_case(self.info.name, resolution, scheme)?,
         };

@@ -273,7 +273,7 @@ fn bad_input_exits_with_code_two_names_the_problem_and_writes_nothing() {
         &["scheme.kernel", "gauss", "quintic-spline"],
     );
     assert_refused(
-        &["run", "tank-drainage", "--set", "case.gravity=-1"],
+        &["run", "still-water", "--set", "case.gravity=-1"],
         &["gravity", "-1", "> 0"],
     );
     assert_refused(
@@ -292,7 +292,7 @@ fn bad_input_exits_with_code_two_names_the_problem_and_writes_nothing() {
         &["--set", "key=value"],
     );
     assert_refused(
-        &["run", "tank-drainage", "--set", "gravity=1"],
+        &["run", "still-water", "--set", "gravity=1"],
         &["gravity", "scheme.", "case."],
     );
 }

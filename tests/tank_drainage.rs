@@ -1,38 +1,59 @@
-//! Gates for the tank drainage (paper §3.3) against Torricelli's law, at two resolutions.
+//! Gates for the tank drainage (paper §3.3, `scenes/tank-drainage.toml`) against Torricelli's
+//! law with a fitted discharge coefficient, at 21 and 42 across.
+
+mod common;
 
 use std::sync::OnceLock;
 
-use sph_cases::{CaseRun, Scheme, TankDrainage};
+const RESOLUTIONS: [usize; 2] = [21, 42];
 
-fn run(resolution: usize) -> &'static CaseRun {
-    static COARSE: OnceLock<CaseRun> = OnceLock::new();
-    static FINE: OnceLock<CaseRun> = OnceLock::new();
-    let cell = if resolution == 21 { &COARSE } else { &FINE };
-    cell.get_or_init(|| {
-        let run = TankDrainage::default()
-            .run(resolution, &Scheme::adami())
-            .expect("valid set-up");
-        assert!(
-            run.outcome.is_completed(),
-            "N={resolution}: {:?}",
-            run.outcome
-        );
-        run
-    })
+/// The scene's summary at `resolution` (run once per test binary).
+fn run(resolution: usize) -> &'static serde_json::Value {
+    static RUNS: OnceLock<Vec<(tempfile::TempDir, serde_json::Value)>> = OnceLock::new();
+    let runs = RUNS.get_or_init(|| {
+        RESOLUTIONS
+            .iter()
+            .map(|n| {
+                let folder = tempfile::tempdir().expect("temp dir");
+                let out = folder.path().join("run");
+                let output =
+                    common::run_scene("tank-drainage", &out, &["--resolution", &n.to_string()]);
+                assert!(
+                    output.status.success(),
+                    "N={n}: {}",
+                    String::from_utf8_lossy(&output.stderr)
+                );
+                let summary = common::read_summary(&out);
+                assert_eq!(summary["outcome"]["status"], "completed", "N={n}");
+                (folder, summary)
+            })
+            .collect()
+    });
+    &runs[RESOLUTIONS
+        .iter()
+        .position(|&n| n == resolution)
+        .expect("a gated resolution")]
+    .1
 }
 
-const RESOLUTIONS: [usize; 2] = [21, 42];
+/// The summary's scalar `name` at `resolution`.
+fn scalar(resolution: usize, name: &str) -> f64 {
+    run(resolution)["scalars"]
+        .as_array()
+        .expect("scalars")
+        .iter()
+        .find(|pair| pair[0] == name)
+        .and_then(|pair| pair[1].as_f64())
+        .unwrap_or_else(|| panic!("N={resolution}: no scalar {name}"))
+}
 
 #[test]
 fn fluid_left_plus_fluid_removed_equals_the_initial_count_at_every_step() {
     for n in RESOLUTIONS {
-        let run = run(n);
-        assert_eq!(run.scalar("particle_count_conserved"), Some(1.0), "N={n}");
-        let removed = run.scalar("removed_particles").unwrap();
-        assert!(
-            removed > 0.5 * run.summary.fluid_particles as f64,
-            "N={n}: only {removed} drained"
-        );
+        assert_eq!(scalar(n, "particle_count_conserved"), 1.0, "N={n}");
+        let removed = scalar(n, "removed_particles");
+        let fluid = run(n)["particles"]["fluid"].as_f64().expect("count");
+        assert!(removed > 0.5 * fluid, "N={n}: only {removed} drained");
     }
 }
 
@@ -40,15 +61,9 @@ fn fluid_left_plus_fluid_removed_equals_the_initial_count_at_every_step() {
 fn drainage_follows_torricelli_within_one_and_a_half_percent_with_the_fitted_discharge_coefficient()
 {
     for n in RESOLUTIONS {
-        let run = run(n);
-        let rms = run.scalar("fit_rms_residual_over_initial_head").unwrap();
-        let cd = run.scalar("discharge_coefficient").unwrap();
-        eprintln!(
-            "N={n}: Cd = {cd:.4}, rms gap {:.3} % of y0, {} steps, {:.1} s",
-            100.0 * rms,
-            run.steps,
-            run.wall_seconds
-        );
+        let rms = scalar(n, "fit_rms_residual_over_initial_head");
+        let cd = scalar(n, "discharge_coefficient");
+        eprintln!("N={n}: Cd = {cd:.4}, rms gap {:.3} % of y0", 100.0 * rms);
         assert!(
             rms <= 0.015,
             "N={n}: rms gap {:.2} % of y0 (Cd = {cd:.3})",
@@ -62,18 +77,17 @@ fn drainage_follows_torricelli_within_one_and_a_half_percent_with_the_fitted_dis
 #[test]
 fn tank_drains_to_the_hole_with_no_water_left_on_the_walls() {
     for n in RESOLUTIONS {
-        let run = run(n);
         assert_eq!(
-            run.scalar("stuck_particles"),
-            Some(0.0),
+            scalar(n, "stuck_particles"),
+            0.0,
             "N={n}: particles above the pool + 2Δx"
         );
         assert_eq!(
-            run.scalar("penetrated_particles"),
-            Some(0.0),
+            scalar(n, "penetrated_particles"),
+            0.0,
             "N={n}: particles inside a wall"
         );
-        let left = run.scalar("remaining_in_tank").unwrap();
+        let left = scalar(n, "remaining_in_tank");
         let spacing = 1.05e-3 / n as f64;
         let pool_height = left * spacing * spacing / 1.05e-3;
         assert!(

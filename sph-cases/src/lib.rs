@@ -1,6 +1,6 @@
 //! `sph-cases`: the schemes, the boxed simulation every run steps, and the built-in cases that
-//! are not yet scene files (tank drainage and the hard stability cases), each carrying its
-//! reference and its checks.
+//! are not yet scene files (still water and the long Poiseuille channel, with their
+//! diagnostics), each carrying its reference and its checks.
 //!
 //! A case is built at a resolution with a [`scheme::Scheme`] (kernel × h/Δx × walls ×
 //! integrator), runs to its sample times and returns a [`run::CaseRun`]: the pre-run summary,
@@ -18,12 +18,10 @@ pub mod scheme;
 pub mod step_hook;
 pub mod stepper;
 pub mod summary;
-pub mod tank_drainage;
 pub mod term_sets;
 
 pub use run::{CaseRun, CheckResult, Outcome, ProfileRow};
 pub use scheme::Scheme;
 pub use stepper::{FlowSetup, SimulationSetup, ThermalSetup};
 pub use summary::PreRunSummary;
-pub use tank_drainage::TankDrainage;
 pub use term_sets::{FlowTermChoice, FlowTerms, ThermalTermChoice, ThermalTerms};

@@ -5,7 +5,6 @@ use sph_core::ConfigError;
 use crate::hard::{LongPoiseuille, StillWater};
 use crate::run::CaseRun;
 use crate::scheme::Scheme;
-use crate::tank_drainage::TankDrainage;
 
 /// One built-in case.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -51,11 +50,6 @@ pub enum CaseError {
 pub fn catalogue() -> Vec<CaseInfo> {
     vec![
         CaseInfo {
-            name: "tank-drainage",
-            description: "2D tank draining through a hole strip (paper §3.3), vs Torricelli with fitted Cd",
-            default_resolution: 21,
-        },
-        CaseInfo {
             name: "still-water",
             description: "2D tank at rest for 20 √(H/g): spurious speed, hydrostatic pressure, both wall treatments",
             default_resolution: 30,
@@ -71,7 +65,6 @@ pub fn catalogue() -> Vec<CaseInfo> {
 /// Runs the built-in case `name`.
 pub fn run_case(name: &str, resolution: usize, scheme: &Scheme) -> Result<CaseRun, CaseError> {
     Ok(match name {
-        "tank-drainage" => TankDrainage::default().run(resolution, scheme)?,
         "still-water" => StillWater::default().run(resolution, scheme)?,
         "long-poiseuille" => LongPoiseuille::default().run(resolution, scheme)?,
         _ => {

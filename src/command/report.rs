@@ -138,17 +138,13 @@ pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
             ]),
         }
     }
-    for info in catalogue() {
-        let study = match (info.name, size) {
-            ("tank-drainage", ReportSize::Quick) => {
-                config(info.name, &[21], &["adami"], &[("case.end_time", "0.05")])
-            }
-            ("tank-drainage", ReportSize::Default) => config(info.name, &[21, 42], &fixed, &[]),
-            ("tank-drainage", ReportSize::Full) => config(info.name, &[21, 42, 84], &fixed, &[]),
-            (_, ReportSize::Quick) => continue,
-            _ => recommended(&info),
-        };
-        studies.push(study);
+    studies.push(match size {
+        ReportSize::Quick => config("tank-drainage", &[21], &["adami"], &[("end_time", "0.05")]),
+        ReportSize::Default => config("tank-drainage", &[21, 42], &fixed, &[]),
+        ReportSize::Full => config("tank-drainage", &[21, 42, 84], &fixed, &[]),
+    });
+    if size != ReportSize::Quick {
+        studies.extend(catalogue().iter().map(recommended));
     }
     // Shipped scenes that are no built-in case, with their own scheme.
     let scene = |name: &str, resolutions: &[usize]| CaseStudyConfig {

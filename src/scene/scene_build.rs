@@ -527,7 +527,9 @@ pub fn build_scene<const D: usize>(
             .scaled(scale),
         ),
         TimeStepSpec::Fixed { dt } => TimeStepControl::Fixed(dt),
-        TimeStepSpec::ViscousFraction { fraction, interval } => {
+        TimeStepSpec::ViscousFraction {
+            fraction, interval, ..
+        } => {
             let viscosity = scene.physics.kinematic_viscosity.unwrap_or(1.0);
             let per_output = (interval / (fraction * spacing * spacing / viscosity))
                 .round()
@@ -552,6 +554,24 @@ pub fn build_scene<const D: usize>(
         },
         TimeStepFactors::default(),
     );
+    let or_adaptive = matches!(
+        scene.scheme.time_step,
+        TimeStepSpec::ViscousFraction {
+            or_adaptive: true,
+            ..
+        }
+    );
+    let mut time_step = time_step;
+    if let TimeStepControl::Fixed(dt) = time_step
+        && dt > limit_step * (1.0 + 1e-9)
+        && or_adaptive
+    {
+        adjustments.push(format!(
+            "the viscous-fraction step dt = {dt:.4e} s is above the {limit:?} limit {limit_step:.4e} s \
+             at the start: the adaptive step (default factors) is taken instead"
+        ));
+        time_step = TimeStepControl::Adaptive(TimeStepFactors::default());
+    }
     if let TimeStepControl::Fixed(dt) = time_step
         && dt > limit_step * (1.0 + 1e-9)
     {

@@ -341,7 +341,9 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
             positive("scheme.time_step.scale", scale, "1 for the default factors")?;
         }
         TimeStepSpec::Fixed { dt } => positive("scheme.time_step.dt", dt, "give the step in s")?,
-        TimeStepSpec::ViscousFraction { fraction, interval } => {
+        TimeStepSpec::ViscousFraction {
+            fraction, interval, ..
+        } => {
             positive(
                 "scheme.time_step.fraction",
                 fraction,

@@ -426,6 +426,12 @@ pub enum TimeStepSpec {
         fraction: f64,
         /// Output interval the step divides, s (0.0225 in the deck).
         interval: f64,
+        /// When that step is above the adaptive limit at the start (a flow the deck's rule
+        /// does not fit: a free surface under gravity), take the adaptive step with the
+        /// default factors instead and say so in the adjustments; `false`: refuse the scene.
+        /// The `lammps` preset sets it.
+        #[serde(default)]
+        or_adaptive: bool,
     },
 }
 

@@ -11,7 +11,9 @@ use super::scene_file::SceneFile;
 use crate::usage_error::UsageError;
 
 /// `document` with `preset` in its `[scheme]`. `scene` is the scene as overridden (its first
-/// profile time, else its end time, is the interval the LAMMPS step divides).
+/// profile time, else its end time, is the interval the LAMMPS step divides; where that step
+/// is above the adaptive limit — a free surface under gravity — the adaptive step is taken,
+/// as the adjustments say).
 pub fn with_preset(
     mut document: toml::Table,
     preset: &Scheme,
@@ -33,6 +35,7 @@ pub fn with_preset(
         time_step.insert("kind".into(), "viscous-fraction".into());
         time_step.insert("fraction".into(), Scheme::LAMMPS_STEP_FRACTION.into());
         time_step.insert("interval".into(), interval.into());
+        time_step.insert("or_adaptive".into(), true.into());
     } else {
         let factors = sph_core::time_step::TimeStepFactors::default();
         time_step.insert("kind".into(), "adaptive".into());

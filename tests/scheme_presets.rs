@@ -1,6 +1,6 @@
-//! The shipped scene files give bit for bit the same profiles and errors as the built-in
-//! cases they describe, and a scheme preset on a scene the same run as the scene written
-//! with its choices, at a coarse resolution.
+//! A scheme preset on a scene (`--scheme`) is the same run as the scene written with the
+//! preset's choices, at a coarse resolution: bit for bit where the particles are the same, to
+//! the order of the sums where the LAMMPS deck has a wall row that never reaches the fluid.
 
 use std::process::Command;
 
@@ -115,31 +115,4 @@ fn the_lammps_preset_on_the_poiseuille_scene_is_the_lammps_deck() {
             "{a:?} vs {b:?}"
         );
     }
-}
-
-#[test]
-fn tank_scene_matches_the_built_in_case() {
-    let diffusion = toml::from_str::<toml::Table>(
-        &std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/scenes/tank-drainage.toml"
-        ))
-        .expect("scene"),
-    )
-    .expect("TOML")["scheme"]["density_diffusion"]["delta"]
-        .as_float()
-        .expect("delta");
-    let diffusion_set = format!("case.density_diffusion={diffusion}");
-    assert_same(
-        &["scenes/tank-drainage.toml", "--set", "end_time=0.05"],
-        &[
-            "tank-drainage",
-            "--scheme",
-            "adami",
-            "--set",
-            "case.end_time=0.05",
-            "--set",
-            &diffusion_set,
-        ],
-    );
 }
