@@ -1,7 +1,7 @@
 //! `BuiltInCase`: a case from the `sph-cases` registry by name, with its parameters open to
-//! `--set case.<field>=…` where the case type exposes them (still water).
+//! `--set case.<field>=…` where the case type exposes them (the long Poiseuille channel).
 
-use sph_cases::hard::StillWater;
+use sph_cases::hard::LongPoiseuille;
 use sph_cases::registry::{self, CaseInfo};
 use sph_cases::{CaseRun, Scheme};
 
@@ -11,8 +11,8 @@ use crate::usage_error::UsageError;
 /// The case's set-up: a parameter struct where the case type has one, else the registry name.
 #[derive(Debug, Clone, PartialEq)]
 pub enum CaseSetup {
-    /// The still-water tank.
-    StillWater(StillWater),
+    /// The long Poiseuille channel.
+    LongPoiseuille(LongPoiseuille),
     /// A registry case whose parameters are not exposed here (runs with its defaults).
     Registry,
 }
@@ -43,7 +43,7 @@ impl BuiltInCase {
             ));
         };
         let setup = match name {
-            "still-water" => CaseSetup::StillWater(StillWater::default()),
+            "long-poiseuille" => CaseSetup::LongPoiseuille(LongPoiseuille::default()),
             _ => CaseSetup::Registry,
         };
         Ok(Self { info, setup })
@@ -53,8 +53,8 @@ impl BuiltInCase {
     /// an error.
     pub fn with_overrides(mut self, overrides: &[Override]) -> Result<Self, UsageError> {
         self.setup = match self.setup {
-            CaseSetup::StillWater(case) => {
-                CaseSetup::StillWater(apply_overrides(&case, "case", overrides)?)
+            CaseSetup::LongPoiseuille(case) => {
+                CaseSetup::LongPoiseuille(apply_overrides(&case, "case", overrides)?)
             }
             CaseSetup::Registry => {
                 if let Some(item) = overrides
@@ -77,7 +77,7 @@ impl BuiltInCase {
     /// The parameters as JSON (for summary.json), `null` when not exposed.
     pub fn parameters(&self) -> serde_json::Value {
         match &self.setup {
-            CaseSetup::StillWater(case) => serde_json::to_value(case),
+            CaseSetup::LongPoiseuille(case) => serde_json::to_value(case),
             CaseSetup::Registry => Ok(serde_json::Value::Null),
         }
         .unwrap_or(serde_json::Value::Null)
@@ -86,7 +86,7 @@ impl BuiltInCase {
     /// The case's own parameter check at `resolution` (what its run would reject first).
     pub fn validate(&self, resolution: usize) -> Result<(), UsageError> {
         match &self.setup {
-            CaseSetup::StillWater(case) => case.validate(resolution)?,
+            CaseSetup::LongPoiseuille(case) => case.validate(resolution)?,
             CaseSetup::Registry => {}
         }
         Ok(())
@@ -95,7 +95,7 @@ impl BuiltInCase {
     /// Runs the case at `resolution` with `scheme`. Bad parameters are usage errors.
     pub fn run(&self, resolution: usize, scheme: &Scheme) -> Result<CaseRun, UsageError> {
         let run = match &self.setup {
-            CaseSetup::StillWater(case) => case.run(resolution, scheme)?,
+            CaseSetup::LongPoiseuille(case) => case.run(resolution, scheme)?,
             CaseSetup::Registry => registry::run_case(self.info.name, resolution, scheme)?,
         };
         Ok(run)

@@ -523,37 +523,37 @@ mod tests {
     #[test]
     fn a_nan_override_is_refused_with_its_key_not_dropped() {
         let error = apply_overrides(
-            &sph_cases::hard::StillWater::default(),
+            &sph_cases::hard::LongPoiseuille::default(),
             "case",
-            &[set("case.artificial_viscosity=nan")],
+            &[set("case.kinematic_viscosity=nan")],
         )
         .expect_err("NaN refused");
         assert!(
-            error.message.contains("case.artificial_viscosity"),
+            error.message.contains("case.kinematic_viscosity"),
             "{error}"
         );
         let error = apply_overrides(
-            &sph_cases::hard::StillWater::default(),
+            &sph_cases::hard::LongPoiseuille::default(),
             "case",
-            &[set("case.sound_speed_factor=inf")],
+            &[set("case.sound_speed=inf")],
         )
         .expect_err("inf refused");
-        assert!(error.message.contains("case.sound_speed_factor"), "{error}");
+        assert!(error.message.contains("case.sound_speed"), "{error}");
     }
 
     #[test]
     fn a_float_survives_the_override_path_bit_for_bit() {
         let flow = apply_overrides(
-            &sph_cases::hard::StillWater::default(),
+            &sph_cases::hard::LongPoiseuille::default(),
             "case",
-            &[set("case.gravity=1.2345678901234567")],
+            &[set("case.centre_speed=1.2345678901234567")],
         )
         .expect("valid");
-        assert_eq!(flow.gravity, 1.2345678901234567);
+        assert_eq!(flow.centre_speed, 1.2345678901234567);
         assert_eq!(
             flow,
-            sph_cases::hard::StillWater {
-                gravity: 1.2345678901234567,
+            sph_cases::hard::LongPoiseuille {
+                centre_speed: 1.2345678901234567,
                 ..Default::default()
             }
         );

@@ -145,20 +145,23 @@ fn list_shows_each_cases_recommended_scheme() {
     }
 }
 
-/// `sph run still-water` at the smallest resolution for 2 √(H/g) with `extra` arguments, in
-/// `folder/name` (or the default folder under `folder` when `name` is `None`); its summary.
-fn still_water_summary(
+/// `sph run long-poiseuille` (a built-in case) at 8 across for 0.02 L²/ν with `extra`
+/// arguments, in `folder/name` (or the default folder under `folder` when `name` is `None`);
+/// its summary.
+fn built_in_summary(
     folder: &Path,
     name: Option<&str>,
     extra: &[&str],
 ) -> (serde_json::Value, std::path::PathBuf) {
     let mut arguments = vec![
         "run",
-        "still-water",
+        "long-poiseuille",
         "--resolution",
         "8",
         "--set",
-        "case.end_time_units=2",
+        "case.end_time_units=0.02",
+        "--set",
+        "case.sample_interval_units=0.02",
         "--quiet",
     ];
     arguments.extend(extra);
@@ -199,16 +202,16 @@ fn still_water_summary(
 #[test]
 fn run_without_scheme_uses_the_cases_recommended_scheme() {
     let folder = tempfile::tempdir().expect("temp dir");
-    let (summary, path) = still_water_summary(folder.path(), None, &[]);
-    let recommended = sph_cases::hard::StillWater::scheme();
+    let (summary, path) = built_in_summary(folder.path(), None, &[]);
+    let recommended = sph_cases::Scheme::adami();
     assert_eq!(summary["scheme"]["name"], recommended.name.as_str());
-    assert_eq!(summary["scheme"]["smoothing_ratio"]["fixed"], 1.25);
-    assert_eq!(summary["scheme_key"], recommended.name.as_str());
-    assert_eq!(summary["parameters"]["end_time_units"], 2.0);
+    assert_eq!(summary["scheme"]["smoothing_ratio"]["fixed"], 1.0);
+    assert_eq!(summary["scheme_key"], "adami");
+    assert_eq!(summary["parameters"]["end_time_units"], 0.02);
     // The default folder names the scheme run, and the recorded command reproduces it.
     assert_eq!(
         path.parent().and_then(|run| run.file_name()),
-        Some(std::ffi::OsStr::new("still-water-adami-quintic-1.25-n8"))
+        Some(std::ffi::OsStr::new("long-poiseuille-adami-n8"))
     );
     let command = summary["command"].as_str().expect("command");
     assert!(!command.contains("--scheme"), "{command}");
@@ -217,17 +220,21 @@ fn run_without_scheme_uses_the_cases_recommended_scheme() {
 #[test]
 fn an_explicit_scheme_is_honoured_and_set_overrides_apply_on_top_of_either_scheme() {
     let folder = tempfile::tempdir().expect("temp dir");
-    let (summary, _) = still_water_summary(folder.path(), Some("adami"), &["--scheme", "adami"]);
-    assert_eq!(summary["scheme_key"], "adami");
-    assert_eq!(summary["scheme"]["name"], "adami-quintic");
-    assert_eq!(summary["scheme"]["smoothing_ratio"]["fixed"], 1.0);
-    let (summary, _) = still_water_summary(
+    let (summary, _) = built_in_summary(
+        folder.path(),
+        Some("lammps"),
+        &["--scheme", "adami-wendland-c2"],
+    );
+    assert_eq!(summary["scheme_key"], "adami-wendland-c2");
+    assert_eq!(summary["scheme"]["name"], "adami-wendland-c2");
+    assert_eq!(summary["scheme"]["smoothing_ratio"]["fixed"], 1.3);
+    let (summary, _) = built_in_summary(
         folder.path(),
         Some("recommended-wendland"),
         &["--set", "scheme.kernel=wendland-c2"],
     );
     assert_eq!(summary["scheme"]["kernel"], "wendland-c2");
-    assert_eq!(summary["scheme"]["smoothing_ratio"]["fixed"], 1.25);
+    assert_eq!(summary["scheme"]["smoothing_ratio"]["fixed"], 1.0);
 }
 
 fn assert_refused(arguments: &[&str], names: &[&str]) {
@@ -273,8 +280,13 @@ fn bad_input_exits_with_code_two_names_the_problem_and_writes_nothing() {
         &["scheme.kernel", "gauss", "quintic-spline"],
     );
     assert_refused(
-        &["run", "still-water", "--set", "case.gravity=-1"],
-        &["gravity", "-1", "> 0"],
+        &[
+            "run",
+            "long-poiseuille",
+            "--set",
+            "case.kinematic_viscosity=-1",
+        ],
+        &["kinematic_viscosity", "-1", "> 0"],
     );
     assert_refused(
         &["run", "couette", "--set", "case.lid_speed=1"],
@@ -292,7 +304,7 @@ fn bad_input_exits_with_code_two_names_the_problem_and_writes_nothing() {
         &["--set", "key=value"],
     );
     assert_refused(
-        &["run", "still-water", "--set", "gravity=1"],
-        &["gravity", "scheme.", "case."],
+        &["run", "long-poiseuille", "--set", "width=1"],
+        &["width", "scheme.", "case."],
     );
 }

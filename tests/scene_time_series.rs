@@ -48,6 +48,7 @@ fn a_time_series_samples_the_run_without_changing_it() {
             "dt",
             "dt_limit",
             "kinetic_energy",
+            "max_speed",
             "momentum_x",
             "momentum_y",
             "max_density_deviation",
@@ -81,5 +82,20 @@ fn a_time_series_samples_the_run_without_changing_it() {
             "steps not increasing"
         );
     }
-    assert!(rows.iter().all(|row| row[8] == rows[0][8] && row[9] == "0"));
+    assert!(
+        rows.iter()
+            .all(|row| row[9] == rows[0][9] && row[10] == "0")
+    );
+    // The Couette lid drives the fluid: its largest speed grows towards the lid's, never past.
+    for pair in rows.windows(2).skip(1) {
+        assert!(
+            number(&pair[1], 5) >= number(&pair[0], 5),
+            "largest speed fell"
+        );
+    }
+    let fastest = number(rows.last().expect("rows"), 5);
+    assert!(
+        fastest > 0.0 && fastest <= 2.5e-5 * (1.0 + 1e-6),
+        "{fastest}"
+    );
 }

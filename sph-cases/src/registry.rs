@@ -2,7 +2,7 @@
 
 use sph_core::ConfigError;
 
-use crate::hard::{LongPoiseuille, StillWater};
+use crate::hard::LongPoiseuille;
 use crate::run::CaseRun;
 use crate::scheme::Scheme;
 
@@ -19,14 +19,9 @@ pub struct CaseInfo {
 
 impl CaseInfo {
     /// The scheme the case's gates run with: what `sph run <case>` uses when no scheme is
-    /// given, and what the report runs it with. [`Scheme::adami`] except still water, whose
-    /// square lattice is unstable under compression at h = Δx ([`StillWater::scheme`],
-    /// h = 1.25 Δx).
+    /// given, and what the report runs it with ([`Scheme::adami`]).
     pub fn recommended_scheme(&self) -> Scheme {
-        match self.name {
-            "still-water" => StillWater::scheme(),
-            _ => Scheme::adami(),
-        }
+        Scheme::adami()
     }
 }
 
@@ -48,24 +43,16 @@ pub enum CaseError {
 
 /// Every built-in case.
 pub fn catalogue() -> Vec<CaseInfo> {
-    vec![
-        CaseInfo {
-            name: "still-water",
-            description: "2D tank at rest for 20 √(H/g): spurious speed, hydrostatic pressure, both wall treatments",
-            default_resolution: 30,
-        },
-        CaseInfo {
-            name: "long-poiseuille",
-            description: "Poiseuille flow at Re = 100 for 5 diffusion times vs the steady parabola",
-            default_resolution: 20,
-        },
-    ]
+    vec![CaseInfo {
+        name: "long-poiseuille",
+        description: "Poiseuille flow at Re = 100 for 5 diffusion times vs the steady parabola",
+        default_resolution: 20,
+    }]
 }
 
 /// Runs the built-in case `name`.
 pub fn run_case(name: &str, resolution: usize, scheme: &Scheme) -> Result<CaseRun, CaseError> {
     Ok(match name {
-        "still-water" => StillWater::default().run(resolution, scheme)?,
         "long-poiseuille" => LongPoiseuille::default().run(resolution, scheme)?,
         _ => {
             return Err(CaseError::Unknown {

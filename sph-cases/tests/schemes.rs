@@ -2,12 +2,10 @@
 //! scheme, through the crate's public API.
 
 use sph_cases::Scheme;
-use sph_cases::hard::StillWater;
-use sph_cases::hard::still_water::least_square_lattice_transverse_stiffness;
 use sph_cases::scheme::SmoothingRatio;
 use sph_core::Vector;
-use sph_core::boundary::WallTreatment;
 use sph_core::kernel::{Kernel, QuinticSpline, WendlandC2};
+use sph_verify::lattice_stability::least_square_lattice_transverse_stiffness;
 
 #[test]
 fn smoothing_ratio_out_of_range_is_rejected_with_its_name_value_and_fix() {
@@ -74,12 +72,4 @@ fn square_lattice_is_stable_under_compression_inside_the_quintic_band_only() {
     }
     let (stiffness, _) = least(&WendlandC2::new(1.3));
     assert!(stiffness < -1e-2, "Wendland C2 at 1.3: λ = {stiffness:.3e}");
-}
-
-#[test]
-fn gated_scheme_is_the_adami_scheme_in_the_middle_of_the_stable_band() {
-    let scheme = StillWater::scheme();
-    assert_eq!(scheme.smoothing_ratio, SmoothingRatio::Fixed(1.25));
-    assert_eq!(scheme.kernel, Scheme::adami().kernel);
-    assert_eq!(scheme.wall_treatment, WallTreatment::Adami);
 }

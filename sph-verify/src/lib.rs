@@ -11,6 +11,7 @@ pub mod binning;
 pub mod convergence;
 pub mod error;
 pub mod external;
+pub mod lattice_stability;
 pub mod norms;
 pub mod plot;
 pub mod profile_reference;

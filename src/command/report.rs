@@ -161,6 +161,7 @@ pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
     match size {
         ReportSize::Quick => {}
         ReportSize::Default => studies.extend([
+            scene("still-water", &[15, 30]),
             scene("dam-break", &[20]),
             scene("heat-conduction", &[40, 80, 160]),
             scene("taylor-green", &[25, 50]),
@@ -169,6 +170,7 @@ pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
             scene("lid-driven-cavity", &[20, 40]),
         ]),
         ReportSize::Full => studies.extend([
+            scene("still-water", &[15, 30, 60]),
             scene("dam-break", &[20, 40]),
             scene("heat-conduction", &[40, 80, 160, 320]),
             scene("taylor-green", &[25, 50, 100]),

@@ -1,6 +1,6 @@
 //! The analytic flows a scene names, for an initial state and a reference field.
 
-use sph_verify::analytic::{GasState, SodShockTube, TaylorGreen};
+use sph_verify::analytic::{GasState, Hydrostatic, SodShockTube, TaylorGreen};
 
 use super::scene_file::{AnalyticFlow, GasStateSpec, SceneFile};
 
@@ -11,6 +11,13 @@ pub enum AnalyticField {
     TaylorGreen(TaylorGreen),
     /// The Riemann problem of an ideal gas along x.
     ShockTube(SodShockTube),
+    /// Water at rest under gravity along −y, the pressure held below `floor`.
+    Hydrostatic {
+        /// The column.
+        column: Hydrostatic,
+        /// The height below which the pressure stays the one at it.
+        floor: f64,
+    },
 }
 
 fn gas_state(spec: GasStateSpec) -> GasState {
@@ -37,6 +44,14 @@ impl AnalyticField {
             AnalyticFlow::ShockTube { .. } => {
                 AnalyticField::ShockTube(Self::shock_tube(spec).expect("a shock tube"))
             }
+            AnalyticFlow::Hydrostatic { surface, floor } => AnalyticField::Hydrostatic {
+                column: Hydrostatic {
+                    density: scene.physics.density,
+                    gravity: -scene.physics.body_force.get(1).copied().unwrap_or(0.0),
+                    surface_height: surface,
+                },
+                floor: floor.unwrap_or(f64::NEG_INFINITY),
+            },
         }
     }
 
@@ -49,6 +64,7 @@ impl AnalyticField {
                 velocity[0] = tube.state(position[0], t).1;
                 velocity
             }
+            AnalyticField::Hydrostatic { .. } => vec![0.0; position.len()],
         }
     }
 
@@ -57,6 +73,9 @@ impl AnalyticField {
         match self {
             AnalyticField::TaylorGreen(flow) => flow.pressure(density, position[0], position[1], t),
             AnalyticField::ShockTube(tube) => tube.state(position[0], t).2,
+            AnalyticField::Hydrostatic { column, floor } => {
+                column.pressure(position[1].max(*floor))
+            }
         }
     }
 
@@ -64,7 +83,7 @@ impl AnalyticField {
     /// sampling of its solution; `None` for a liquid's flow.
     pub fn gas_state(&self, position: &[f64], t: f64) -> Option<[f64; 3]> {
         match self {
-            AnalyticField::TaylorGreen(_) => None,
+            AnalyticField::TaylorGreen(_) | AnalyticField::Hydrostatic { .. } => None,
             AnalyticField::ShockTube(tube) => {
                 let (density, velocity, pressure) = tube.state(position[0], t);
                 Some([density, velocity, pressure])
@@ -77,6 +96,7 @@ impl AnalyticField {
         match spec {
             AnalyticFlow::TaylorGreen { .. } => &["velocity", "kinetic_energy_ratio"],
             AnalyticFlow::ShockTube { .. } => &["density", "velocity_x", "pressure"],
+            AnalyticFlow::Hydrostatic { .. } => &["pressure"],
         }
     }
 
@@ -84,7 +104,7 @@ impl AnalyticField {
     pub fn kinetic_energy_ratio(&self, t: f64) -> f64 {
         match self {
             AnalyticField::TaylorGreen(flow) => flow.kinetic_energy_ratio(t),
-            AnalyticField::ShockTube(_) => f64::NAN,
+            AnalyticField::ShockTube(_) | AnalyticField::Hydrostatic { .. } => f64::NAN,
         }
     }
 
@@ -93,6 +113,7 @@ impl AnalyticField {
         match spec {
             AnalyticFlow::TaylorGreen { .. } => "taylor-green",
             AnalyticFlow::ShockTube { .. } => "shock-tube",
+            AnalyticFlow::Hydrostatic { .. } => "hydrostatic",
         }
     }
 
@@ -107,6 +128,8 @@ impl AnalyticField {
                 star.max(tube.left.velocity.abs())
                     .max(tube.right.velocity.abs())
             }
+            // At rest: its speed scale is the free fall a block of it gives (the scene's).
+            AnalyticFlow::Hydrostatic { .. } => 0.0,
         }
     }
 
@@ -115,7 +138,7 @@ impl AnalyticField {
     pub fn dimension(spec: &AnalyticFlow) -> Option<usize> {
         match spec {
             AnalyticFlow::TaylorGreen { .. } => Some(2),
-            AnalyticFlow::ShockTube { .. } => None,
+            AnalyticFlow::ShockTube { .. } | AnalyticFlow::Hydrostatic { .. } => None,
         }
     }
 
@@ -134,7 +157,7 @@ impl AnalyticField {
                 right: gas_state(right),
                 interface,
             }),
-            AnalyticFlow::TaylorGreen { .. } => None,
+            AnalyticFlow::TaylorGreen { .. } | AnalyticFlow::Hydrostatic { .. } => None,
         }
     }
 }

@@ -210,6 +210,9 @@ impl FieldObserver {
         match self.flow {
             AnalyticField::TaylorGreen(_) => self.record_vortex(particles, time, rows, checks),
             AnalyticField::ShockTube(_) => self.record_gas(particles, time, rows, checks),
+            AnalyticField::Hydrostatic { .. } => {
+                self.record_hydrostatic(particles, time, rows, checks)
+            }
         }
     }
 
@@ -254,6 +257,52 @@ impl FieldObserver {
         }
         if let Ok(norms) = ErrorNorms::compute(&[ratio], &[exact]) {
             checks.push(self.check("kinetic_energy_ratio", time, &norms));
+        }
+    }
+
+    /// Water at rest: the check `pressure` (each compared particle's equation-of-state
+    /// pressure against the column's at its height) and the pressure binned along y at Δx as
+    /// rows (the exact value at each bin's centre).
+    fn record_hydrostatic<const D: usize>(
+        &self,
+        particles: &Particles<D>,
+        time: f64,
+        rows: &mut Vec<ProfileRow>,
+        checks: &mut Vec<CheckSummary>,
+    ) {
+        let (mut heights, mut values, mut references) = (Vec::new(), Vec::new(), Vec::new());
+        for i in self.compared(particles) {
+            let position = particles.position[i].as_slice();
+            heights.push(position[1]);
+            values.push(
+                self.equation_of_state
+                    .pressure(particles.density[i], particles.energy[i]),
+            );
+            references.push(self.flow.pressure(0.0, position, time));
+        }
+        if let Ok(norms) = ErrorNorms::compute(&values, &references) {
+            checks.push(self.check("pressure", time, &norms));
+        }
+        let (Some(lower), Some(upper)) = (
+            heights.iter().copied().reduce(f64::min),
+            heights.iter().copied().reduce(f64::max),
+        ) else {
+            return;
+        };
+        let (lower, upper) = (lower - 0.5 * self.spacing, upper + 0.5 * self.spacing);
+        let count = (((upper - lower) / self.spacing).round() as usize).max(1);
+        let mut position = vec![0.0; D];
+        for bin in bin_profile(&heights, &values, lower, upper, count) {
+            if bin.count > 0 {
+                position[1] = bin.centre;
+                rows.push(ProfileRow {
+                    observable: "pressure".to_string(),
+                    time,
+                    coordinate: Some(bin.centre),
+                    value: bin.mean,
+                    reference: Some(self.flow.pressure(0.0, &position, time)),
+                });
+            }
         }
     }
 

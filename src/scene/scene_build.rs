@@ -26,7 +26,7 @@ use sph_core::{ParticleKind, Particles, Vector};
 use super::analytic_flow::AnalyticField;
 use super::length::{Length, LengthScale};
 use super::scene_file::{
-    EquationOfStateKind, LatticeKind, ReferenceSpec, Region, SceneFile, TimeStepSpec,
+    AnalyticFlow, EquationOfStateKind, LatticeKind, ReferenceSpec, Region, SceneFile, TimeStepSpec,
 };
 use crate::usage_error::UsageError;
 
@@ -348,6 +348,10 @@ pub fn build_scene<const D: usize>(
             let height = block_upper[1] - block_lower[1];
             fall_speed = fall_speed.max((2.0 * body_force[1].abs() * height).sqrt());
         }
+        if let Some(AnalyticFlow::Hydrostatic { surface, .. }) = block.initial {
+            let height = (surface - block_lower[1]).max(0.0);
+            fall_speed = fall_speed.max((2.0 * body_force[1].abs() * height).sqrt());
+        }
         if points.is_empty() {
             return Err(UsageError::new(
                 format!("fluid[{index}]"),
@@ -438,7 +442,10 @@ pub fn build_scene<const D: usize>(
             points.len(),
             volume,
         ));
-        let mass = density * volume;
+        let flow = block
+            .initial
+            .as_ref()
+            .map(|flow| AnalyticField::new(flow, scene));
         for position in points {
             if cutouts
                 .iter()
@@ -446,7 +453,17 @@ pub fn build_scene<const D: usize>(
             {
                 continue;
             }
-            particles.push(position, velocity, density, mass, kind);
+            // A flow's pressure sets the particle's density (and with it its mass).
+            let particle_density = flow.as_ref().map_or(density, |flow| {
+                eos.density_from_pressure(flow.pressure(density, position.as_slice(), 0.0), 0.0)
+            });
+            particles.push(
+                position,
+                velocity,
+                particle_density,
+                particle_density * volume,
+                kind,
+            );
             block_of.push(index);
         }
     }

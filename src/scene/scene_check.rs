@@ -120,7 +120,7 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
         region(&key, &block.lower, &block.upper, dimension)?;
         components(&format!("{key}.velocity"), &block.velocity, dimension, true)?;
         if let Some(flow) = &block.initial {
-            analytic_flow(&format!("{key}.initial"), flow, dimension)?;
+            analytic_flow(&format!("{key}.initial"), flow, scene)?;
             if block.velocity.iter().any(|&v| v != 0.0) || block.hydrostatic {
                 return Err(UsageError::new(
                     format!("{key}.initial"),
@@ -181,6 +181,9 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
             dimension,
             true,
         )?;
+        if let Some(flow) = &block.initial {
+            analytic_flow(&format!("{key}.initial"), flow, scene)?;
+        }
         if block.velocity.iter().any(|&v| v != 0.0) && !block.surface_velocity.is_empty() {
             return Err(UsageError::new(
                 format!("{key}.surface_velocity"),
@@ -442,7 +445,7 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
     }
     if let Some(field) = &scene.output.field {
         times("output.field.times", &field.times, scene.end_time)?;
-        analytic_flow("output.field.reference", &field.reference, dimension)?;
+        analytic_flow("output.field.reference", &field.reference, scene)?;
         if let Some(box_) = &field.region {
             region("output.field.region", &box_.lower, &box_.upper, dimension)?;
         }
@@ -664,8 +667,10 @@ fn check_bound(key: &str, bound: &BoundSpec, sample_times: &[f64]) -> Result<(),
     Ok(())
 }
 
-/// An analytic flow of the scene's dimension with positive scales.
-fn analytic_flow(key: &str, flow: &AnalyticFlow, dimension: usize) -> Result<(), UsageError> {
+/// An analytic flow of the scene's dimension with positive scales (a column at rest: under a
+/// body force along −y).
+fn analytic_flow(key: &str, flow: &AnalyticFlow, scene: &SceneFile) -> Result<(), UsageError> {
+    let dimension = scene.dimension;
     if let Some(written) = AnalyticField::dimension(flow)
         && written != dimension
     {
@@ -715,6 +720,31 @@ fn analytic_flow(key: &str, flow: &AnalyticFlow, dimension: usize) -> Result<(),
                     state.velocity,
                     "u in m/s",
                 )?;
+            }
+            Ok(())
+        }
+        AnalyticFlow::Hydrostatic { surface, floor } => {
+            finite(
+                &format!("{key}.surface"),
+                surface,
+                "the free surface's height in m",
+            )?;
+            if let Some(floor) = floor {
+                finite(&format!("{key}.floor"), floor, "the floor's height in m")?;
+            }
+            let force = &scene.physics.body_force;
+            let downward = force.get(1).is_some_and(|&g| g < 0.0)
+                && force
+                    .iter()
+                    .enumerate()
+                    .all(|(axis, &g)| axis == 1 || g == 0.0);
+            if !downward {
+                return Err(UsageError::new(
+                    format!("{key}.kind"),
+                    "\"hydrostatic\"",
+                    "a scene whose physics.body_force points along −y (gravity)",
+                    "set physics.body_force = [0.0, -9.81] (2D) or [0.0, -9.81, 0.0] (3D)",
+                ));
             }
             Ok(())
         }

@@ -156,6 +156,16 @@ pub enum AnalyticFlow {
         /// The state at x > interface.
         right: GasStateSpec,
     },
+    /// Water at rest under the scene's body force along −y (axis 1): velocity zero, gauge
+    /// pressure p = ρ0 g (surface − y) below the free surface, 0 above it.
+    Hydrostatic {
+        /// The free surface's height, m.
+        surface: f64,
+        /// Below this height the pressure stays the one at it (a tank's floor: the wall rows
+        /// under it start at the floor's pressure); omit to continue the linear law.
+        #[serde(default)]
+        floor: Option<f64>,
+    },
 }
 
 /// A uniform gas state.
@@ -204,6 +214,11 @@ pub struct WallBlock {
     /// from it), later ones are holes.
     #[serde(default)]
     pub cutouts: Vec<Region>,
+    /// Start the wall particles at the density of this flow's pressure (mass: that density
+    /// times the lattice cell), as fixed wall particles under a hydrostatic column should
+    /// (Adami walls take their density from the fluid at every step); omit for ρ0.
+    #[serde(default)]
+    pub initial: Option<AnalyticFlow>,
 }
 
 /// Material and forces.

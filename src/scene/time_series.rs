@@ -18,6 +18,8 @@ pub struct SeriesRow {
     pub limit: String,
     /// Σ ½ m |v|² over the fluid, J (per unit depth in 2D).
     pub kinetic_energy: f64,
+    /// The largest |v| over the fluid, m/s (a tank at rest: its spurious speed).
+    pub max_speed: f64,
     /// Σ m v over the fluid, kg m/s, per axis.
     pub momentum: Vec<f64>,
     /// The largest |ρ/ρ0 − 1| over the fluid.
@@ -77,12 +79,19 @@ impl SeriesRecorder {
         removed_particles: usize,
     ) {
         let mut kinetic_energy = 0.0;
+        let mut max_speed: f64 = 0.0;
         let mut momentum = vec![0.0; D];
         let mut density_deviation: f64 = 0.0;
         let mut fluid_particles = 0;
         for k in (0..particles.len()).filter(|&k| particles.kind[k] == ParticleKind::Fluid) {
             let (mass, velocity) = (particles.mass[k], particles.velocity[k]);
             kinetic_energy += 0.5 * mass * velocity.norm_squared();
+            let speed = velocity.norm();
+            max_speed = if speed.is_nan() {
+                f64::NAN
+            } else {
+                max_speed.max(speed)
+            };
             for (axis, total) in momentum.iter_mut().enumerate() {
                 *total += mass * velocity[axis];
             }
@@ -101,6 +110,7 @@ impl SeriesRecorder {
             dt,
             limit: limit.to_string(),
             kinetic_energy,
+            max_speed,
             momentum,
             density_deviation,
             fluid_particles,
@@ -120,7 +130,7 @@ impl SeriesRecorder {
     /// The rows as CSV with a header (floats at full precision).
     pub fn to_csv(&self, dimension: usize) -> String {
         let axes = ["x", "y", "z"];
-        let mut text = String::from("time,step,dt,dt_limit,kinetic_energy");
+        let mut text = String::from("time,step,dt,dt_limit,kinetic_energy,max_speed");
         for axis in &axes[..dimension] {
             text.push_str(&format!(",momentum_{axis}"));
         }
@@ -129,8 +139,8 @@ impl SeriesRecorder {
             // `{:?}`: the shortest text that reads back to the same bits, in exponent form
             // for very small or large values.
             text.push_str(&format!(
-                "{:?},{},{:?},{},{:?}",
-                row.time, row.step, row.dt, row.limit, row.kinetic_energy
+                "{:?},{},{:?},{},{:?},{:?}",
+                row.time, row.step, row.dt, row.limit, row.kinetic_energy, row.max_speed
             ));
             for value in &row.momentum {
                 text.push_str(&format!(",{value:?}"));
@@ -144,28 +154,51 @@ impl SeriesRecorder {
     }
 
     /// Rows read back from [`SeriesRecorder::to_csv`] (a checkpoint's copy), with the next
-    /// sample time after the last of them.
+    /// sample time after the last of them. Columns are found by their names (a copy written
+    /// before `max_speed` was recorded reads it as NaN).
     pub fn from_csv(every: f64, text: &str) -> Option<Self> {
         let mut recorder = Self::new(every);
-        for line in text.lines().skip(1) {
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next()?.split(',').collect();
+        let column = |name: &str| header.iter().position(|&h| h == name);
+        let momentum: Vec<usize> = ["momentum_x", "momentum_y", "momentum_z"]
+            .iter()
+            .filter_map(|name| column(name))
+            .collect();
+        let (time, step, dt, limit, energy, deviation, fluid, removed) = (
+            column("time")?,
+            column("step")?,
+            column("dt")?,
+            column("dt_limit")?,
+            column("kinetic_energy")?,
+            column("max_density_deviation")?,
+            column("fluid_particles")?,
+            column("removed_particles")?,
+        );
+        let speed = column("max_speed");
+        for line in lines {
             let fields: Vec<&str> = line.split(',').collect();
-            if fields.len() < 8 {
+            if fields.len() != header.len() {
                 return None;
             }
             let number = |k: usize| fields[k].parse::<f64>().ok();
-            let momentum_end = fields.len() - 3;
             recorder.rows.push(SeriesRow {
-                time: number(0)?,
-                step: fields[1].parse().ok()?,
-                dt: number(2)?,
-                limit: fields[3].to_string(),
-                kinetic_energy: number(4)?,
-                momentum: (5..momentum_end)
-                    .map(number)
+                time: number(time)?,
+                step: fields[step].parse().ok()?,
+                dt: number(dt)?,
+                limit: fields[limit].to_string(),
+                kinetic_energy: number(energy)?,
+                max_speed: match speed {
+                    Some(k) => number(k)?,
+                    None => f64::NAN,
+                },
+                momentum: momentum
+                    .iter()
+                    .map(|&k| number(k))
                     .collect::<Option<Vec<f64>>>()?,
-                density_deviation: number(momentum_end)?,
-                fluid_particles: fields[momentum_end + 1].parse().ok()?,
-                removed_particles: fields[momentum_end + 2].parse().ok()?,
+                density_deviation: number(deviation)?,
+                fluid_particles: fields[fluid].parse().ok()?,
+                removed_particles: fields[removed].parse().ok()?,
             });
         }
         if let Some(last) = recorder.rows.last().map(|row| row.time) {
@@ -220,11 +253,16 @@ mod tests {
         let row = &recorder.rows[0];
         // ½·2·1² + ½·1·2² = 3; momentum (2, −2); |990/1000 − 1| = |1010/1000 − 1| = 0.01.
         assert_eq!(row.kinetic_energy, 3.0);
+        assert_eq!(row.max_speed, 2.0, "the fluid's, not the wall's");
         assert_eq!(row.momentum, vec![2.0, -2.0]);
         assert!((row.density_deviation - 0.01).abs() < 1e-15);
         assert_eq!(row.fluid_particles, 2);
         let text = recorder.to_csv(2);
-        assert!(text.starts_with("time,step,dt,dt_limit,kinetic_energy,momentum_x,momentum_y,"));
+        assert!(
+            text.starts_with(
+                "time,step,dt,dt_limit,kinetic_energy,max_speed,momentum_x,momentum_y,"
+            )
+        );
         let back = SeriesRecorder::from_csv(0.1, &text).expect("reads back");
         assert_eq!(back.rows, recorder.rows);
         assert_eq!(back.next, recorder.next);

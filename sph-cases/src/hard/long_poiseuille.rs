@@ -20,7 +20,7 @@
 //! **Not the lattice instability of the still-water column.** There the square lattice is
 //! unstable at h = Δx because a rows-sliding mode's only stiffness is the pressure times a
 //! lattice sum of the kernel Hessian, negative at h = Δx and ≥ 0 for the quintic spline in
-//! h/Δx ∈ [1.20, 1.31] ([`super::still_water::square_lattice_transverse_stiffness`]). The
+//! h/Δx ∈ [1.20, 1.31] (`sph_verify::lattice_stability`). The
 //! channel starts at p = 0 (ρ = ρ0, no gravity), where that mode has no stiffness of either
 //! sign at any h/Δx: the lattice here is broken up by the shear itself, and moving h/Δx into
 //! the stable band does not help. Measured with `Scheme { smoothing_ratio:

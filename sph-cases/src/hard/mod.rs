@@ -1,19 +1,15 @@
-//! The hard stability cases: scenes that stress the scheme, each with a measured
-//! bound, each runnable alone through the registry.
-//!
-//! - [`still_water::StillWater`]: a tank at rest for 20 √(H/g) (spurious speed, hydrostatic
-//!   pressure, kinetic energy; both wall treatments);
-//! - [`long_poiseuille::LongPoiseuille`]: Poiseuille flow at Re = 100 for many diffusion times;
+//! The built-in case that is not yet a scene file — [`long_poiseuille::LongPoiseuille`],
+//! Poiseuille flow at Re = 100 for many diffusion times, with its stress and lattice
+//! diagnostics — and the helpers the scene runs share with it (particle shifting, the fluid's
+//! kinetic energy and largest speed).
 //!
 //! A run that blows up is a result: it ends as [`crate::Outcome::Failed`] with the step, time,
 //! particle and field, and its measures cover the time it reached.
 
 pub mod long_poiseuille;
 pub mod particle_shifting;
-pub mod still_water;
 
 pub use long_poiseuille::LongPoiseuille;
-pub use still_water::StillWater;
 
 use sph_core::{ParticleKind, Particles};
 
@@ -84,37 +80,6 @@ impl RunParts {
 /// Wall layers that cover the kernel support: ⌈support/Δx⌉, at least 3.
 pub(crate) fn wall_layers(support_radius: f64, spacing: f64) -> usize {
     ((support_radius / spacing - 1e-9).ceil() as usize).max(3)
-}
-
-/// Adds the walls of an open-topped 2D tank with inner box [0, width] × [0, height]: `layers`
-/// rows of wall particles of `spacing` below the floor and outside both side walls, each with
-/// the density `density_at(position)` and mass `mass`.
-pub(crate) fn push_tank_walls(
-    particles: &mut Particles<2>,
-    width: f64,
-    height: f64,
-    spacing: f64,
-    layers: usize,
-    mass: f64,
-    density_at: impl Fn(sph_core::Vector<2>) -> f64,
-) {
-    let depth = layers as f64 * spacing;
-    for position in sph_core::lattice::cubic_lattice(
-        sph_core::Vector::<2>::new(-depth, -depth),
-        sph_core::Vector::<2>::new(width + depth, height),
-        spacing,
-    ) {
-        let outside = position[1] < 0.0 || position[0] < 0.0 || position[0] > width;
-        if outside {
-            particles.push(
-                position,
-                sph_core::Vector::<2>::zeros(),
-                density_at(position),
-                mass,
-                ParticleKind::Wall,
-            );
-        }
-    }
 }
 
 /// The terms of a viscous flow with a case's optional stabilisers: Morris `viscosity`, δ-SPH
