@@ -43,7 +43,7 @@ impl BuiltInCase {
             ));
         };
         let setup = match name {
-            "long-poiseuille" => CaseSetup::LongPoiseuille(LongPoiseuille::default()),
+            "long-poiseuille-diagnostics" => CaseSetup::LongPoiseuille(LongPoiseuille::default()),
             _ => CaseSetup::Registry,
         };
         Ok(Self { info, setup })

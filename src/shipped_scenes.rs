@@ -110,7 +110,8 @@ mod tests {
 
     #[test]
     fn a_built_in_case_name_is_not_taken_by_a_scene_of_the_same_name() {
-        assert!(scene("long-poiseuille").is_none());
+        assert!(scene("long-poiseuille-diagnostics").is_none());
+        assert!(scene("long-poiseuille").is_some());
         assert_eq!(scene("couette").map(|file| file.path), Some("couette.toml"));
         assert_eq!(
             scene("lid-driven-cavity").map(|file| file.path),

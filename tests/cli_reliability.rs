@@ -225,7 +225,7 @@ fn nan_and_infinite_values_are_refused_with_their_key_and_nothing_is_written() {
     // Built-in cases take the same path.
     let output = sph(&[
         "run",
-        "long-poiseuille",
+        "long-poiseuille-diagnostics",
         "--set",
         "case.kinematic_viscosity=nan",
         "--quiet",
@@ -317,7 +317,7 @@ fn a_tiny_checkpoint_interval_finishes_instead_of_hanging() {
 fn runs_that_cannot_fit_the_memory_or_finish_are_refused_with_their_estimate() {
     let root = tempfile::tempdir().expect("temp dir");
     let out = root.path().join("run");
-    for target in [COUETTE, "long-poiseuille"] {
+    for target in [COUETTE, "long-poiseuille-diagnostics"] {
         let output = sph(&[
             "run",
             target,
@@ -403,7 +403,7 @@ fn messages_name_the_nearest_key_and_refuse_what_they_cannot_honour() {
         &["resolution", "≥ 4"],
     );
     assert_refused(
-        &sph(&["run", "long-poiseuille", "--stop-after", "0.1", "--quiet"]),
+        &sph(&["run", "long-poiseuille-diagnostics", "--stop-after", "0.1", "--quiet"]),
         &["--stop-after", "scene file"],
     );
     for times in ["0.5", "-0.001", "nan", "0.01,0.06"] {

@@ -155,7 +155,7 @@ fn built_in_summary(
 ) -> (serde_json::Value, std::path::PathBuf) {
     let mut arguments = vec![
         "run",
-        "long-poiseuille",
+        "long-poiseuille-diagnostics",
         "--resolution",
         "8",
         "--set",
@@ -211,7 +211,7 @@ fn run_without_scheme_uses_the_cases_recommended_scheme() {
     // The default folder names the scheme run, and the recorded command reproduces it.
     assert_eq!(
         path.parent().and_then(|run| run.file_name()),
-        Some(std::ffi::OsStr::new("long-poiseuille-adami-n8"))
+        Some(std::ffi::OsStr::new("long-poiseuille-diagnostics-adami-n8"))
     );
     let command = summary["command"].as_str().expect("command");
     assert!(!command.contains("--scheme"), "{command}");
@@ -282,7 +282,7 @@ fn bad_input_exits_with_code_two_names_the_problem_and_writes_nothing() {
     assert_refused(
         &[
             "run",
-            "long-poiseuille",
+            "long-poiseuille-diagnostics",
             "--set",
             "case.kinematic_viscosity=-1",
         ],
@@ -304,7 +304,7 @@ fn bad_input_exits_with_code_two_names_the_problem_and_writes_nothing() {
         &["--set", "key=value"],
     );
     assert_refused(
-        &["run", "long-poiseuille", "--set", "width=1"],
+        &["run", "long-poiseuille-diagnostics", "--set", "width=1"],
         &["width", "scheme.", "case."],
     );
 }

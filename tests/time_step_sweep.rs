@@ -27,7 +27,7 @@ fn sweep() -> &'static Vec<SweepRun> {
                     vec!["end_time=0.5", "output.profile.times=[0.5]", bound],
                 ),
                 (
-                    "scenes/long-poiseuille.toml",
+                    "long-poiseuille",
                     vec!["end_time=0.01", "output.profile.times=[0.01]", bound],
                 ),
                 ("dam-break", vec!["end_time=0.08627"]),

@@ -44,8 +44,8 @@ pub enum CaseError {
 /// Every built-in case.
 pub fn catalogue() -> Vec<CaseInfo> {
     vec![CaseInfo {
-        name: "long-poiseuille",
-        description: "Poiseuille flow at Re = 100 for 5 diffusion times vs the steady parabola",
+        name: "long-poiseuille-diagnostics",
+        description: "the Re = 100 channel with its stress and lattice diagnostics (the scene is long-poiseuille)",
         default_resolution: 20,
     }]
 }
@@ -53,7 +53,7 @@ pub fn catalogue() -> Vec<CaseInfo> {
 /// Runs the built-in case `name`.
 pub fn run_case(name: &str, resolution: usize, scheme: &Scheme) -> Result<CaseRun, CaseError> {
     Ok(match name {
-        "long-poiseuille" => LongPoiseuille::default().run(resolution, scheme)?,
+        "long-poiseuille-diagnostics" => LongPoiseuille::default().run(resolution, scheme)?,
         _ => {
             return Err(CaseError::Unknown {
                 name: name.to_string(),

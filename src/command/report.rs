@@ -234,7 +234,7 @@ pub fn time_step_sweeps() -> Vec<CaseStudyConfig> {
             ],
         ),
         (
-            "scenes/long-poiseuille.toml",
+            "long-poiseuille",
             "time-step-sweep-acoustic",
             vec![
                 ("end_time", "0.01"),

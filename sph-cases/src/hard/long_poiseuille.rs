@@ -522,7 +522,7 @@ impl ChannelRunner<'_> {
         let (time_step, time_step_limit) = simulation.proposed_step();
         let diffusion_time = case.diffusion_time();
         let summary = PreRunSummary {
-            case: "long-poiseuille".into(),
+            case: "long-poiseuille-diagnostics".into(),
             reynolds: case.reynolds(),
             mach: case.centre_speed / case.sound_speed,
             froude: None,
@@ -825,7 +825,7 @@ impl ChannelRunner<'_> {
             ("sound_speed".to_string(), case.sound_speed),
         ];
         let parts = RunParts {
-            case: "long-poiseuille".into(),
+            case: "long-poiseuille-diagnostics".into(),
             dimension: 2,
             resolution: self.resolution,
             spacing,
