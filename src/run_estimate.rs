@@ -141,7 +141,8 @@ mod tests {
 
     #[test]
     fn a_billion_particles_across_is_refused_with_the_estimate() {
-        let error = check_built_in("long-poiseuille-diagnostics", 1_000_000_000).expect_err("too big");
+        let error =
+            check_built_in("long-poiseuille-diagnostics", 1_000_000_000).expect_err("too big");
         assert!(error.message.contains("--resolution"), "{error}");
         assert!(error.message.contains("GiB"), "{error}");
     }

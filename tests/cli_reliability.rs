@@ -403,7 +403,13 @@ fn messages_name_the_nearest_key_and_refuse_what_they_cannot_honour() {
         &["resolution", "≥ 4"],
     );
     assert_refused(
-        &sph(&["run", "long-poiseuille-diagnostics", "--stop-after", "0.1", "--quiet"]),
+        &sph(&[
+            "run",
+            "long-poiseuille-diagnostics",
+            "--stop-after",
+            "0.1",
+            "--quiet",
+        ]),
         &["--stop-after", "scene file"],
     );
     for times in ["0.5", "-0.001", "nan", "0.01,0.06"] {

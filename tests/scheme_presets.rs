@@ -116,3 +116,31 @@ fn the_lammps_preset_on_the_poiseuille_scene_is_the_lammps_deck() {
         );
     }
 }
+
+#[test]
+fn a_preset_is_adjusted_by_keys_only_it_has() {
+    // The Couette scene's own step is adaptive; under the LAMMPS preset it is the deck's
+    // viscous fraction, whose `fraction` a --set can change (half the step: twice the steps).
+    let folder = tempfile::tempdir().expect("temp dir");
+    let (_, deck) = run(
+        &["couette", "--resolution", "10", "--scheme", "lammps"],
+        &folder.path().join("deck"),
+    );
+    let (_, halved) = run(
+        &[
+            "couette",
+            "--resolution",
+            "10",
+            "--scheme",
+            "lammps",
+            "--set",
+            "scheme.time_step.fraction=0.075",
+        ],
+        &folder.path().join("halved"),
+    );
+    assert_eq!(
+        halved["steps"].as_u64().expect("steps"),
+        2 * deck["steps"].as_u64().expect("steps")
+    );
+    assert_eq!(halved["time_step"]["limit"], "fixed");
+}

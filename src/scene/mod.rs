@@ -107,15 +107,20 @@ impl SceneRun {
             .map(|item| (item.key.as_str(), item))
             .collect();
         // A scheme preset replaces the scene's numerical choices; it is laid on the scene as
-        // overridden (its profile times set the LAMMPS step's interval), then the overrides
-        // adjust it.
+        // overridden outside its scheme (its profile times set the LAMMPS step's interval),
+        // then every override adjusts it (a `scheme.*` key may exist only under the preset).
         let (document, accepted) = match preset_of(spec)? {
             None => (document, accepted_keys(&scene, "")),
             Some(preset) => {
+                let outside_scheme: Vec<(&str, &Override)> = overrides
+                    .iter()
+                    .copied()
+                    .filter(|(key, _)| !key.starts_with("scheme."))
+                    .collect();
                 let overridden = apply_to_document::<SceneFile>(
                     document.clone(),
                     &accepted_keys(&scene, ""),
-                    &overrides,
+                    &outside_scheme,
                     str::to_string,
                 )?;
                 let overridden: SceneFile = deserialize(overridden, &parse_error)?;

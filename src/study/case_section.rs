@@ -98,8 +98,16 @@ pub fn write_case_section(
         text.push('\n');
     }
 
-    // Convergence per refinement path.
+    // Convergence per refinement path (its tables only where a scheme ran at two
+    // resolutions or more; the CSV files always).
+    let single = groups.iter().all(|group| group.runs.len() < 2);
     text.push_str(&format!("{sub} Convergence\n\n"));
+    if single {
+        text.push_str(
+            "Every scheme ran at one resolution: no observed order (it needs two resolutions, \
+             a Richardson estimate three).\n\n",
+        );
+    }
     let mut combined = Table::new(
         "Convergence",
         &[
@@ -125,19 +133,25 @@ pub fn write_case_section(
             combined_row.extend(row.iter().cloned());
             combined.push_row(combined_row);
         }
-        text.push_str(&demote(&table.to_markdown()));
-        text.push('\n');
+        if !single {
+            text.push_str(&demote(&table.to_markdown()));
+            text.push('\n');
+        }
     }
     write_atomic(&file("convergence.csv"), combined.to_csv())?;
     let summary = summary_table(&groups, "Observed order, Richardson estimate and GCI");
     write_atomic(&file("convergence-summary.csv"), summary.to_csv())?;
-    text.push_str(&demote(&summary.to_markdown()));
-    text.push_str(
-        "\nRichardson error: the error extrapolated to zero spacing (≈ 0 for a consistent \
-         scheme; a clear non-zero value is an error floor). GCI: Roache's grid convergence \
-         index of the finest run.\n\n",
-    );
-    if let Some(svg) = convergence_svg(&groups, &format!("{case}: error against Δx")) {
+    if !single {
+        text.push_str(&demote(&summary.to_markdown()));
+        text.push_str(
+            "\nRichardson error: the error extrapolated to zero spacing (≈ 0 for a consistent \
+             scheme; a clear non-zero value is an error floor). GCI: Roache's grid convergence \
+             index of the finest run.\n\n",
+        );
+    }
+    if let Some(svg) =
+        convergence_svg(&groups, &format!("{case}: error against Δx")).filter(|_| !single)
+    {
         write_atomic(&file("convergence.svg"), svg)?;
         text.push_str(&format!(
             "![{case} convergence]({})\n\n",
