@@ -86,6 +86,9 @@ pub struct Model<const D: usize, K: Kernel<D>, T: PairTerm<D>> {
     /// follows at the same positions (which then skips the search and replays the density
     /// pass's pairs); cleared by anything else that may move or reorder particles.
     searched: bool,
+    /// The force the fluid exerts on each wall particle at the last evaluation, N (zero for
+    /// fluid), while recorded ([`Model::record_wall_forces`]); empty otherwise.
+    wall_forces: Option<Vec<Vector<D>>>,
     /// Force passes that replayed the density pass's pairs (for the tests).
     #[cfg(test)]
     replays: u64,
@@ -157,9 +160,23 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
             recorded: RecordedHits::default(),
             hit_buffers: PerThread::default(),
             searched: false,
+            wall_forces: None,
             #[cfg(test)]
             replays: 0,
         })
+    }
+
+    /// Records, from the next evaluation on, the force the fluid exerts on each wall
+    /// particle ([`Model::wall_forces`]): the pair sums a wall particle gets, times its mass,
+    /// which the rates drop. Reading them changes no result.
+    pub fn record_wall_forces(&mut self) {
+        self.wall_forces.get_or_insert_with(Vec::new);
+    }
+
+    /// The force on each particle from the fluid at the last evaluation, N (per unit depth in
+    /// 2D): a wall particle's reaction, zero for the fluid; empty unless recorded.
+    pub fn wall_forces(&self) -> &[Vector<D>] {
+        self.wall_forces.as_deref().unwrap_or(&[])
     }
 
     /// What the rates' extra vector ([`crate::terms::ParticleRate::auxiliary`]) holds, if a
@@ -190,6 +207,12 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
     pub fn gather(&mut self, indices: &[u32]) {
         self.searched = false;
         self.list.gather(indices);
+        if let Some(forces) = &mut self.wall_forces
+            && !forces.is_empty()
+        {
+            let gathered: Vec<Vector<D>> = indices.iter().map(|&k| forces[k as usize]).collect();
+            *forces = gathered;
+        }
     }
 
     /// How often the neighbour list was built so far (it is reused while no particle has
@@ -391,6 +414,18 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
         // 5. Pair terms over the half list.
         let hits = if replay { Hits::Replay } else { Hits::Search };
         self.half_pass::<R>(&state, hits);
+        // The walls' pair sums, before they are dropped: by the symmetry of the pair terms
+        // each is the reaction of the fluid on that wall particle (read, not changed).
+        if let Some(forces) = &mut self.wall_forces {
+            forces.clear();
+            forces.extend((0..n).map(|i| {
+                if state.kind[i].is_wall() {
+                    self.shared.acceleration(i) * state.mass[i]
+                } else {
+                    Vector::<D>::zeros()
+                }
+            }));
+        }
         // 6. Body force on the fluid; walls are never accelerated (Adami walls get no pair
         // sums at all: their values are extrapolated, not integrated).
         rates.resize(n, ParticleRate::default());

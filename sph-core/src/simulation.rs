@@ -417,6 +417,12 @@ pub trait Stepper<const D: usize>: Send {
     fn mean_neighbour_count(&mut self) -> f64;
     /// The pair terms' names.
     fn term_names(&self) -> Vec<&'static str>;
+    /// Records from the next evaluation on the force the fluid exerts on each wall particle
+    /// ([`Model::record_wall_forces`]); changes no result.
+    fn record_wall_forces(&mut self);
+    /// The force on each particle from the fluid at the last evaluation, N, in the particles'
+    /// current order (zero for the fluid; empty unless recorded or before the first step).
+    fn wall_forces(&self) -> &[Vector<D>];
     /// What the rates' extra vector holds, if a term writes it (see
     /// [`crate::terms::ParticleRate::auxiliary`]).
     fn auxiliary_name(&self) -> Option<&'static str>;
@@ -497,6 +503,12 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>, I: TimeIntegrator<D>> Stepper
     }
     fn auxiliary_name(&self) -> Option<&'static str> {
         self.model.auxiliary_name()
+    }
+    fn record_wall_forces(&mut self) {
+        self.model.record_wall_forces();
+    }
+    fn wall_forces(&self) -> &[Vector<D>] {
+        self.model.wall_forces()
     }
 }
 

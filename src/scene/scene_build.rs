@@ -42,6 +42,8 @@ pub struct BuiltScene<const D: usize> {
     pub domain: Domain<D>,
     /// What the build changed from what the scene wrote, one sentence each.
     pub adjustments: Vec<String>,
+    /// The wall block of each particle, by its id (`None`: fluid).
+    pub wall_block_of_id: Vec<Option<usize>>,
 }
 
 /// A corner from lengths, at `spacing`.
@@ -638,12 +640,26 @@ pub fn build_scene<const D: usize>(
     let mut summary = summary;
     check_mach(scene, fall_speed, &mut summary)?;
     summary.remarks.extend(adjustments.iter().cloned());
+    if scene
+        .output
+        .series
+        .as_ref()
+        .is_some_and(|series| series.wall_forces)
+    {
+        simulation.record_wall_forces();
+    }
+    let wall_block_of_id = block_of
+        .iter()
+        .enumerate()
+        .map(|(id, &block)| (id >= fluid_count).then_some(block))
+        .collect();
     Ok(BuiltScene {
         simulation,
         summary,
         initial_fluid,
         domain,
         adjustments,
+        wall_block_of_id,
     })
 }
 

@@ -138,6 +138,7 @@ pub fn drive<const D: usize>(
         initial_fluid,
         domain,
         adjustments,
+        wall_block_of_id,
     } = built;
     let out = run.spec.out.clone();
     let reference_density = scene.physics.density;
@@ -187,11 +188,17 @@ pub fn drive<const D: usize>(
         })
         .transpose()?;
     let mut observation_remarks: Vec<String> = ungated_remarks;
-    let mut series = scene
-        .output
-        .series
+    let mut series = scene.output.series.as_ref().map(|spec| {
+        let walls = if spec.wall_forces {
+            scene.wall.iter().map(|block| block.name.clone()).collect()
+        } else {
+            Vec::new()
+        };
+        SeriesRecorder::new(spec.every, walls)
+    });
+    let wall_blocks = series
         .as_ref()
-        .map(|spec| SeriesRecorder::new(spec.every));
+        .map_or(0, |recorder| recorder.wall_names.len());
     let mut drainage = scene
         .output
         .drainage
@@ -298,6 +305,7 @@ pub fn drive<const D: usize>(
             0,
             (0.0, limit_name(summary.time_step_limit)),
             0,
+            Vec::new(),
         );
     }
     if !controls.quiet {
@@ -448,6 +456,7 @@ pub fn drive<const D: usize>(
                     step,
                     (dt, limit_name(limit)),
                     removed,
+                    block_forces(simulation.as_ref(), &wall_block_of_id, wall_blocks),
                 );
             }
             if let Err(mut error) = result {
@@ -550,6 +559,7 @@ pub fn drive<const D: usize>(
             step,
             (last_dt, limit_name(last_limit)),
             removed_before + simulation.removed().count,
+            block_forces(simulation.as_ref(), &wall_block_of_id, wall_blocks),
         );
     }
     let wall_seconds = wall_before + started.elapsed().as_secs_f64();
@@ -893,6 +903,30 @@ fn write_snapshot<const D: usize>(
         &folder.join(format!("snapshot-t{time}.dump")),
         lammps_dump(particles, step, lower, upper, periodic),
     )
+}
+
+/// The force the fluid exerts on each of the first `blocks` wall blocks at the last
+/// evaluation, D components per block (summed in particle order; empty before the first
+/// evaluation, or with no block recorded).
+fn block_forces<const D: usize>(
+    simulation: &dyn sph_core::simulation::Stepper<D>,
+    block_of_id: &[Option<usize>],
+    blocks: usize,
+) -> Vec<f64> {
+    let forces = simulation.wall_forces();
+    if blocks == 0 || forces.is_empty() {
+        return Vec::new();
+    }
+    let particles = simulation.particles();
+    let mut total = vec![0.0; blocks * D];
+    for (k, force) in forces.iter().enumerate().take(particles.len()) {
+        if let Some(Some(block)) = block_of_id.get(particles.id[k] as usize) {
+            for axis in 0..D {
+                total[block * D + axis] += force[axis];
+            }
+        }
+    }
+    total
 }
 
 #[cfg(test)]

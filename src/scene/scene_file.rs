@@ -607,6 +607,12 @@ pub struct SeriesOutput {
     /// A row at the first step on or after every multiple of this, s (steps are never
     /// shortened for it).
     pub every: f64,
+    /// Add the force the fluid exerts on each wall block, N (per unit depth in 2D), one column
+    /// per block and axis (`wall_force_<name>_x`, …): the reactions of the pair forces on
+    /// the block's particles at the step's last evaluation (empty at t = 0, before the
+    /// first).
+    #[serde(default)]
+    pub wall_forces: bool,
 }
 
 /// A velocity profile across `axis`.

@@ -28,12 +28,17 @@ pub struct SeriesRow {
     pub fluid_particles: usize,
     /// Fluid particles removed by sinks so far.
     pub removed_particles: usize,
+    /// The force on each recorded wall block, N, its D components block after block (NaN
+    /// before the first evaluation).
+    pub wall_forces: Vec<f64>,
 }
 
 /// Records rows at multiples of `every`.
 #[derive(Debug, Clone)]
 pub struct SeriesRecorder {
     every: f64,
+    /// The wall blocks whose force the rows carry, by name.
+    pub wall_names: Vec<String>,
     /// The next sample time, s.
     pub next: f64,
     /// Rows so far.
@@ -52,10 +57,12 @@ pub fn limit_name(limit: TimeStepLimit) -> &'static str {
 }
 
 impl SeriesRecorder {
-    /// A recorder sampling every `every` seconds, from t = 0.
-    pub fn new(every: f64) -> Self {
+    /// A recorder sampling every `every` seconds, from t = 0, with the force on the wall
+    /// blocks `wall_names` (none: no force columns).
+    pub fn new(every: f64, wall_names: Vec<String>) -> Self {
         Self {
             every,
+            wall_names,
             next: 0.0,
             rows: Vec::new(),
         }
@@ -67,7 +74,8 @@ impl SeriesRecorder {
     }
 
     /// Records the state at `time` after `step` steps (the last of length `dt`, set by
-    /// `limit`), and moves the next sample past `time`.
+    /// `limit`) with the wall blocks' forces `wall_forces` (D components per block; empty:
+    /// not yet evaluated), and moves the next sample past `time`.
     #[allow(clippy::too_many_arguments)]
     pub fn record<const D: usize>(
         &mut self,
@@ -77,7 +85,13 @@ impl SeriesRecorder {
         step: u64,
         (dt, limit): (f64, &str),
         removed_particles: usize,
+        wall_forces: Vec<f64>,
     ) {
+        let wall_forces = if wall_forces.is_empty() {
+            vec![f64::NAN; self.wall_names.len() * D]
+        } else {
+            wall_forces
+        };
         let mut kinetic_energy = 0.0;
         let mut max_speed: f64 = 0.0;
         let mut momentum = vec![0.0; D];
@@ -115,6 +129,7 @@ impl SeriesRecorder {
             density_deviation,
             fluid_particles,
             removed_particles,
+            wall_forces,
         });
         self.advance_past(time);
     }
@@ -134,7 +149,13 @@ impl SeriesRecorder {
         for axis in &axes[..dimension] {
             text.push_str(&format!(",momentum_{axis}"));
         }
-        text.push_str(",max_density_deviation,fluid_particles,removed_particles\n");
+        text.push_str(",max_density_deviation,fluid_particles,removed_particles");
+        for name in &self.wall_names {
+            for axis in &axes[..dimension] {
+                text.push_str(&format!(",wall_force_{name}_{axis}"));
+            }
+        }
+        text.push('\n');
         for row in &self.rows {
             // `{:?}`: the shortest text that reads back to the same bits, in exponent form
             // for very small or large values.
@@ -146,9 +167,13 @@ impl SeriesRecorder {
                 text.push_str(&format!(",{value:?}"));
             }
             text.push_str(&format!(
-                ",{:?},{},{}\n",
+                ",{:?},{},{}",
                 row.density_deviation, row.fluid_particles, row.removed_particles
             ));
+            for value in &row.wall_forces {
+                text.push_str(&format!(",{value:?}"));
+            }
+            text.push('\n');
         }
         text
     }
@@ -157,10 +182,22 @@ impl SeriesRecorder {
     /// sample time after the last of them. Columns are found by their names (a copy written
     /// before `max_speed` was recorded reads it as NaN).
     pub fn from_csv(every: f64, text: &str) -> Option<Self> {
-        let mut recorder = Self::new(every);
         let mut lines = text.lines();
         let header: Vec<&str> = lines.next()?.split(',').collect();
         let column = |name: &str| header.iter().position(|&h| h == name);
+        let forces: Vec<usize> = (0..header.len())
+            .filter(|&k| header[k].starts_with("wall_force_"))
+            .collect();
+        let mut wall_names: Vec<String> = Vec::new();
+        for &k in &forces {
+            let name = header[k]["wall_force_".len()..]
+                .rsplit_once('_')
+                .map_or("", |(name, _)| name);
+            if wall_names.last().map(String::as_str) != Some(name) {
+                wall_names.push(name.to_string());
+            }
+        }
+        let mut recorder = Self::new(every, wall_names);
         let momentum: Vec<usize> = ["momentum_x", "momentum_y", "momentum_z"]
             .iter()
             .filter_map(|name| column(name))
@@ -199,6 +236,10 @@ impl SeriesRecorder {
                 density_deviation: number(deviation)?,
                 fluid_particles: fields[fluid].parse().ok()?,
                 removed_particles: fields[removed].parse().ok()?,
+                wall_forces: forces
+                    .iter()
+                    .map(|&k| number(k))
+                    .collect::<Option<Vec<f64>>>()?,
             });
         }
         if let Some(last) = recorder.rows.last().map(|row| row.time) {
@@ -243,11 +284,19 @@ mod tests {
     #[test]
     fn a_row_sums_the_fluid_alone_and_the_csv_reads_back() {
         let particles = two_fluid_and_a_wall();
-        let mut recorder = SeriesRecorder::new(0.1);
+        let mut recorder = SeriesRecorder::new(0.1, vec!["lid".to_string()]);
         assert!(recorder.due(0.0));
-        recorder.record(&particles, 1000.0, 0.0, 0, (0.0, "acoustic"), 0);
+        recorder.record(&particles, 1000.0, 0.0, 0, (0.0, "acoustic"), 0, Vec::new());
         assert!(!recorder.due(0.05) && recorder.due(0.1));
-        recorder.record(&particles, 1000.0, 0.13, 7, (0.02, "viscous"), 3);
+        recorder.record(
+            &particles,
+            1000.0,
+            0.13,
+            7,
+            (0.02, "viscous"),
+            3,
+            vec![0.5, -2.0],
+        );
         // The next sample is the first multiple of 0.1 past 0.13.
         assert!(!recorder.due(0.19) && recorder.due(0.2));
         let row = &recorder.rows[0];
@@ -263,8 +312,19 @@ mod tests {
                 "time,step,dt,dt_limit,kinetic_energy,max_speed,momentum_x,momentum_y,"
             )
         );
+        assert!(
+            text.lines()
+                .next()
+                .expect("header")
+                .ends_with(",wall_force_lid_x,wall_force_lid_y")
+        );
+        // Before the first evaluation the forces are unknown (NaN), then the block's sums.
+        assert!(recorder.rows[0].wall_forces.iter().all(|f| f.is_nan()));
+        assert_eq!(recorder.rows[1].wall_forces, [0.5, -2.0]);
         let back = SeriesRecorder::from_csv(0.1, &text).expect("reads back");
-        assert_eq!(back.rows, recorder.rows);
+        assert_eq!(back.wall_names, ["lid"]);
+        assert_eq!(back.to_csv(2), text, "the same bits, NaN included");
+        assert_eq!(back.rows[1], recorder.rows[1]);
         assert_eq!(back.next, recorder.next);
     }
 }

@@ -122,7 +122,7 @@ impl<const D: usize> SharedRates<D> {
     }
 
     #[inline(always)]
-    fn acceleration(&self, p: usize) -> Vector<D> {
+    pub(crate) fn acceleration(&self, p: usize) -> Vector<D> {
         vector(&self.acceleration[p])
     }
 
