@@ -136,7 +136,12 @@ fn snapshots_are_written_as_vtk_polydata_and_lammps_dumps() {
         let vtp = std::fs::read_to_string(out.join(format!("snapshots/snapshot-t{time}.vtp")))
             .expect("vtp");
         assert!(vtp.contains("<VTKFile type=\"PolyData\""));
-        for name in ["Name=\"velocity\"", "Name=\"density\"", "Name=\"kind\""] {
+        for name in [
+            "Name=\"velocity\"",
+            "Name=\"density\"",
+            "Name=\"pressure\"",
+            "Name=\"kind\"",
+        ] {
             assert!(vtp.contains(name), "{name}");
         }
         let dump = std::fs::read_to_string(out.join(format!("snapshots/snapshot-t{time}.dump")))
@@ -156,5 +161,62 @@ fn snapshots_are_written_as_vtk_polydata_and_lammps_dumps() {
                 .expect("n"),
             atoms
         );
+        // The same 1-based ids in both files, the first particle first.
+        let first_dump_id = dump
+            .lines()
+            .skip_while(|line| !line.starts_with("ITEM: ATOMS"))
+            .nth(1)
+            .and_then(|line| line.split_whitespace().next())
+            .expect("an atom");
+        let ids = vtp.split("Name=\"id\"").nth(1).expect("ids");
+        let first_vtp_id = ids.lines().nth(1).expect("an id").trim();
+        assert_eq!((first_dump_id, first_vtp_id), ("1", "1"));
     }
+    // ParaView's collection lists both, in time order.
+    let pvd = std::fs::read_to_string(out.join("snapshots/snapshots.pvd")).expect("pvd");
+    let first = pvd.find("file=\"snapshot-t0.1.vtp\"").expect("0.1 listed");
+    let second = pvd.find("file=\"snapshot-t0.5.vtp\"").expect("0.5 listed");
+    assert!(
+        first < second && pvd.contains("type=\"Collection\""),
+        "{pvd}"
+    );
+}
+
+#[test]
+fn snapshots_every_interval_are_written_at_its_multiples_and_refused_when_too_many() {
+    let folder = tempfile::tempdir().expect("temp dir");
+    let out = folder.path().join("run");
+    let base = [
+        "run",
+        "scenes/couette.toml",
+        "--resolution",
+        "10",
+        "--set",
+        "end_time=0.5",
+        "--set",
+        "output.profile.times=[0.5]",
+        "--quiet",
+    ];
+    let (code, stderr) =
+        sph(&[&base[..], &["--snapshot-every", "0.1", "--out", path(&out)]].concat());
+    assert_eq!(code, 0, "{stderr}");
+    for time in ["0.1", "0.2", "0.3", "0.4", "0.5"] {
+        assert!(
+            out.join(format!("snapshots/snapshot-t{time}.vtp")).exists(),
+            "{time}"
+        );
+    }
+    let (code, stderr) = sph(&[
+        &base[..],
+        &[
+            "--snapshot-every",
+            "1e-9",
+            "--out",
+            path(&folder.path().join("many")),
+        ],
+    ]
+    .concat());
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("--snapshot-every"), "{stderr}");
+    assert!(!folder.path().join("many").exists());
 }

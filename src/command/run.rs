@@ -43,6 +43,10 @@ pub struct RunArgs {
     /// files).
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub snapshots: Vec<f64>,
+    /// Particle snapshots at every multiple of T up to the end time, s (scene files; with
+    /// `--snapshots` or instead of it).
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    pub snapshot_every: Option<f64>,
     /// Write DIR/checkpoint.json about every T of simulated time (scene files).
     #[arg(long, value_name = "T", allow_negative_numbers = true)]
     pub checkpoint_every: Option<f64>,
@@ -96,6 +100,7 @@ pub fn execute(args: RunArgs) -> Result<ExitCode> {
         eprintln!("running {}{scheme}{resolution} …", spec.target);
     }
     for (key, value) in [
+        ("--snapshot-every", args.snapshot_every),
         ("--checkpoint-every", args.checkpoint_every),
         ("--stop-after", args.stop_after),
     ] {
@@ -121,6 +126,34 @@ pub fn execute(args: RunArgs) -> Result<ExitCode> {
     // Every input check (scene, overrides, estimates, controls) before the folder is touched,
     // then the folder is claimed (created, locked, proven writable) before the first step.
     let prepared = spec.prepare()?;
+    if let Some(every) = args.snapshot_every {
+        let crate::run_spec::PreparedRun::Scene(run) = &prepared else {
+            return Err(crate::usage_error::UsageError::new(
+                "--snapshot-every",
+                every,
+                "a scene file (built-in cases run inside sph-cases, without hooks)",
+                "run a scene file",
+            )
+            .into());
+        };
+        let end_time = run.scene.end_time;
+        let count = (end_time / every).floor();
+        if count > MAX_SNAPSHOTS as f64 {
+            return Err(crate::usage_error::UsageError::new(
+                "--snapshot-every",
+                every,
+                format!("at most {MAX_SNAPSHOTS} snapshots up to end_time = {end_time} s"),
+                format!(
+                    "it would write {count:.0} pairs of files; give T ≥ {:.3e} s",
+                    end_time / MAX_SNAPSHOTS as f64
+                ),
+            )
+            .into());
+        }
+        controls.snapshots.extend(multiples_up_to(every, end_time));
+        controls.snapshots.sort_by(f64::total_cmp);
+        controls.snapshots.dedup();
+    }
     prepared.check_controls(&spec, &controls)?;
     let mode = if args.force {
         ClaimMode::Replace
@@ -160,6 +193,22 @@ fn scene_scheme_name(spec: &RunSpec) -> String {
         })
         .unwrap_or_else(|| "scene".to_string())
         .replace(['/', '\\'], "-")
+}
+
+/// The most snapshots `--snapshot-every` may ask for.
+const MAX_SNAPSHOTS: usize = 10_000;
+
+/// The multiples of `every` up to `end` (k·every to 12 significant digits, so that 3 × 0.1 is
+/// 0.3 in the snapshots' file names).
+fn multiples_up_to(every: f64, end: f64) -> Vec<f64> {
+    (1..)
+        .map(|k| {
+            format!("{:.11e}", k as f64 * every)
+                .parse::<f64>()
+                .unwrap_or(f64::NAN)
+        })
+        .take_while(|time| *time <= end * (1.0 + 1e-12))
+        .collect()
 }
 
 /// `--resolution`: an integer of at least 4 particles across.

@@ -36,7 +36,7 @@ use crate::run_summary::{
     CheckSummary, ParticleCounts, RunOutcome, RunSummary, SUMMARY_FORMAT, TimeStepInfo,
 };
 use crate::scheme_preset::{refinement_key, refinement_of};
-use crate::snapshot::{lammps_dump, vtk_polydata};
+use crate::snapshot::{lammps_dump, vtk_collection, vtk_polydata};
 use crate::usage_error::UsageError;
 
 /// Checkpoints are taken at step counts that are multiples of this (a resumed run restores
@@ -543,7 +543,7 @@ pub fn drive<const D: usize>(
             observer.record(simulation.particles(), stop, &mut profile_rows, &mut checks);
         }
         if snapshot_times.contains(&stop) {
-            write_snapshot(&out, simulation.particles(), &domain, stop, step)?;
+            write_snapshot(&out, scene, simulation.particles(), &domain, stop, step)?;
         }
     }
     progress.finish();
@@ -879,18 +879,38 @@ fn next_checkpoint_after(next: f64, every: f64, time: f64) -> f64 {
     }
 }
 
+/// Writes the snapshot at `time` (`.vtp` with the equation of state's pressure, and the
+/// LAMMPS dump) and the collection of every `.vtp` in the folder (`snapshots.pvd`, which a
+/// resumed run's earlier snapshots are part of).
 fn write_snapshot<const D: usize>(
     out: &Path,
+    scene: &super::scene_file::SceneFile,
     particles: &Particles<D>,
     domain: &sph_core::neighbor_grid::Domain<D>,
     time: f64,
     step: u64,
 ) -> Result<()> {
     let folder = out.join("snapshots");
+    let eos = super::scene_build::equation_of_state(scene);
+    let pressure: Vec<f64> = (0..particles.len())
+        .map(|k| eos.pressure(particles.density[k], particles.energy[k]))
+        .collect();
     write_atomic(
         &folder.join(format!("snapshot-t{time}.vtp")),
-        vtk_polydata(particles, time),
+        vtk_polydata(particles, &pressure, time),
     )?;
+    let mut collection = Vec::new();
+    for entry in std::fs::read_dir(&folder)?.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if let Some(at) = name
+            .strip_prefix("snapshot-t")
+            .and_then(|rest| rest.strip_suffix(".vtp"))
+            .and_then(|text| text.parse::<f64>().ok())
+        {
+            collection.push((at, name));
+        }
+    }
+    write_atomic(&folder.join("snapshots.pvd"), vtk_collection(&collection))?;
     let mut lower = [0.0, 0.0, -0.5];
     let mut upper = [0.0, 0.0, 0.5];
     let mut periodic = [false, false, true];

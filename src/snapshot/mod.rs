@@ -4,7 +4,7 @@ mod lammps_dump;
 mod vtk_polydata;
 
 pub use lammps_dump::lammps_dump;
-pub use vtk_polydata::vtk_polydata;
+pub use vtk_polydata::{vtk_collection, vtk_polydata};
 
 use sph_core::{ParticleKind, Particles};
 

@@ -1,5 +1,6 @@
 //! VTK XML PolyData (ASCII `.vtp`): points, one vertex per particle, and point data velocity,
-//! density, kind and id — opens in ParaView.
+//! density, pressure, kind and id (1-based, as the LAMMPS dump's) — opens in ParaView; a
+//! [`vtk_collection`] (`.pvd`) lists a run's snapshots as one time series.
 
 use std::fmt::Write;
 
@@ -7,8 +8,13 @@ use sph_core::Particles;
 
 use super::{by_id, kind_number, three_components};
 
-/// The snapshot of `particles` at `time` as a `.vtp` document.
-pub fn vtk_polydata<const D: usize>(particles: &Particles<D>, time: f64) -> String {
+/// The snapshot of `particles` at `time` as a `.vtp` document, with each particle's
+/// `pressure` (Pa, by particle index).
+pub fn vtk_polydata<const D: usize>(
+    particles: &Particles<D>,
+    pressure: &[f64],
+    time: f64,
+) -> String {
     let order = by_id(particles);
     let count = order.len();
     let mut text = String::new();
@@ -78,6 +84,18 @@ pub fn vtk_polydata<const D: usize>(particles: &Particles<D>, time: f64) -> Stri
     let _ = writeln!(text, "        </DataArray>");
     let _ = writeln!(
         text,
+        "        <DataArray type=\"Float64\" Name=\"pressure\" format=\"ascii\">"
+    );
+    for &k in &order {
+        let _ = writeln!(
+            text,
+            "          {}",
+            pressure.get(k).copied().unwrap_or(f64::NAN)
+        );
+    }
+    let _ = writeln!(text, "        </DataArray>");
+    let _ = writeln!(
+        text,
         "        <DataArray type=\"UInt8\" Name=\"kind\" format=\"ascii\">"
     );
     for &k in &order {
@@ -89,12 +107,30 @@ pub fn vtk_polydata<const D: usize>(particles: &Particles<D>, time: f64) -> Stri
         "        <DataArray type=\"UInt32\" Name=\"id\" format=\"ascii\">"
     );
     for &k in &order {
-        let _ = writeln!(text, "          {}", particles.id[k]);
+        let _ = writeln!(text, "          {}", particles.id[k] + 1);
     }
     let _ = writeln!(text, "        </DataArray>");
     let _ = writeln!(text, "      </PointData>");
     let _ = writeln!(text, "    </Piece>");
     let _ = writeln!(text, "  </PolyData>");
     let _ = writeln!(text, "</VTKFile>");
+    text
+}
+
+/// A ParaView collection (`.pvd`) of the `.vtp` files `snapshots` — (time, file name
+/// relative to the collection) — in time order: the run as one time series.
+pub fn vtk_collection(snapshots: &[(f64, String)]) -> String {
+    let mut sorted: Vec<&(f64, String)> = snapshots.iter().collect();
+    sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut text = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n",
+    );
+    for (time, file) in sorted {
+        let _ = writeln!(
+            text,
+            "    <DataSet timestep=\"{time}\" group=\"\" part=\"0\" file=\"{file}\"/>"
+        );
+    }
+    text.push_str("  </Collection>\n</VTKFile>\n");
     text
 }
