@@ -162,6 +162,16 @@ pub fn summary_table(groups: &[SchemeRuns<'_>], title: &str) -> Table {
             Cell::Text(format!("{completed}/{}", group.runs.len())),
         ];
         match group.analysis() {
+            // Richardson's estimate and the GCI need three resolutions: with two, say so.
+            Some(analysis) if completed < 3 => row.extend([
+                Cell::Float(analysis.least_squares_order),
+                Cell::optional_float(analysis.pairwise_orders.last().copied()),
+                Cell::Text("needs 3 runs".to_string()),
+                Cell::Text("needs 3 runs".to_string()),
+                Cell::Text("needs 3 runs".to_string()),
+                Cell::Text("needs 3 runs".to_string()),
+                Cell::Text(analysis.classification.name().to_string()),
+            ]),
             Some(analysis) => row.extend([
                 Cell::Float(analysis.least_squares_order),
                 Cell::optional_float(analysis.pairwise_orders.last().copied()),
