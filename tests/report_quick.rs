@@ -195,3 +195,24 @@ fn a_collected_report_of_two_resolutions_says_what_it_cannot_estimate_and_leaves
         "no LAMMPS-scheme channel run, no cross-check"
     );
 }
+
+#[test]
+fn a_report_removes_the_case_folders_of_the_earlier_report_it_replaces_and_nothing_else() {
+    let folder = tempfile::tempdir().expect("temp dir");
+    let out = folder.path().join("reports");
+    let (code, _, stderr) = sph(&["report", "--quick", "--out", path(&out)]);
+    assert_eq!(code, 0, "{stderr}");
+    // A case folder the earlier report listed but this one will not write, and a user's own.
+    std::fs::create_dir_all(out.join("retired-case/runs")).expect("mkdir");
+    std::fs::create_dir_all(out.join("notes")).expect("mkdir");
+    let list = out.join(".sph-report-folders");
+    let mut text = std::fs::read_to_string(&list).expect("the folder list");
+    assert!(text.contains("couette"), "{text}");
+    text.push_str("retired-case\n../escape\n");
+    std::fs::write(&list, text).expect("write");
+    let (code, _, stderr) = sph(&["report", "--quick", "--out", path(&out)]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(!out.join("retired-case").exists());
+    assert!(out.join("notes").exists() && out.join("couette").exists());
+    assert!(folder.path().exists());
+}

@@ -296,12 +296,40 @@ pub fn execute(args: ReportArgs) -> Result<ExitCode> {
         .is_none()
         .then(|| started.elapsed().as_secs_f64());
     let path = write_report(&groups, &args.out, &how, seconds)?;
+    forget_earlier_folders(&args.out, &groups)?;
     outln!(
         "wrote {} in {:.0} s",
         path.display(),
         started.elapsed().as_secs_f64()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// The file in a report folder that lists the case folders the report wrote.
+const FOLDERS_FILE: &str = ".sph-report-folders";
+
+/// Removes the case folders an earlier report in `out` wrote (listed in its
+/// [`FOLDERS_FILE`]) that this one did not, so that a report folder holds one report; then
+/// lists this one's. Folders the tool did not list are never touched.
+fn forget_earlier_folders(out: &std::path::Path, groups: &[CaseGroup]) -> Result<()> {
+    let list = out.join(FOLDERS_FILE);
+    let current: Vec<&str> = groups.iter().map(|group| group.folder.as_str()).collect();
+    if let Ok(text) = std::fs::read_to_string(&list) {
+        for folder in text.lines().map(str::trim).filter(|line| !line.is_empty()) {
+            // Only a plain name inside the report folder.
+            let plain = !folder.contains(['/', '\\']) && folder != "." && folder != "..";
+            let path = out.join(folder);
+            if plain && !current.contains(&folder) && path.is_dir() {
+                std::fs::remove_dir_all(&path).map_err(|error| {
+                    anyhow::anyhow!("removing the earlier report's {}: {error}", path.display())
+                })?;
+            }
+        }
+    }
+    let mut text = current.join("\n");
+    text.push('\n');
+    write_atomic(&list, text)?;
+    Ok(())
 }
 
 /// Runs every study of the configuration; the runs of each case go to `out/<case>/runs/`.
