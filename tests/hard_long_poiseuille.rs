@@ -2,7 +2,7 @@
 //! the plain scheme (`Scheme::adami()`, no density diffusion, shifting, background pressure or
 //! density re-initialisation).
 //!
-//! The 2 % bound of the issue holds only while the particles stay on their lattice (to
+//! A 2 % bound on the profile holds only while the particles stay on their lattice (to
 //! t ≈ 0.3 L²/ν). After the lattice breaks up the profile wanders by 5–25 %, and no remedy the
 //! case offers holds 2 %. Measured, 3 L²/ν at N = 10 unless noted, worst relative L2 against
 //! the parabola after 2 L²/ν (runs are chaotic: a change of sampling or of the last bits moves
@@ -92,7 +92,7 @@ fn poiseuille_at_reynolds_100_follows_the_startup_series_within_two_percent_whil
 
 #[test]
 fn poiseuille_at_reynolds_100_stays_near_but_not_within_two_percent_of_the_parabola() {
-    // The 2 % bound of the issue is NOT met after the lattice breaks up (measured at N = 10:
+    // A 2 % bound is NOT met after the lattice breaks up (measured at N = 10:
     // 21–25 % worst after two diffusion times, N = 20: 12–22 %). The gate holds what is true:
     // bounded within 30 %.
     let final_error = scalar("final_steady_relative_l2");

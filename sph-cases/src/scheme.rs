@@ -146,7 +146,7 @@ impl Scheme {
 
     /// The common choice that shows the fixed-ratio floor: Wendland C2 at h = 1.3 Δx with Adami
     /// walls. Its viscous operator on a sliding lattice is 2.6 % low with η² = 1e-4 h² (lattice
-    /// sums, the issue "sph-cases"), so its error stalls there however fine the particles.
+    /// sums), so its error stalls there however fine the particles.
     pub fn wendland_fixed() -> Self {
         Self {
             name: "adami-wendland-c2".into(),
