@@ -82,21 +82,6 @@ fn series(out: &Path) -> Vec<(f64, f64, f64)> {
         .collect()
 }
 
-/// Least-squares slope of y against x and its standard error.
-fn slope_and_error(points: &[(f64, f64)]) -> (f64, f64) {
-    let n = points.len() as f64;
-    let (mx, my) = points
-        .iter()
-        .fold((0.0, 0.0), |(x, y), p| (x + p.0 / n, y + p.1 / n));
-    let sxx: f64 = points.iter().map(|p| (p.0 - mx).powi(2)).sum();
-    let slope = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>() / sxx;
-    let residual: f64 = points
-        .iter()
-        .map(|p| (p.1 - my - slope * (p.0 - mx)).powi(2))
-        .sum();
-    (slope, (residual / ((n - 2.0) * sxx)).sqrt())
-}
-
 #[test]
 fn still_water_runs_to_twenty_time_units_with_both_wall_treatments() {
     for (folder, treatment) in runs() {
@@ -205,7 +190,7 @@ fn kinetic_energy_in_the_second_half_stays_below_the_start_up_peak_and_does_not_
             .filter(|row| row.0 > 10.0)
             .map(|row| (row.0, row.1.max(f64::MIN_POSITIVE).ln()))
             .collect();
-        let (rate, noise) = slope_and_error(&late);
+        let (rate, noise) = common::least_squares_slope(&late);
         eprintln!("{treatment}: ln E rate {rate:+.3} ± {noise:.3} per √(H/g)");
         assert!(
             rate <= 2.0 * noise,

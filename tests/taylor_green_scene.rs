@@ -76,17 +76,7 @@ fn fitted_decay_rate(out: &Path) -> f64 {
         })
         .collect();
     assert!(points.len() >= 40, "{} series rows", points.len());
-    let n = points.len() as f64;
-    let (mean_t, mean_y) = points
-        .iter()
-        .fold((0.0, 0.0), |(t, y), p| (t + p.0 / n, y + p.1 / n));
-    let (covariance, variance) = points.iter().fold((0.0, 0.0), |(c, v), p| {
-        (
-            c + (p.0 - mean_t) * (p.1 - mean_y),
-            v + (p.0 - mean_t).powi(2),
-        )
-    });
-    -covariance / variance
+    -common::least_squares_slope(&points).0
 }
 
 #[test]

@@ -5,6 +5,8 @@
 //! for every integrator with at least a factor of two to spare, and a step too long must end
 //! as a failed run naming its step.
 
+mod common;
+
 use std::path::Path;
 use std::sync::OnceLock;
 
@@ -51,11 +53,8 @@ fn sweep() -> &'static Vec<SweepRun> {
                 for set in sets {
                     arguments.extend(["--set".to_string(), set.to_string()]);
                 }
-                let output = std::process::Command::new(env!("CARGO_BIN_EXE_sph"))
-                    .args(&arguments)
-                    .current_dir(env!("CARGO_MANIFEST_DIR"))
-                    .output()
-                    .expect("sph runs");
+                let words: Vec<&str> = arguments.iter().map(String::as_str).collect();
+                let output = common::sph_in(Path::new(env!("CARGO_MANIFEST_DIR")), &words);
                 assert!(
                     output.status.success(),
                     "{scene}: {}",
@@ -65,7 +64,7 @@ fn sweep() -> &'static Vec<SweepRun> {
                 eprintln!("{}", stability_limits(&study));
                 for entry in std::fs::read_dir(out.join("runs")).expect("runs") {
                     let path = entry.expect("entry").path();
-                    let summary = read_summary(&path);
+                    let summary = common::read_summary(&path);
                     let value = |key: &str| -> String {
                         summary["variant"]
                             .as_array()
@@ -86,11 +85,6 @@ fn sweep() -> &'static Vec<SweepRun> {
             (folder, rows)
         })
         .1
-}
-
-fn read_summary(folder: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(folder.join("summary.json")).expect("summary"))
-        .expect("JSON")
 }
 
 /// The study's table of the largest scale that held, for the log.

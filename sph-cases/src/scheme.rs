@@ -174,6 +174,20 @@ impl Scheme {
     /// output interval is a whole number of steps).
     pub const LAMMPS_STEP_FRACTION: f64 = 0.15;
 
+    /// The LAMMPS deck's rule: dt = `interval` / round(`interval` / (`fraction` Δx²/ν)), so
+    /// that `interval` is a whole number of steps (at least one).
+    pub fn viscous_fraction_step(
+        fraction: f64,
+        interval: f64,
+        spacing: f64,
+        viscosity: f64,
+    ) -> f64 {
+        let per_output = (interval / (fraction * spacing * spacing / viscosity))
+            .round()
+            .max(1.0);
+        interval / per_output
+    }
+
     /// The presets by name: `lammps`, `adami`, `adami-wendland-c2`, `adami-growing`.
     pub fn preset(name: &str) -> Option<Self> {
         match name {

@@ -458,13 +458,8 @@ pub fn write_report(
         ));
     }
     // The LAMMPS cross-check only beside a run of the LAMMPS scheme on a 2D channel.
-    let cross_check = groups
-        .iter()
-        .flat_map(|group| group.runs.iter())
-        .any(|run| {
-            run.summary.scheme.is_lammps()
-                && matches!(run.summary.case.as_str(), "couette-2d" | "poiseuille-2d")
-        });
+    let cross_check =
+        crate::study::lammps_cross_check::applies(groups.iter().flat_map(|group| &group.runs));
     if cross_check {
         text.push_str("- [LAMMPS cross-check](#lammps-cross-check)\n");
     }

@@ -153,9 +153,7 @@ pub fn execute(args: ScoreArgs) -> Result<ExitCode> {
                 .into());
             }
         };
-    let interval = profile
-        .and_then(|profile| profile.times.first().copied())
-        .unwrap_or(scene.end_time);
+    let interval = scene.output_interval();
     for (flag, value) in [("--time", args.time), ("--time-step", args.time_step)] {
         if let Some(value) = value
             && !(value.is_finite() && value > 0.0)
@@ -211,12 +209,12 @@ pub fn execute(args: ScoreArgs) -> Result<ExitCode> {
                 let chunks = block.coordinates.len().max(1);
                 let spacing = width / chunks as f64;
                 let time_step = args.time_step.unwrap_or_else(|| {
-                    let per_output = (interval
-                        / (sph_cases::Scheme::LAMMPS_STEP_FRACTION * spacing * spacing
-                            / kinematic_viscosity))
-                        .round()
-                        .max(1.0);
-                    interval / per_output
+                    sph_cases::Scheme::viscous_fraction_step(
+                        sph_cases::Scheme::LAMMPS_STEP_FRACTION,
+                        interval,
+                        spacing,
+                        kinematic_viscosity,
+                    )
                 });
                 let time = block.timestep as f64 * time_step;
                 let wanted = match args.time {

@@ -290,20 +290,9 @@ impl FieldObserver {
             return;
         };
         let (lower, upper) = (lower - 0.5 * self.spacing, upper + 0.5 * self.spacing);
-        let count = (((upper - lower) / self.spacing).round() as usize).max(1);
-        let mut position = vec![0.0; D];
-        for bin in bin_profile(&heights, &values, lower, upper, count) {
-            if bin.count > 0 {
-                position[1] = bin.centre;
-                rows.push(ProfileRow {
-                    observable: "pressure".to_string(),
-                    time,
-                    coordinate: Some(bin.centre),
-                    value: bin.mean,
-                    reference: Some(self.flow.pressure(0.0, &position, time)),
-                });
-            }
-        }
+        let exact = |position: &[f64]| self.flow.pressure(0.0, position, time);
+        let bins = Bins::<D>::along(1, lower, upper, self.spacing);
+        bins.push_rows("pressure", time, (&heights, &values), &exact, rows);
     }
 
     /// A gas along x: the checks `density`, `velocity_x` and `pressure` over the compared
@@ -357,20 +346,54 @@ impl FieldObserver {
         ) else {
             return;
         };
-        let count = (((upper - lower) / self.spacing).round() as usize).max(1);
-        let mut position = vec![0.0; D];
+        let bins = Bins::<D>::along(0, lower, upper, self.spacing);
         for (k, (name, (values, _))) in names.iter().zip(&fields).enumerate() {
-            for bin in bin_profile(&coordinates, values, lower, upper, count) {
-                if bin.count > 0 {
-                    position[0] = bin.centre;
-                    rows.push(ProfileRow {
-                        observable: (*name).to_string(),
-                        time,
-                        coordinate: Some(bin.centre),
-                        value: bin.mean,
-                        reference: Some(exact(&position)[k]),
-                    });
-                }
+            let reference = |position: &[f64]| exact(position)[k];
+            bins.push_rows(name, time, (&coordinates, values), &reference, rows);
+        }
+    }
+}
+
+/// Bins of about Δx between `lower` and `upper` along one axis, for a field's rows.
+struct Bins<const D: usize> {
+    axis: usize,
+    lower: f64,
+    upper: f64,
+    count: usize,
+}
+
+impl<const D: usize> Bins<D> {
+    fn along(axis: usize, lower: f64, upper: f64, spacing: f64) -> Self {
+        let count = (((upper - lower) / spacing).round() as usize).max(1);
+        Self {
+            axis,
+            lower,
+            upper,
+            count,
+        }
+    }
+
+    /// One row `name` per non-empty bin of `values` at `coordinates`: the bin's mean, and
+    /// `exact` at its centre (the other coordinates zero).
+    fn push_rows(
+        &self,
+        name: &str,
+        time: f64,
+        (coordinates, values): (&[f64], &[f64]),
+        exact: &dyn Fn(&[f64]) -> f64,
+        rows: &mut Vec<ProfileRow>,
+    ) {
+        let mut position = vec![0.0; D];
+        for bin in bin_profile(coordinates, values, self.lower, self.upper, self.count) {
+            if bin.count > 0 {
+                position[self.axis] = bin.centre;
+                rows.push(ProfileRow {
+                    observable: name.to_string(),
+                    time,
+                    coordinate: Some(bin.centre),
+                    value: bin.mean,
+                    reference: Some(exact(&position)),
+                });
             }
         }
     }

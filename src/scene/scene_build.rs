@@ -550,10 +550,9 @@ pub fn build_scene<const D: usize>(
             fraction, interval, ..
         } => {
             let viscosity = scene.physics.kinematic_viscosity.unwrap_or(1.0);
-            let per_output = (interval / (fraction * spacing * spacing / viscosity))
-                .round()
-                .max(1.0);
-            TimeStepControl::Fixed(interval / per_output)
+            TimeStepControl::Fixed(sph_cases::Scheme::viscous_fraction_step(
+                fraction, interval, spacing, viscosity,
+            ))
         }
     };
     // A fixed step above the default adaptive limit at the start is rejected.

@@ -335,6 +335,18 @@ pub struct SchemeSpec {
     pub time_step: TimeStepSpec,
 }
 
+impl SceneFile {
+    /// The interval a LAMMPS-style step divides into whole steps: the first profile time, else
+    /// the end time.
+    pub fn output_interval(&self) -> f64 {
+        self.output
+            .profile
+            .as_ref()
+            .and_then(|profile| profile.times.first().copied())
+            .unwrap_or(self.end_time)
+    }
+}
+
 impl SchemeSpec {
     /// The δ-SPH term the scheme runs: none when omitted or δ = 0.
     pub fn density_diffusion_on(&self) -> Option<DensityDiffusionSpec> {

@@ -26,12 +26,7 @@ pub fn with_preset(
     };
     let mut time_step = toml::Table::new();
     if preset.is_lammps() {
-        let interval = scene
-            .output
-            .profile
-            .as_ref()
-            .and_then(|profile| profile.times.first().copied())
-            .unwrap_or(scene.end_time);
+        let interval = scene.output_interval();
         time_step.insert("kind".into(), "viscous-fraction".into());
         time_step.insert("fraction".into(), Scheme::LAMMPS_STEP_FRACTION.into());
         time_step.insert("interval".into(), interval.into());

@@ -40,6 +40,23 @@ fn our_binned_error(run: &RunResult, reference: &dyn ProfileReference, time: f64
         .map(|norms| norms.relative_l2)
 }
 
+/// The cases of the fixtures: (case name of the runs, fixture, the shipped scene).
+const CASES: [(&str, &str, &str); 2] = [
+    ("couette-2d", LAMMPS_COUETTE_N40, "couette"),
+    ("poiseuille-2d", LAMMPS_POISEUILLE_N40, "poiseuille"),
+];
+
+/// Whether `run` is a run of the LAMMPS scheme on the channel `case`.
+fn is_lammps_run_of(run: &RunResult, case: &str) -> bool {
+    run.summary.case == case && run.summary.scheme.is_lammps()
+}
+
+/// Whether the cross-check has one of ours to stand beside: a LAMMPS-scheme run of a fixture's
+/// channel among `runs`.
+pub fn applies<'a>(mut runs: impl Iterator<Item = &'a RunResult>) -> bool {
+    runs.any(|run| CASES.iter().any(|(case, _, _)| is_lammps_run_of(run, case)))
+}
+
 /// The cross-check table: per case and time, LAMMPS's relative L2 and ours (LAMMPS scheme,
 /// the run at N = 40 if present, else the finest), both on Δx bins. `runs` may hold any
 /// runs; those of the LAMMPS scheme on the 2D channels are used.
@@ -47,7 +64,7 @@ pub fn cross_check_table(runs: &[RunResult]) -> Table {
     let ours = |case: &str| -> Option<&RunResult> {
         let candidates: Vec<&RunResult> = runs
             .iter()
-            .filter(|run| run.summary.case == case && run.summary.scheme.is_lammps())
+            .filter(|run| is_lammps_run_of(run, case))
             .collect();
         candidates
             .iter()
@@ -66,10 +83,7 @@ pub fn cross_check_table(runs: &[RunResult]) -> Table {
             "ours / LAMMPS",
         ],
     );
-    for (case, text, scene) in [
-        ("couette-2d", LAMMPS_COUETTE_N40, "couette"),
-        ("poiseuille-2d", LAMMPS_POISEUILLE_N40, "poiseuille"),
-    ] {
+    for (case, text, scene) in CASES {
         let (Ok(blocks), Some(reference)) = (read_lammps_chunk(text), scene_reference(scene))
         else {
             continue;

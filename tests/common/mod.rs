@@ -224,3 +224,19 @@ pub fn error_table(title: &str, runs: &[ChannelRun]) -> Table {
     }
     table
 }
+
+/// The least-squares slope of y against x through `points`, and its standard error
+/// √(Σ residual² / ((n − 2) Σ (x − x̄)²)).
+pub fn least_squares_slope(points: &[(f64, f64)]) -> (f64, f64) {
+    let n = points.len() as f64;
+    let (mx, my) = points
+        .iter()
+        .fold((0.0, 0.0), |(x, y), p| (x + p.0 / n, y + p.1 / n));
+    let sxx: f64 = points.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let slope = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>() / sxx;
+    let residual: f64 = points
+        .iter()
+        .map(|p| (p.1 - my - slope * (p.0 - mx)).powi(2))
+        .sum();
+    (slope, (residual / ((n - 2.0) * sxx)).sqrt())
+}
