@@ -162,3 +162,45 @@ fn a_gas_without_its_constants_or_with_a_liquids_is_refused_with_the_key_named()
         ],
     );
 }
+
+#[test]
+fn series_diagnostics_and_density_reinitialisation_are_refused_where_they_cannot_hold() {
+    let couette = couette_scene();
+    let series = "output.series={ every = 0.1, row_spread = 0 }";
+    assert_refused(
+        &couette,
+        &["--set", series],
+        &["output.series.row_spread", "not periodic"],
+    );
+    assert_refused(
+        &couette,
+        &[
+            "--set",
+            "output.series={ every = 0.1, planes = { normal = 2, at = [0.5e-3] } }",
+        ],
+        &["output.series.planes.normal", "0 … 1"],
+    );
+    assert_refused(
+        &couette,
+        &[
+            "--set",
+            "output.series={ every = 0.1, planes = { normal = 1, at = [] } }",
+        ],
+        &["output.series.planes.at", "one or more"],
+    );
+    assert_refused(
+        &couette,
+        &["--set", "scheme.density_reinitialisation={ every = 0 }"],
+        &["scheme.density_reinitialisation.every", "≥ 1"],
+    );
+    assert_refused(
+        &couette,
+        &[
+            "--set",
+            "scheme.density_method=summation",
+            "--set",
+            "scheme.density_reinitialisation={ every = 20 }",
+        ],
+        &["scheme.density_reinitialisation", "continuity"],
+    );
+}

@@ -91,6 +91,25 @@ fn a_resumed_run_writes_the_time_series_an_uninterrupted_one_writes() {
 }
 
 #[test]
+fn a_resumed_run_with_density_reinitialisation_and_series_diagnostics_ends_in_the_same_bits() {
+    // The long channel (its series has plane forces and row spread) with Shepard
+    // re-initialisation every 20 steps, stopped after a quarter diffusion time.
+    assert_resume_matches(
+        "scenes/long-poiseuille.toml",
+        "10",
+        &[
+            "--set",
+            "end_time=0.5",
+            "--set",
+            "output.profile.times=[0.25, 0.5]",
+            "--set",
+            "scheme.density_reinitialisation={ every = 20 }",
+        ],
+        "0.25",
+    );
+}
+
+#[test]
 fn a_resumed_lammps_integrator_run_ends_where_an_uninterrupted_one_does() {
     assert_resume_matches("scenes/lammps-poiseuille-80.toml", "10", &[], "0.3");
 }

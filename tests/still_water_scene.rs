@@ -58,25 +58,18 @@ fn runs() -> &'static Vec<(tempfile::TempDir, &'static str)> {
 
 /// The time series of a run: (t / √(H/g), kinetic energy, largest speed / √(gH)).
 fn series(out: &Path) -> Vec<(f64, f64, f64)> {
-    let text = std::fs::read_to_string(out.join("timeseries.csv")).expect("timeseries.csv");
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    let column = |name: &str| header.iter().position(|&h| h == name).expect(name);
-    let (time, energy, speed) = (
-        column("time"),
-        column("kinetic_energy"),
-        column("max_speed"),
-    );
-    lines
-        .map(|line| {
-            let fields: Vec<f64> = line
-                .split(',')
-                .map(|field| field.parse().unwrap_or(f64::NAN))
-                .collect();
+    let series = common::read_series(out);
+    let speed = series.column("max_speed");
+    series
+        .column("time")
+        .into_iter()
+        .zip(series.column("kinetic_energy"))
+        .zip(speed)
+        .map(|((time, energy), speed)| {
             (
-                fields[time] / time_unit(),
-                fields[energy],
-                fields[speed] / (GRAVITY * HEIGHT).sqrt(),
+                time / time_unit(),
+                energy,
+                speed / (GRAVITY * HEIGHT).sqrt(),
             )
         })
         .collect()

@@ -60,20 +60,12 @@ fn exact_decay_rate() -> f64 {
 
 /// The decay rate −d ln E / dt, least squares over the run's time series (every 0.05 L/U).
 fn fitted_decay_rate(out: &Path) -> f64 {
-    let text = std::fs::read_to_string(out.join("timeseries.csv")).expect("timeseries.csv");
-    let header: Vec<&str> = text.lines().next().expect("header").split(',').collect();
-    let column = |name: &str| header.iter().position(|&h| h == name).expect(name);
-    let (time, energy) = (column("time"), column("kinetic_energy"));
-    let points: Vec<(f64, f64)> = text
-        .lines()
-        .skip(1)
-        .map(|line| {
-            let fields: Vec<f64> = line
-                .split(',')
-                .map(|field| field.parse().unwrap_or(f64::NAN))
-                .collect();
-            (fields[time], fields[energy].ln())
-        })
+    let series = common::read_series(out);
+    let points: Vec<(f64, f64)> = series
+        .column("time")
+        .into_iter()
+        .zip(series.column("kinetic_energy"))
+        .map(|(time, energy)| (time, energy.ln()))
         .collect();
     assert!(points.len() >= 40, "{} series rows", points.len());
     -common::least_squares_slope(&points).0

@@ -9,22 +9,9 @@ use std::path::Path;
 
 /// The last row of a run's time series, as (column, value).
 fn last_row(out: &Path) -> Vec<(String, f64)> {
-    let text = std::fs::read_to_string(out.join("timeseries.csv")).expect("timeseries.csv");
-    let header: Vec<String> = text
-        .lines()
-        .next()
-        .expect("header")
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let last: Vec<f64> = text
-        .lines()
-        .last()
-        .expect("rows")
-        .split(',')
-        .map(|field| field.parse().unwrap_or(f64::NAN))
-        .collect();
-    header.into_iter().zip(last).collect()
+    let series = common::read_series(out);
+    let last = series.rows.last().expect("rows").clone();
+    series.header.into_iter().zip(last).collect()
 }
 
 fn value(row: &[(String, f64)], name: &str) -> f64 {

@@ -10,8 +10,10 @@
 //! Every case and every scene file runs on a simulation boxed by [`stepper`] over one of the
 //! two [`term_sets`]: the pair loops are compiled there once, for every case.
 
+pub mod density_reinitialisation;
 pub mod hard;
 pub mod kernel_dispatch;
+pub mod particle_shifting;
 pub mod registry;
 pub mod run;
 pub mod scheme;

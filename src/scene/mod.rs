@@ -13,6 +13,7 @@ pub mod scene_check;
 pub mod scene_driver;
 pub mod scene_file;
 pub mod scene_preset;
+pub mod series_diagnostics;
 pub mod time_series;
 
 use anyhow::Result;

@@ -316,6 +316,24 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
             "A in 1–6 (Skillen et al. 2013), 2 is usual",
         )?;
     }
+    if let Some(reinitialisation) = scheme.density_reinitialisation {
+        if reinitialisation.every == 0 {
+            return Err(UsageError::new(
+                "scheme.density_reinitialisation.every",
+                0,
+                "a whole number of steps ≥ 1",
+                "20–30 as Colagrossi & Landrini (2003); omit the table for none",
+            ));
+        }
+        if scheme.density_method != DensityMethod::Continuity {
+            return Err(UsageError::new(
+                "scheme.density_reinitialisation",
+                format!("{{ every = {} }}", reinitialisation.every),
+                "a re-initialisation of an integrated density (density_method = \"continuity\")",
+                "drop it: a summation density is a kernel sum already",
+            ));
+        }
+    }
     if let Some(pressure) = scheme.background_pressure {
         positive(
             "scheme.background_pressure",
@@ -566,6 +584,51 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
                 format!("at most 1e7 rows over end_time = {} s", scene.end_time),
                 "e.g. every = end_time / 1000",
             ));
+        }
+        let axis_names = ["x", "y", "z"];
+        let accepted = format!(
+            "an axis 0 … {} (0 = x, 1 = y{})",
+            scene.dimension - 1,
+            if scene.dimension == 3 { ", 2 = z" } else { "" }
+        );
+        if let Some(planes) = &series.planes {
+            if planes.normal >= scene.dimension {
+                return Err(UsageError::new(
+                    "output.series.planes.normal",
+                    planes.normal,
+                    accepted,
+                    "1 for planes y = const across a channel",
+                ));
+            }
+            if planes.at.is_empty() {
+                return Err(UsageError::new(
+                    "output.series.planes.at",
+                    "[]",
+                    "one or more coordinates along the normal",
+                    "e.g. at = [2.5e-4, 7.5e-4]; omit `planes` for none",
+                ));
+            }
+        }
+        if let Some(axis) = series.row_spread {
+            if axis >= scene.dimension {
+                return Err(UsageError::new(
+                    "output.series.row_spread",
+                    axis,
+                    accepted,
+                    "1 for the rows across a channel",
+                ));
+            }
+            if scene.domain.periodic.get(axis).copied().unwrap_or(false) {
+                return Err(UsageError::new(
+                    "output.series.row_spread",
+                    axis,
+                    format!(
+                        "an axis that is not periodic ({} is: a displacement across it wraps)",
+                        axis_names[axis]
+                    ),
+                    "choose the axis across the walls",
+                ));
+            }
         }
     }
     Ok(())

@@ -11,8 +11,8 @@ use std::time::Instant;
 use anyhow::Result;
 use sph_cases::ProfileRow;
 use sph_cases::hard::fluid_kinetic_energy;
-use sph_cases::hard::particle_shifting::minimum_separation;
-use sph_cases::step_hook::particle_shifting;
+use sph_cases::particle_shifting::minimum_separation;
+use sph_cases::step_hook::{StepHook, density_reinitialisation, particle_shifting};
 use sph_core::error::StepFailure;
 use sph_core::integrator::IntegratorChoice;
 use sph_core::terms::ParticleRate;
@@ -24,6 +24,7 @@ use super::observation::{
     DrainageObserver, FieldObserver, FrontObserver, ProfileObserver, bounds_at,
 };
 use super::scene_build::BuiltScene;
+use super::series_diagnostics::SeriesDiagnostics;
 use super::time_series::{SeriesRecorder, limit_name};
 use super::{RunControls, SceneRun};
 use crate::atomic_write::write_atomic;
@@ -174,27 +175,40 @@ pub fn drive<const D: usize>(
         .front
         .as_ref()
         .map(|spec| FrontObserver::new(spec, &run.front_tables, run.spacing, scene.end_time));
-    // What the scene does after every step, outside the solver.
-    let mut after_step = scene
-        .scheme
-        .shifting
-        .map(|shifting| {
-            particle_shifting(
-                shifting.coefficient,
-                domain,
-                scene.scheme.kernel,
-                simulation.smoothing_length(),
-            )
-        })
-        .transpose()?;
+    // What the scene does after every step, outside the solver, in this order.
+    let mut after_step: Vec<Box<dyn StepHook<D>>> = Vec::new();
+    if let Some(shifting) = scene.scheme.shifting {
+        after_step.push(particle_shifting(
+            shifting.coefficient,
+            domain,
+            scene.scheme.kernel,
+            simulation.smoothing_length(),
+        )?);
+    }
+    if let Some(reinitialisation) = scene.scheme.density_reinitialisation {
+        after_step.push(density_reinitialisation(
+            reinitialisation.every,
+            domain,
+            scene.scheme.kernel,
+            simulation.smoothing_length(),
+        )?);
+    }
     let mut observation_remarks: Vec<String> = ungated_remarks;
+    // The rows the particles start in are those of the scene as built.
+    let mut diagnostics = SeriesDiagnostics::new(
+        scene,
+        LengthScale::new(run.spacing, simulation.support_radius()),
+        simulation.smoothing_length(),
+        domain,
+        simulation.particles(),
+    )?;
     let mut series = scene.output.series.as_ref().map(|spec| {
         let walls = if spec.wall_forces {
             scene.wall.iter().map(|block| block.name.clone()).collect()
         } else {
             Vec::new()
         };
-        SeriesRecorder::new(spec.every, walls)
+        SeriesRecorder::new(spec.every, walls, diagnostics.names())
     });
     let wall_blocks = series
         .as_ref()
@@ -306,6 +320,7 @@ pub fn drive<const D: usize>(
             (0.0, limit_name(summary.time_step_limit)),
             0,
             Vec::new(),
+            diagnostics.measure(simulation.particles()),
         );
     }
     if !controls.quiet {
@@ -406,7 +421,7 @@ pub fn drive<const D: usize>(
             // After a hook the cached rates are forgotten: a checkpoint then needs no rate
             // state (the resumed run evaluates them at the state, as this run does).
             let pre = ((step + 1).is_multiple_of(CHECKPOINT_STEP_MULTIPLE)
-                && after_step.is_none()
+                && after_step.is_empty()
                 && (checkpoint_due || stopping)
                 && simulation.last_rates().len() == simulation.particles().len())
             .then(|| PreStep {
@@ -434,8 +449,10 @@ pub fn drive<const D: usize>(
                 result = Err(error);
             }
             simulation.set_time_step(real_control);
-            if let (Ok(_), Some(hook)) = (&result, after_step.as_mut()) {
-                hook.after_step(simulation.as_mut(), dt);
+            if result.is_ok() {
+                for hook in &mut after_step {
+                    hook.after_step(simulation.as_mut(), dt);
+                }
             }
             step += 1;
             time += dt;
@@ -457,6 +474,7 @@ pub fn drive<const D: usize>(
                     (dt, limit_name(limit)),
                     removed,
                     block_forces(simulation.as_ref(), &wall_block_of_id, wall_blocks),
+                    diagnostics.measure(simulation.particles()),
                 );
             }
             if let Err(mut error) = result {
@@ -482,7 +500,7 @@ pub fn drive<const D: usize>(
             let at_multiple = step.is_multiple_of(CHECKPOINT_STEP_MULTIPLE);
             let can_checkpoint = at_multiple
                 && (pending_state.is_some()
-                    || after_step.is_some()
+                    || !after_step.is_empty()
                     || integrator_choice == IntegratorChoice::PredictorCorrector);
             if can_checkpoint && (next_checkpoint.is_some_and(|next| time >= next) || stopping) {
                 if let (Some(every), Some(next)) =
@@ -560,6 +578,7 @@ pub fn drive<const D: usize>(
             (last_dt, limit_name(last_limit)),
             removed_before + simulation.removed().count,
             block_forces(simulation.as_ref(), &wall_block_of_id, wall_blocks),
+            diagnostics.measure(simulation.particles()),
         );
     }
     let wall_seconds = wall_before + started.elapsed().as_secs_f64();

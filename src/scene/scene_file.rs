@@ -330,6 +330,11 @@ pub struct SchemeSpec {
     /// gradient of their kernel-sum concentration, by A h |v| dt (omit for none).
     #[serde(default)]
     pub shifting: Option<ShiftingSpec>,
+    /// Shepard re-initialisation of the fluid density every so many steps (Colagrossi &
+    /// Landrini 2003): ρᵢ = Σⱼ mⱼ Wᵢⱼ / Σⱼ (mⱼ/ρⱼ) Wᵢⱼ, tying the continuity density back to
+    /// the arrangement. Continuity density only; omit for none.
+    #[serde(default)]
+    pub density_reinitialisation: Option<ReinitialisationSpec>,
     /// Time step.
     #[serde(default)]
     pub time_step: TimeStepSpec,
@@ -360,6 +365,14 @@ impl SchemeSpec {
 pub struct ShiftingSpec {
     /// A, dimensionless (Skillen et al.: 1–6).
     pub coefficient: f64,
+}
+
+/// Shepard density re-initialisation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReinitialisationSpec {
+    /// Steps between re-initialisations (≥ 1; Colagrossi & Landrini: 20–30).
+    pub every: u64,
 }
 
 fn default_true() -> bool {
@@ -625,6 +638,29 @@ pub struct SeriesOutput {
     /// first).
     #[serde(default)]
     pub wall_forces: bool,
+    /// Add the force the fluid on the upper side of each plane (coordinate ≥ the plane)
+    /// receives from the fluid below it through the pair terms, N (per unit depth in 2D),
+    /// split into the pressure gradient (with the background pressure) and the Morris
+    /// viscosity: `plane_<k>_pressure_force_<axis>`, `plane_<k>_viscous_force_<axis>` for the
+    /// k-th plane of `at`. A lattice carries a channel's shear stress by viscosity alone.
+    #[serde(default)]
+    pub planes: Option<PlanesOutput>,
+    /// Add how far the fluid particles have left the rows they started in across this axis
+    /// (1 = y): the largest standard deviation of the coordinate within one initial row and
+    /// the largest displacement, over Δx (`row_spread_<axis>`, `max_displacement_<axis>`; a
+    /// lattice: 0).
+    #[serde(default)]
+    pub row_spread: Option<usize>,
+}
+
+/// Planes across which a time series records the force the fluid carries.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanesOutput {
+    /// The axis the planes are normal to (1 = y).
+    pub normal: usize,
+    /// Their coordinates along it.
+    pub at: Vec<Length>,
 }
 
 /// A velocity profile across `axis`.

@@ -31,6 +31,9 @@ pub struct SeriesRow {
     /// The force on each recorded wall block, N, its D components block after block (NaN
     /// before the first evaluation).
     pub wall_forces: Vec<f64>,
+    /// The diagnostic columns the scene asks for (plane forces, row spread), in the
+    /// recorder's `extra_names` order.
+    pub extra: Vec<f64>,
 }
 
 /// Records rows at multiples of `every`.
@@ -39,6 +42,8 @@ pub struct SeriesRecorder {
     every: f64,
     /// The wall blocks whose force the rows carry, by name.
     pub wall_names: Vec<String>,
+    /// The names of the diagnostic columns after the wall forces.
+    pub extra_names: Vec<String>,
     /// The next sample time, s.
     pub next: f64,
     /// Rows so far.
@@ -58,11 +63,12 @@ pub fn limit_name(limit: TimeStepLimit) -> &'static str {
 
 impl SeriesRecorder {
     /// A recorder sampling every `every` seconds, from t = 0, with the force on the wall
-    /// blocks `wall_names` (none: no force columns).
-    pub fn new(every: f64, wall_names: Vec<String>) -> Self {
+    /// blocks `wall_names` (none: no force columns) and the diagnostic columns `extra_names`.
+    pub fn new(every: f64, wall_names: Vec<String>, extra_names: Vec<String>) -> Self {
         Self {
             every,
             wall_names,
+            extra_names,
             next: 0.0,
             rows: Vec::new(),
         }
@@ -75,7 +81,8 @@ impl SeriesRecorder {
 
     /// Records the state at `time` after `step` steps (the last of length `dt`, set by
     /// `limit`) with the wall blocks' forces `wall_forces` (D components per block; empty:
-    /// not yet evaluated), and moves the next sample past `time`.
+    /// not yet evaluated) and the diagnostic columns `extra`, and moves the next sample past
+    /// `time`.
     #[allow(clippy::too_many_arguments)]
     pub fn record<const D: usize>(
         &mut self,
@@ -86,7 +93,9 @@ impl SeriesRecorder {
         (dt, limit): (f64, &str),
         removed_particles: usize,
         wall_forces: Vec<f64>,
+        extra: Vec<f64>,
     ) {
+        debug_assert_eq!(extra.len(), self.extra_names.len());
         let wall_forces = if wall_forces.is_empty() {
             vec![f64::NAN; self.wall_names.len() * D]
         } else {
@@ -130,6 +139,7 @@ impl SeriesRecorder {
             fluid_particles,
             removed_particles,
             wall_forces,
+            extra,
         });
         self.advance_past(time);
     }
@@ -155,6 +165,9 @@ impl SeriesRecorder {
                 text.push_str(&format!(",wall_force_{name}_{axis}"));
             }
         }
+        for name in &self.extra_names {
+            text.push_str(&format!(",{name}"));
+        }
         text.push('\n');
         for row in &self.rows {
             // `{:?}`: the shortest text that reads back to the same bits, in exponent form
@@ -170,7 +183,7 @@ impl SeriesRecorder {
                 ",{:?},{},{}",
                 row.density_deviation, row.fluid_particles, row.removed_particles
             ));
-            for value in &row.wall_forces {
+            for value in row.wall_forces.iter().chain(&row.extra) {
                 text.push_str(&format!(",{value:?}"));
             }
             text.push('\n');
@@ -180,7 +193,8 @@ impl SeriesRecorder {
 
     /// Rows read back from [`SeriesRecorder::to_csv`] (a checkpoint's copy), with the next
     /// sample time after the last of them. Columns are found by their names (a copy written
-    /// before `max_speed` was recorded reads it as NaN).
+    /// before `max_speed` was recorded reads it as NaN); a column of no known name is a
+    /// diagnostic column.
     pub fn from_csv(every: f64, text: &str) -> Option<Self> {
         let mut lines = text.lines();
         let header: Vec<&str> = lines.next()?.split(',').collect();
@@ -197,7 +211,25 @@ impl SeriesRecorder {
                 wall_names.push(name.to_string());
             }
         }
-        let mut recorder = Self::new(every, wall_names);
+        const KNOWN: [&str; 12] = [
+            "time",
+            "step",
+            "dt",
+            "dt_limit",
+            "kinetic_energy",
+            "max_speed",
+            "momentum_x",
+            "momentum_y",
+            "momentum_z",
+            "max_density_deviation",
+            "fluid_particles",
+            "removed_particles",
+        ];
+        let extra: Vec<usize> = (0..header.len())
+            .filter(|&k| !KNOWN.contains(&header[k]) && !header[k].starts_with("wall_force_"))
+            .collect();
+        let extra_names = extra.iter().map(|&k| header[k].to_string()).collect();
+        let mut recorder = Self::new(every, wall_names, extra_names);
         let momentum: Vec<usize> = ["momentum_x", "momentum_y", "momentum_z"]
             .iter()
             .filter_map(|name| column(name))
@@ -237,6 +269,10 @@ impl SeriesRecorder {
                 fluid_particles: fields[fluid].parse().ok()?,
                 removed_particles: fields[removed].parse().ok()?,
                 wall_forces: forces
+                    .iter()
+                    .map(|&k| number(k))
+                    .collect::<Option<Vec<f64>>>()?,
+                extra: extra
                     .iter()
                     .map(|&k| number(k))
                     .collect::<Option<Vec<f64>>>()?,
@@ -284,9 +320,22 @@ mod tests {
     #[test]
     fn a_row_sums_the_fluid_alone_and_the_csv_reads_back() {
         let particles = two_fluid_and_a_wall();
-        let mut recorder = SeriesRecorder::new(0.1, vec!["lid".to_string()]);
+        let mut recorder = SeriesRecorder::new(
+            0.1,
+            vec!["lid".to_string()],
+            vec!["row_spread_y".to_string()],
+        );
         assert!(recorder.due(0.0));
-        recorder.record(&particles, 1000.0, 0.0, 0, (0.0, "acoustic"), 0, Vec::new());
+        recorder.record(
+            &particles,
+            1000.0,
+            0.0,
+            0,
+            (0.0, "acoustic"),
+            0,
+            Vec::new(),
+            vec![0.0],
+        );
         assert!(!recorder.due(0.05) && recorder.due(0.1));
         recorder.record(
             &particles,
@@ -296,6 +345,7 @@ mod tests {
             (0.02, "viscous"),
             3,
             vec![0.5, -2.0],
+            vec![1.25],
         );
         // The next sample is the first multiple of 0.1 past 0.13.
         assert!(!recorder.due(0.19) && recorder.due(0.2));
@@ -316,13 +366,14 @@ mod tests {
             text.lines()
                 .next()
                 .expect("header")
-                .ends_with(",wall_force_lid_x,wall_force_lid_y")
+                .ends_with(",wall_force_lid_x,wall_force_lid_y,row_spread_y")
         );
         // Before the first evaluation the forces are unknown (NaN), then the block's sums.
         assert!(recorder.rows[0].wall_forces.iter().all(|f| f.is_nan()));
         assert_eq!(recorder.rows[1].wall_forces, [0.5, -2.0]);
         let back = SeriesRecorder::from_csv(0.1, &text).expect("reads back");
         assert_eq!(back.wall_names, ["lid"]);
+        assert_eq!(back.extra_names, ["row_spread_y"]);
         assert_eq!(back.to_csv(2), text, "the same bits, NaN included");
         assert_eq!(back.rows[1], recorder.rows[1]);
         assert_eq!(back.next, recorder.next);

@@ -240,3 +240,44 @@ pub fn least_squares_slope(points: &[(f64, f64)]) -> (f64, f64) {
         .sum();
     (slope, (residual / ((n - 2.0) * sxx)).sqrt())
 }
+
+/// A run folder's `timeseries.csv`: the header and the rows as numbers (the step limit's
+/// name reads as NaN).
+pub struct Series {
+    /// Column names.
+    pub header: Vec<String>,
+    /// Rows, one value per column.
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Series {
+    /// The column `name` (the test fails when it is missing).
+    pub fn column(&self, name: &str) -> Vec<f64> {
+        let k = self
+            .header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.header));
+        self.rows.iter().map(|row| row[k]).collect()
+    }
+}
+
+/// Reads `timeseries.csv` of the run folder `out`.
+pub fn read_series(out: &Path) -> Series {
+    let text = std::fs::read_to_string(out.join("timeseries.csv")).expect("timeseries.csv");
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .expect("header")
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|line| {
+            line.split(',')
+                .map(|field| field.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    Series { header, rows }
+}

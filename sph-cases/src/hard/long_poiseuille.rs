@@ -57,10 +57,10 @@ use sph_verify::ProfileReference;
 use sph_verify::analytic::PoiseuilleStartup;
 use sph_verify::norms::ErrorNorms;
 
-use super::particle_shifting::minimum_separation;
 use super::{RunParts, fluid_max_speed, wall_layers};
 use crate::hard::stabilised_viscous_terms;
 use crate::kernel_dispatch::AnyKernel;
+use crate::particle_shifting::minimum_separation;
 use crate::run::{CaseRun, CheckResult, LoopResult, Outcome, ProfileRow};
 use crate::scheme::Scheme;
 use crate::step_hook::particle_shifting;

@@ -7,7 +7,6 @@
 //! particle and field, and its measures cover the time it reached.
 
 pub mod long_poiseuille;
-pub mod particle_shifting;
 
 pub use long_poiseuille::LongPoiseuille;
 
