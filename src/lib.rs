@@ -1,4 +1,4 @@
-//! The `sph` command line tool: list the built-in cases, run one case or scene file, run a
+//! The `sph` command line tool: list the shipped scenes, run a scene, run a
 //! convergence / speed-against-error study, score another solver's profile, and write the
 //! validation report. Bad input exits with code 2 and writes nothing.
 //!
@@ -9,7 +9,6 @@
 #[macro_use]
 mod standard_output;
 mod atomic_write;
-mod built_in_case;
 mod checkpoint;
 mod command;
 mod interrupt;
@@ -45,9 +44,9 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// The built-in cases, one line each.
+    /// The shipped scenes, one line each.
     List,
-    /// One run of a built-in case or a scene file.
+    /// One run of a scene.
     Run(command::run::RunArgs),
     /// A convergence and speed-against-error study over resolutions and schemes.
     Study(command::study::StudyArgs),

@@ -44,13 +44,6 @@ impl Override {
             .and_then(|mut table| table.remove("value"))
             .unwrap_or_else(|| toml::Value::String(self.value.clone()))
     }
-
-    /// The key with `prefix.` removed, when it starts with it.
-    pub fn strip_prefix<'a>(&'a self, prefix: &str) -> Option<&'a str> {
-        self.key
-            .strip_prefix(prefix)
-            .and_then(|rest| rest.strip_prefix('.'))
-    }
 }
 
 /// Every dotted leaf key of `value`: arrays and scalars are leaves, and an array of tables
@@ -89,33 +82,6 @@ pub fn segment_parts(segment: &str) -> (&str, Option<usize>) {
         .and_then(|rest| rest.split_once('['))
         .and_then(|(name, index)| Some((name, Some(index.parse().ok()?))))
         .unwrap_or((segment, None))
-}
-
-/// Applies the overrides whose key is `prefix.<path>` to `target`; the rest are left for
-/// other targets. Unknown paths, non-finite numbers and values the type rejects are usage
-/// errors naming the key (as the user wrote it).
-pub fn apply_overrides<T: Serialize + DeserializeOwned>(
-    target: &T,
-    prefix: &str,
-    overrides: &[Override],
-) -> Result<T, UsageError> {
-    let relevant: Vec<(&str, &Override)> = overrides
-        .iter()
-        .filter_map(|item| item.strip_prefix(prefix).map(|path| (path, item)))
-        .collect();
-    let document = match toml::Value::try_from(target) {
-        Ok(toml::Value::Table(table)) => table,
-        Ok(_) => return Err(UsageError::message("internal: parameters are not a table")),
-        Err(error) => return Err(UsageError::message(format!("internal: {error}"))),
-    };
-    let accepted = accepted_keys(target, "");
-    let document = apply_to_document::<T>(document, &accepted, &relevant, |path| {
-        format!("{prefix}.{path}")
-    })?;
-    check_finite(&document, &|path| format!("{prefix}.{path}"), &|_| false)?;
-    deserialize(document, &|error| {
-        UsageError::message(format!("invalid {prefix} parameters: {error}"))
-    })
 }
 
 /// The dotted keys a serialisable value has (absent options included, as leaves).
@@ -418,6 +384,36 @@ mod tests {
         Override::parse(text).expect("key=value")
     }
 
+    /// Applies the overrides whose key is `prefix.<path>` to `target` (a struct, as the scene
+    /// applies them to its document); the rest are left for other targets. Unknown paths, non-finite numbers and values the type rejects are usage
+    /// errors naming the key (as the user wrote it).
+    pub fn apply_overrides<T: Serialize + DeserializeOwned>(
+        target: &T,
+        prefix: &str,
+        overrides: &[Override],
+    ) -> Result<T, UsageError> {
+        let relevant: Vec<(&str, &Override)> = overrides
+            .iter()
+            .filter_map(|item| {
+                let path = item.key.strip_prefix(prefix)?.strip_prefix('.')?;
+                Some((path, item))
+            })
+            .collect();
+        let document = match toml::Value::try_from(target) {
+            Ok(toml::Value::Table(table)) => table,
+            Ok(_) => return Err(UsageError::message("internal: parameters are not a table")),
+            Err(error) => return Err(UsageError::message(format!("internal: {error}"))),
+        };
+        let accepted = accepted_keys(target, "");
+        let document = apply_to_document::<T>(document, &accepted, &relevant, |path| {
+            format!("{prefix}.{path}")
+        })?;
+        check_finite(&document, &|path| format!("{prefix}.{path}"), &|_| false)?;
+        deserialize(document, &|error| {
+            UsageError::message(format!("invalid {prefix} parameters: {error}"))
+        })
+    }
+
     #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
     struct Block {
         name: String,
@@ -523,38 +519,38 @@ mod tests {
     #[test]
     fn a_nan_override_is_refused_with_its_key_not_dropped() {
         let error = apply_overrides(
-            &sph_cases::hard::LongPoiseuille::default(),
-            "case",
-            &[set("case.kinematic_viscosity=nan")],
+            &Scheme::adami(),
+            "scheme",
+            &[set("scheme.viscosity_regularisation=nan")],
         )
         .expect_err("NaN refused");
         assert!(
-            error.message.contains("case.kinematic_viscosity"),
+            error.message.contains("scheme.viscosity_regularisation"),
             "{error}"
         );
         let error = apply_overrides(
-            &sph_cases::hard::LongPoiseuille::default(),
-            "case",
-            &[set("case.sound_speed=inf")],
+            &Scheme::adami(),
+            "scheme",
+            &[set("scheme.time_step_scale=inf")],
         )
         .expect_err("inf refused");
-        assert!(error.message.contains("case.sound_speed"), "{error}");
+        assert!(error.message.contains("scheme.time_step_scale"), "{error}");
     }
 
     #[test]
     fn a_float_survives_the_override_path_bit_for_bit() {
-        let flow = apply_overrides(
-            &sph_cases::hard::LongPoiseuille::default(),
-            "case",
-            &[set("case.centre_speed=1.2345678901234567")],
+        let scheme = apply_overrides(
+            &Scheme::adami(),
+            "scheme",
+            &[set("scheme.time_step_scale=1.2345678901234567")],
         )
         .expect("valid");
-        assert_eq!(flow.centre_speed, 1.2345678901234567);
+        assert_eq!(scheme.time_step_scale, 1.2345678901234567);
         assert_eq!(
-            flow,
-            sph_cases::hard::LongPoiseuille {
-                centre_speed: 1.2345678901234567,
-                ..Default::default()
+            scheme,
+            Scheme {
+                time_step_scale: 1.2345678901234567,
+                ..Scheme::adami()
             }
         );
     }

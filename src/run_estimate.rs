@@ -121,28 +121,21 @@ pub fn check_steps(
     Ok(())
 }
 
-/// The memory check of a built-in case at `resolution`: its particles are at most ≈ 2·N^D
-/// (the fluid and walls of every built-in case fit in twice the characteristic square; the
-/// 3D cases end in `-3d`).
-pub fn check_built_in(name: &str, resolution: usize) -> Result<(), UsageError> {
-    let dimension = if name.ends_with("-3d") { 3 } else { 2 };
-    let particles = 2.0 * (resolution as f64).powi(dimension as i32);
-    check_memory(
-        "--resolution",
-        resolution,
-        particles,
-        neighbours_within(dimension, 3.0),
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn a_billion_particles_across_is_refused_with_the_estimate() {
-        let error =
-            check_built_in("long-poiseuille-diagnostics", 1_000_000_000).expect_err("too big");
+        // ≈ 2·N² particles of a 2D channel at N = 1e9 across.
+        let particles = 2.0 * 1e9_f64.powi(2);
+        let error = check_memory(
+            "--resolution",
+            1_000_000_000,
+            particles,
+            neighbours_within(2, 3.0),
+        )
+        .expect_err("too big");
         assert!(error.message.contains("--resolution"), "{error}");
         assert!(error.message.contains("GiB"), "{error}");
     }

@@ -2,11 +2,9 @@
 //! study from the run folders alone (`sph report --collect`).
 
 use serde::{Deserialize, Deserializer, Serialize};
-use sph_cases::{CaseRun, Outcome, Scheme};
+use sph_cases::Scheme;
 use sph_core::StepError;
 use sph_core::time_step::TimeStepLimit;
-
-use crate::scheme_preset::{refinement_key, refinement_of};
 
 /// The format tag written into every summary.json.
 pub const SUMMARY_FORMAT: &str = "sph-run-summary/1";
@@ -53,17 +51,6 @@ pub enum RunOutcome {
 }
 
 impl RunOutcome {
-    /// The outcome of a case run.
-    pub fn from_outcome(outcome: &Outcome) -> Self {
-        match outcome {
-            Outcome::Completed => RunOutcome::Completed,
-            Outcome::Failed(error) => RunOutcome::Failed {
-                message: error.to_string(),
-                error: error.clone(),
-            },
-        }
-    }
-
     /// Why the run did not complete, or `None` when it did.
     pub fn failure(&self) -> Option<String> {
         match self {
@@ -128,16 +115,15 @@ impl CheckSummary {
 pub struct RunSummary {
     /// Always [`SUMMARY_FORMAT`].
     pub format: String,
-    /// What was run: a built-in case name (`couette`) or a scene file path.
+    /// What was run: a shipped scene's name (`couette`) or a scene file path.
     pub source: String,
-    /// Case name as the case reports it (`couette-2d`).
+    /// The scene's `name` (`couette-2d`).
     pub case: String,
     /// Spatial dimension.
     pub dimension: usize,
-    /// The case's parameters (null when the case does not expose them).
+    /// The scene as run (every key, after overrides and the preset).
     pub parameters: serde_json::Value,
-    /// The `--scheme` preset name; without one, the case's recommended scheme's preset name,
-    /// or its own name when it is no preset (`scene` for a scene file).
+    /// The `--scheme` preset name; `scene` for the scene's own scheme.
     pub scheme_key: String,
     /// The scheme.
     pub scheme: Scheme,
@@ -205,71 +191,6 @@ pub struct RunSummary {
 }
 
 impl RunSummary {
-    /// The summary of `run`.
-    pub fn from_case_run(
-        run: &CaseRun,
-        source: &str,
-        scheme_key: &str,
-        parameters: serde_json::Value,
-        command: String,
-    ) -> Self {
-        let summary = &run.summary;
-        Self {
-            format: SUMMARY_FORMAT.to_string(),
-            source: source.to_string(),
-            case: run.case.clone(),
-            dimension: run.dimension,
-            parameters,
-            scheme_key: scheme_key.to_string(),
-            scheme: run.scheme.clone(),
-            scheme_description: run.scheme.describe(run.resolution),
-            refinement: refinement_key(refinement_of(&run.scheme)).to_string(),
-            resolution: run.resolution,
-            spacing: run.spacing,
-            smoothing_length: run.smoothing_length,
-            particles: ParticleCounts {
-                fluid: summary.fluid_particles,
-                wall: summary.wall_particles,
-            },
-            neighbours_per_particle: summary.neighbours_per_particle,
-            reynolds: summary.reynolds,
-            mach: summary.mach,
-            froude: summary.froude,
-            diffusion_time: summary.diffusion_time,
-            time_step: TimeStepInfo {
-                first: summary.time_step,
-                limit: summary.time_step_limit,
-            },
-            pre_run_summary: summary.to_string(),
-            remarks: summary.remarks.clone(),
-            steps: run.steps,
-            simulated_time: run.simulated_time,
-            wall_seconds: run.wall_seconds,
-            particle_steps_per_second: run.particle_steps_per_second,
-            outcome: RunOutcome::from_outcome(&run.outcome),
-            checks: run
-                .checks
-                .iter()
-                .map(|check| CheckSummary {
-                    name: check.name.clone(),
-                    time: check.time,
-                    relative_l2: check.error.relative_l2,
-                    relative_linf: check.error.relative_linf,
-                    l2: check.error.l2,
-                    linf: check.error.linf,
-                    l1: check.error.l1,
-                    gate: None,
-                })
-                .collect(),
-            scalars: run.scalars.clone(),
-            command,
-            tool_version: env!("CARGO_PKG_VERSION").to_string(),
-            run_id: String::new(),
-            adjustments: Vec::new(),
-            variant: Vec::new(),
-        }
-    }
-
     /// The named scalar result.
     pub fn scalar(&self, name: &str) -> Option<f64> {
         self.scalars

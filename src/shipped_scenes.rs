@@ -1,9 +1,6 @@
 //! The scene files that ship in `scenes/`, embedded in the binary: `sph run <name>` (or
-//! `scenes/<name>.toml`) runs one from any folder (a built-in case of the same name comes
-//! first, and so does a file on disk at that path); the data files their references name
-//! travel with them.
-
-use sph_cases::registry::catalogue;
+//! `scenes/<name>.toml`) runs one from any folder (a file on disk at that path comes first);
+//! the data files their references name travel with them.
 
 /// One embedded file: its path under `scenes/` and its text.
 #[derive(Debug, Clone, Copy)]
@@ -49,14 +46,10 @@ pub fn name(file: &ShippedFile) -> &'static str {
 }
 
 /// The shipped scene `target` names: `scenes/<file>` (its path in the repository), or its
-/// name unless a built-in case has that name. (A file on disk at the same path comes first:
-/// the caller's check.)
+/// name. (A file on disk at the same path comes first: the caller's check.)
 pub fn scene(target: &str) -> Option<&'static ShippedFile> {
     if let Some(path) = target.strip_prefix("scenes/") {
         return SCENES.iter().find(|file| file.path == path);
-    }
-    if catalogue().iter().any(|case| case.name == target) {
-        return None;
     }
     SCENES.iter().find(|file| name(file) == target)
 }
@@ -109,8 +102,7 @@ mod tests {
     }
 
     #[test]
-    fn a_built_in_case_name_is_not_taken_by_a_scene_of_the_same_name() {
-        assert!(scene("long-poiseuille-diagnostics").is_none());
+    fn a_shipped_scene_runs_by_its_name_or_its_path_in_the_repository() {
         assert!(scene("long-poiseuille").is_some());
         assert_eq!(scene("couette").map(|file| file.path), Some("couette.toml"));
         assert_eq!(

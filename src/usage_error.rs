@@ -45,9 +45,3 @@ impl From<sph_core::ConfigError> for UsageError {
         Self::message(error.to_string())
     }
 }
-
-impl From<sph_cases::registry::CaseError> for UsageError {
-    fn from(error: sph_cases::registry::CaseError) -> Self {
-        Self::message(error.to_string())
-    }
-}

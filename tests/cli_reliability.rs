@@ -222,17 +222,17 @@ fn nan_and_infinite_values_are_refused_with_their_key_and_nothing_is_written() {
     let out = root.path().join("nan-corner");
     let output = sph(&["run", path(&file), "--quiet", "--out", path(&out)]);
     assert_refused(&output, &["NaN"]);
-    // Built-in cases take the same path.
+    // A shipped scene by its name takes the same path.
     let output = sph(&[
         "run",
-        "long-poiseuille-diagnostics",
+        "long-poiseuille",
         "--set",
-        "case.kinematic_viscosity=nan",
+        "physics.kinematic_viscosity=nan",
         "--quiet",
         "--out",
-        path(&root.path().join("built-in")),
+        path(&root.path().join("shipped")),
     ]);
-    assert_refused(&output, &["case.kinematic_viscosity"]);
+    assert_refused(&output, &["physics.kinematic_viscosity"]);
 }
 
 #[test]
@@ -317,7 +317,7 @@ fn a_tiny_checkpoint_interval_finishes_instead_of_hanging() {
 fn runs_that_cannot_fit_the_memory_or_finish_are_refused_with_their_estimate() {
     let root = tempfile::tempdir().expect("temp dir");
     let out = root.path().join("run");
-    for target in [COUETTE, "long-poiseuille-diagnostics"] {
+    for target in [COUETTE, "couette-3d"] {
         let output = sph(&[
             "run",
             target,
@@ -401,16 +401,6 @@ fn messages_name_the_nearest_key_and_refuse_what_they_cannot_honour() {
     assert_refused(
         &sph(&["run", COUETTE, "--resolution", "3", "--quiet"]),
         &["resolution", "≥ 4"],
-    );
-    assert_refused(
-        &sph(&[
-            "run",
-            "long-poiseuille-diagnostics",
-            "--stop-after",
-            "0.1",
-            "--quiet",
-        ]),
-        &["--stop-after", "scene file"],
     );
     for times in ["0.5", "-0.001", "nan", "0.01,0.06"] {
         assert_refused(

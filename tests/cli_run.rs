@@ -1,6 +1,5 @@
-//! `sph list` and `sph run`: the catalogue and its recommended schemes, the scheme a run uses,
-//! the run folder's files and fields, and bad input refused with exit code 2 and nothing
-//! written.
+//! `sph list` and `sph run`: the shipped scenes, the scheme a run uses, the run folder's files
+//! and fields, and bad input refused with exit code 2 and nothing written.
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -18,17 +17,29 @@ fn text(bytes: &[u8]) -> String {
 }
 
 #[test]
-fn list_shows_every_catalogue_case() {
+fn list_shows_every_shipped_scene_with_its_description() {
     let output = sph(&["list"]);
     assert!(output.status.success());
     let stdout = text(&output.stdout);
-    for case in sph_cases::registry::catalogue() {
+    let scenes = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes")).expect("scenes");
+    let mut count = 0;
+    for entry in scenes.filter_map(|entry| entry.ok()) {
+        let file = entry.file_name().to_string_lossy().into_owned();
+        let Some(name) = file.strip_suffix(".toml") else {
+            continue;
+        };
+        let scene: toml::Table =
+            toml::from_str(&std::fs::read_to_string(entry.path()).expect("scene")).expect("TOML");
+        let description = scene["description"].as_str().expect("a description");
         assert!(
-            stdout.contains(case.name),
-            "{} missing from:\n{stdout}",
-            case.name
+            stdout
+                .lines()
+                .any(|line| line.starts_with(&format!("{name} ")) && line.ends_with(description)),
+            "{name} missing from:\n{stdout}"
         );
+        count += 1;
     }
+    assert!(count >= 10, "{count} scenes");
 }
 
 #[test]
@@ -127,41 +138,23 @@ fn set_overrides_reach_the_scene_and_the_scheme() {
     assert_eq!(summary["scheme"]["smoothing_ratio"]["fixed"], 1.5);
 }
 
-#[test]
-fn list_shows_each_cases_recommended_scheme() {
-    let output = sph(&["list"]);
-    assert!(output.status.success());
-    let stdout = text(&output.stdout);
-    for case in sph_cases::registry::catalogue() {
-        let scheme = case.recommended_scheme().name;
-        assert!(
-            stdout
-                .lines()
-                .any(|line| line.starts_with(&format!("{} ", case.name))
-                    && line.contains(&format!(" {scheme} "))),
-            "{}: recommended scheme {scheme} missing from:\n{stdout}",
-            case.name
-        );
-    }
-}
-
-/// `sph run long-poiseuille` (a built-in case) at 8 across for 0.02 L²/ν with `extra`
+/// `sph run long-poiseuille` (a shipped scene) at 8 across for 0.02 L²/ν with `extra`
 /// arguments, in `folder/name` (or the default folder under `folder` when `name` is `None`);
 /// its summary.
-fn built_in_summary(
+fn short_channel_summary(
     folder: &Path,
     name: Option<&str>,
     extra: &[&str],
 ) -> (serde_json::Value, std::path::PathBuf) {
     let mut arguments = vec![
         "run",
-        "long-poiseuille-diagnostics",
+        "long-poiseuille",
         "--resolution",
         "8",
         "--set",
-        "case.end_time_units=0.02",
+        "end_time=0.02",
         "--set",
-        "case.sample_interval_units=0.02",
+        "output.profile.times=[0.02]",
         "--quiet",
     ];
     arguments.extend(extra);
@@ -200,18 +193,18 @@ fn built_in_summary(
 }
 
 #[test]
-fn run_without_scheme_uses_the_cases_recommended_scheme() {
+fn run_without_scheme_uses_the_scenes_own_scheme() {
     let folder = tempfile::tempdir().expect("temp dir");
-    let (summary, path) = built_in_summary(folder.path(), None, &[]);
-    let recommended = sph_cases::Scheme::adami();
-    assert_eq!(summary["scheme"]["name"], recommended.name.as_str());
+    let (summary, path) = short_channel_summary(folder.path(), None, &[]);
+    assert_eq!(summary["scheme"]["name"], "adami-quintic");
+    assert_eq!(summary["scheme"]["kernel"], "quintic-spline");
     assert_eq!(summary["scheme"]["smoothing_ratio"]["fixed"], 1.0);
-    assert_eq!(summary["scheme_key"], "adami");
-    assert_eq!(summary["parameters"]["end_time_units"], 0.02);
+    assert_eq!(summary["scheme_key"], "scene");
+    assert_eq!(summary["parameters"]["end_time"], 0.02);
     // The default folder names the scheme run, and the recorded command reproduces it.
     assert_eq!(
         path.parent().and_then(|run| run.file_name()),
-        Some(std::ffi::OsStr::new("long-poiseuille-diagnostics-adami-n8"))
+        Some(std::ffi::OsStr::new("long-poiseuille-adami-quintic-n8"))
     );
     let command = summary["command"].as_str().expect("command");
     assert!(!command.contains("--scheme"), "{command}");
@@ -220,7 +213,7 @@ fn run_without_scheme_uses_the_cases_recommended_scheme() {
 #[test]
 fn an_explicit_scheme_is_honoured_and_set_overrides_apply_on_top_of_either_scheme() {
     let folder = tempfile::tempdir().expect("temp dir");
-    let (summary, _) = built_in_summary(
+    let (summary, _) = short_channel_summary(
         folder.path(),
         Some("lammps"),
         &["--scheme", "adami-wendland-c2"],
@@ -228,9 +221,9 @@ fn an_explicit_scheme_is_honoured_and_set_overrides_apply_on_top_of_either_schem
     assert_eq!(summary["scheme_key"], "adami-wendland-c2");
     assert_eq!(summary["scheme"]["name"], "adami-wendland-c2");
     assert_eq!(summary["scheme"]["smoothing_ratio"]["fixed"], 1.3);
-    let (summary, _) = built_in_summary(
+    let (summary, _) = short_channel_summary(
         folder.path(),
-        Some("recommended-wendland"),
+        Some("scene-wendland"),
         &["--set", "scheme.kernel=wendland-c2"],
     );
     assert_eq!(summary["scheme"]["kernel"], "wendland-c2");
@@ -280,13 +273,8 @@ fn bad_input_exits_with_code_two_names_the_problem_and_writes_nothing() {
         &["scheme.kernel", "gauss", "quintic-spline"],
     );
     assert_refused(
-        &[
-            "run",
-            "long-poiseuille-diagnostics",
-            "--set",
-            "case.kinematic_viscosity=-1",
-        ],
-        &["kinematic_viscosity", "-1", "> 0"],
+        &["run", "couette", "--set", "physics.kinematic_viscosity=-1"],
+        &["physics.kinematic_viscosity", "-1", "> 0"],
     );
     assert_refused(
         &["run", "couette", "--set", "case.lid_speed=1"],
@@ -303,8 +291,9 @@ fn bad_input_exits_with_code_two_names_the_problem_and_writes_nothing() {
         &["run", "couette", "--set", "lid_speed"],
         &["--set", "key=value"],
     );
+    assert_refused(&["run", "couette", "--set", "width=1"], &["width"]);
     assert_refused(
-        &["run", "long-poiseuille-diagnostics", "--set", "width=1"],
-        &["width", "scheme.", "case."],
+        &["run", "long-poiseuille-diagnostics"],
+        &["long-poiseuille-diagnostics", "long-poiseuille", "sph list"],
     );
 }

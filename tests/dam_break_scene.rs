@@ -113,7 +113,7 @@ fn the_surge_front_leads_every_experiment_by_less_than_twenty_percent() {
             100.0 * worst
         );
         assert!(points >= 4, "{dataset}: {points} points");
-        // Measured +17.5 / +15.5 / +15.8 %, as the built-in case (see its module).
+        // Measured +17.5 / +15.5 / +15.8 %.
         assert!(
             (0.0..0.2).contains(&worst),
             "{dataset}: {:+.1} %",

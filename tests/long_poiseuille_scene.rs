@@ -42,7 +42,7 @@ fn on_its_lattice_the_channel_follows_the_start_up_series_within_two_percent() {
         .iter()
         .find(|check| check["name"] == "velocity_x" && check["time"] == 0.25)
         .expect("a check at a quarter diffusion time");
-    // The built-in case's start-up error at L²/(4ν): 1.71 % at 10 across, 0.46 % at 20.
+    // The start-up error at L²/(4ν): 0.46 % at 20 across (1.71 % at 10).
     let error = check["relative_l2"].as_f64().expect("error");
     assert!(error < 0.02, "relative L2 {error:.3e}");
 }

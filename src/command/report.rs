@@ -9,7 +9,6 @@ use std::time::Instant;
 use crate::usage_error::UsageError;
 use anyhow::Result;
 use clap::Args;
-use sph_cases::registry::{CaseInfo, catalogue};
 
 use crate::atomic_write::write_atomic;
 use crate::machine_info::MachineInfo;
@@ -71,7 +70,7 @@ pub struct CaseStudyConfig {
     pub case: String,
     /// Resolutions.
     pub resolutions: Vec<usize>,
-    /// Scheme presets; `None`: the case's recommended scheme (registry).
+    /// Scheme presets; `None`: the scene's own scheme.
     pub schemes: Vec<Option<String>>,
     /// Overrides for every run.
     pub overrides: Vec<Override>,
@@ -104,22 +103,8 @@ fn config(
     }
 }
 
-/// The study of `case` at its default resolution with its recommended scheme (the one its
-/// gates run with).
-fn recommended(case: &CaseInfo) -> CaseStudyConfig {
-    CaseStudyConfig {
-        case: case.name.to_string(),
-        resolutions: vec![case.default_resolution],
-        schemes: vec![None],
-        overrides: Vec::new(),
-        variations: Vec::new(),
-        title: None,
-    }
-}
-
-/// The studies of a report of `size`: the channel scenes under the scheme presets, every case
-/// of the catalogue (cases added later run at their default resolution with their recommended
-/// scheme, except in the quick report), and the shipped scenes studied with their own scheme.
+/// The studies of a report of `size`: the channel scenes under the scheme presets, and the
+/// other shipped scenes with their own scheme.
 pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
     let all = ["lammps", "adami", "adami-wendland-c2", "adami-growing"];
     let fixed = ["lammps", "adami"];
@@ -143,10 +128,7 @@ pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
         ReportSize::Default => config("tank-drainage", &[21, 42], &fixed, &[]),
         ReportSize::Full => config("tank-drainage", &[21, 42, 84], &fixed, &[]),
     });
-    if size != ReportSize::Quick {
-        studies.extend(catalogue().iter().map(recommended));
-    }
-    // Shipped scenes that are no built-in case, with their own scheme.
+    // The other shipped scenes, with their own scheme.
     let scene = |name: &str, resolutions: &[usize]| CaseStudyConfig {
         case: name.to_string(),
         resolutions: resolutions.to_vec(),
@@ -168,6 +150,7 @@ pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
             plain_vortex(&[25, 50]),
             scene("sod-shock-tube", &[100, 200, 400]),
             scene("lid-driven-cavity", &[20, 40]),
+            scene("long-poiseuille", &[10, 20]),
         ]),
         ReportSize::Full => studies.extend([
             scene("still-water", &[15, 30, 60]),
@@ -177,6 +160,7 @@ pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
             plain_vortex(&[25, 50, 100]),
             scene("sod-shock-tube", &[100, 200, 400, 800]),
             scene("lid-driven-cavity", &[20, 40, 80]),
+            scene("long-poiseuille", &[10, 20, 40]),
         ]),
     }
     studies

@@ -10,13 +10,13 @@ use clap::Args;
 use crate::overrides::Override;
 use crate::run_folder::RunResult;
 use crate::run_folder_claim::{ClaimMode, RunFolderClaim};
-use crate::run_spec::{RunSpec, is_scene_path};
+use crate::run_spec::RunSpec;
 use crate::run_summary::RunOutcome;
 
 /// Arguments of `sph run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// A built-in case (`sph list`) or a scene file ending in `.toml`.
+    /// A shipped scene (`sph list`) or a scene file ending in `.toml`.
     pub target: String,
     /// Particles across the characteristic length (channel width, tank width), ≥ 4.
     #[arg(long, allow_hyphen_values = true, value_parser = parse_resolution)]
@@ -26,11 +26,11 @@ pub struct RunArgs {
     /// viscosity regularisation and time step).
     #[arg(long)]
     pub scheme: Option<String>,
-    /// Override a parameter: scheme.<field>=… or case.<field>=… (scene files: any key).
+    /// Override any key of the scene, e.g. scheme.kernel=lucy or wall[1].velocity=[5e-5, 0].
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
-    /// Output folder (default: runs/<case>-<scheme>-n<resolution>, <scheme> the preset or the
-    /// recommended scheme's name).
+    /// Output folder (default: runs/<scene>-<scheme>-n<resolution>, <scheme> the preset or the
+    /// scene's scheme name).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Replace an earlier run's files in the output folder (they are removed first).
@@ -69,12 +69,11 @@ pub fn execute(args: RunArgs) -> Result<ExitCode> {
         overrides,
         out: PathBuf::new(),
     };
-    let is_scene = is_scene_path(&spec.target);
+    // A scene runs its own scheme unless a preset is named: the default folder takes the
+    // scheme's name.
     let scheme_label = match spec.preset_key() {
-        // A scene file runs its own scheme unless a preset is named: its default folder takes
-        // the scheme's name.
-        None if is_scene => scene_scheme_name(&spec),
-        _ => spec.scheme_label()?,
+        None => scene_scheme_name(&spec),
+        Some(key) => key.to_string(),
     };
     spec.out = args.out.clone().unwrap_or_else(|| {
         let resolution = args
@@ -88,7 +87,7 @@ pub fn execute(args: RunArgs) -> Result<ExitCode> {
         PathBuf::from("runs").join(format!("{stem}-{scheme_label}{resolution}"))
     });
     if !args.quiet {
-        let scheme = if is_scene && spec.preset_key().is_none() {
+        let scheme = if spec.preset_key().is_none() {
             String::new()
         } else {
             format!(" with scheme {scheme_label}")
@@ -127,16 +126,7 @@ pub fn execute(args: RunArgs) -> Result<ExitCode> {
     // then the folder is claimed (created, locked, proven writable) before the first step.
     let prepared = spec.prepare()?;
     if let Some(every) = args.snapshot_every {
-        let crate::run_spec::PreparedRun::Scene(run) = &prepared else {
-            return Err(crate::usage_error::UsageError::new(
-                "--snapshot-every",
-                every,
-                "a scene file (built-in cases run inside sph-cases, without hooks)",
-                "run a scene file",
-            )
-            .into());
-        };
-        let end_time = run.scene.end_time;
+        let end_time = prepared.scene.end_time;
         let count = (end_time / every).floor();
         if count > MAX_SNAPSHOTS as f64 {
             return Err(crate::usage_error::UsageError::new(
@@ -154,7 +144,7 @@ pub fn execute(args: RunArgs) -> Result<ExitCode> {
         controls.snapshots.sort_by(f64::total_cmp);
         controls.snapshots.dedup();
     }
-    prepared.check_controls(&spec, &controls)?;
+    prepared.check_controls(&controls)?;
     let mode = if args.force {
         ClaimMode::Replace
     } else {
@@ -162,7 +152,7 @@ pub fn execute(args: RunArgs) -> Result<ExitCode> {
     };
     let claim = RunFolderClaim::claim(&spec.out, mode, "--out", &spec.command_line())?;
     controls.run_id = claim.run_id.clone();
-    let mut result = prepared.execute(&spec, &controls)?;
+    let mut result = prepared.run(&controls)?;
     result.summary.run_id = claim.run_id.clone();
     result.write(&spec.out)?;
     if !args.quiet {
@@ -182,7 +172,7 @@ fn scene_scheme_name(spec: &RunSpec) -> String {
     {
         return item.value.trim_matches('"').to_string();
     }
-    std::fs::read_to_string(&spec.target)
+    crate::scene::scene_text(spec)
         .ok()
         .and_then(|text| toml::from_str::<toml::Table>(&text).ok())
         .and_then(|table| {

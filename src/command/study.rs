@@ -18,7 +18,7 @@ use crate::study::study_plan::{StudyPlan, Variation, parse_resolutions};
 /// Arguments of `sph study`.
 #[derive(Debug, Args)]
 pub struct StudyArgs {
-    /// A built-in case (`sph list`) or a scene file.
+    /// A shipped scene (`sph list`) or a scene file.
     pub target: String,
     /// Resolutions, comma-separated.
     #[arg(long, default_value = "10,20,40")]
@@ -27,8 +27,8 @@ pub struct StudyArgs {
     /// own).
     #[arg(long)]
     pub refinement: Option<String>,
-    /// Scheme presets, comma-separated (default: a scene file's own scheme; a built-in case's
-    /// lammps,adami,adami-wendland-c2,adami-growing).
+    /// Scheme presets, comma-separated, e.g. lammps,adami,adami-wendland-c2,adami-growing
+    /// (default: the scene's own scheme).
     #[arg(long)]
     pub schemes: Option<String>,
     /// Override a parameter in every run (as `sph run --set`).
@@ -63,11 +63,10 @@ pub fn plan_from(args: &StudyArgs) -> Result<StudyPlan> {
             .collect::<Result<Vec<_>, _>>()?,
         None => Vec::new(),
     };
-    // A scene file runs its own scheme unless presets are named; a built-in case runs them all.
+    // A scene runs its own scheme unless presets are named.
     let presets: Vec<Option<String>> = match args.schemes.as_deref() {
-        None if crate::run_spec::is_scene_path(&args.target) => vec![None],
-        schemes => schemes
-            .unwrap_or("lammps,adami,adami-wendland-c2,adami-growing")
+        None => vec![None],
+        Some(schemes) => schemes
             .split(',')
             .map(|part| Some(part.trim().to_string()))
             .collect(),

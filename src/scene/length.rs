@@ -12,8 +12,8 @@ pub enum LengthUnit {
     Metre,
     /// The particle spacing Δx.
     Spacing,
-    /// The kernel support radius rounded up to whole spacings, ⌈support/Δx⌉·Δx (the wall
-    /// thickness the built-in cases use).
+    /// The kernel support radius rounded up to whole spacings, ⌈support/Δx⌉·Δx (a wall
+    /// thick enough for the kernel).
     SupportLayers,
 }
 

@@ -70,21 +70,25 @@ enum Action<'a> {
     Run(&'a RunControls, Option<&'a Checkpoint>),
 }
 
+/// The text of the scene `spec` names: a shipped scene's, or the file's.
+pub fn scene_text(spec: &RunSpec) -> Result<String, UsageError> {
+    if let Some(file) = shipped_scene(spec) {
+        return Ok(file.text.to_string());
+    }
+    std::fs::read_to_string(&spec.target).map_err(|error| {
+        UsageError::new(
+            "scene file",
+            &spec.target,
+            "a readable TOML file",
+            format!("check the path ({error})"),
+        )
+    })
+}
+
 impl SceneRun {
     /// Reads and checks the scene of `spec` (builds its particles, runs nothing).
     pub fn prepare(spec: &RunSpec) -> Result<Self, UsageError> {
-        if let Some(file) = shipped_scene(spec) {
-            return Self::from_text(spec, file.text.to_string());
-        }
-        let text = std::fs::read_to_string(&spec.target).map_err(|error| {
-            UsageError::new(
-                "scene file",
-                &spec.target,
-                "a readable TOML file",
-                format!("check the path ({error})"),
-            )
-        })?;
-        Self::from_text(spec, text)
+        Self::from_text(spec, scene_text(spec)?)
     }
 
     /// Parses, overrides and checks `text` as the scene of `spec`.
@@ -226,8 +230,27 @@ impl SceneRun {
 
     /// Runs it to the end (or until stopped), writing snapshots and checkpoints on the way.
     pub fn run(&self, controls: &RunControls) -> Result<RunResult> {
+        self.check_controls(controls)?;
         self.dispatch(Action::Run(controls, None))?
             .ok_or_else(|| anyhow::anyhow!("the scene produced no result"))
+    }
+
+    /// Refuses run controls this run cannot honour: snapshot times outside (0, end time].
+    pub fn check_controls(&self, controls: &RunControls) -> Result<(), UsageError> {
+        let end_time = self.scene.end_time;
+        if let Some(&bad) = controls
+            .snapshots
+            .iter()
+            .find(|time| !(time.is_finite() && **time > 0.0 && **time <= end_time))
+        {
+            return Err(UsageError::new(
+                "--snapshots",
+                bad,
+                format!("times in (0, end_time = {end_time}] s"),
+                "give snapshot times within the run, e.g. --snapshots 0.1,0.5",
+            ));
+        }
+        Ok(())
     }
 
     /// Continues from `checkpoint`.

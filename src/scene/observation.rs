@@ -1,11 +1,9 @@
 //! What a scene records while it runs: a velocity profile across an axis (of all the fluid or
 //! of a region) against an analytic series (channels) or tabulated data, the velocity field
 //! and kinetic energy against an analytic flow (a vortex), or the drainage head against
-//! Torricelli with a fitted discharge coefficient (tank) — the same rows and checks the
-//! built-in cases produce.
+//! Torricelli with a fitted discharge coefficient (tank): rows of `profiles.csv` and checks.
 
 use sph_cases::ProfileRow;
-use sph_cases::hard::fluid_kinetic_energy;
 use sph_core::equation_of_state::EquationOfState;
 use sph_core::{ParticleKind, Particles};
 use sph_verify::ProfileReference;
@@ -24,6 +22,14 @@ use super::scene_file::{
 use crate::run_summary::{CheckSummary, GateResult};
 
 const AXIS_NAMES: [&str; 3] = ["x", "y", "z"];
+
+/// Kinetic energy of the fluid, Σ ½ m |v|², J (per unit depth in 2D).
+pub fn fluid_kinetic_energy<const D: usize>(particles: &Particles<D>) -> f64 {
+    (0..particles.len())
+        .filter(|&k| particles.kind[k] == ParticleKind::Fluid)
+        .map(|k| 0.5 * particles.mass[k] * particles.velocity[k].norm_squared())
+        .sum()
+}
 
 /// The analytic reference a scene names (`None` for a table, which is read from its file).
 pub fn reference(spec: &ReferenceSpec) -> Option<Box<dyn ProfileReference + Send + Sync>> {

@@ -58,8 +58,8 @@ fn region(
     components(&format!("{key}.upper"), upper, dimension, false)
 }
 
-/// The fewest particles across the characteristic length a scene runs with (as the built-in
-/// cases: fewer leave no particle away from a wall's kernel support).
+/// The fewest particles across the characteristic length a scene runs with (fewer leave no
+/// particle away from a wall's kernel support).
 pub const MINIMUM_RESOLUTION: usize = 4;
 
 /// The smallest kernel support a scene runs with, in spacings: 8 neighbours on the lattice.
@@ -85,9 +85,7 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
         return Err(UsageError::new(
             "resolution",
             resolution,
-            format!(
-                "≥ {MINIMUM_RESOLUTION} particles across the characteristic length (as the built-in cases)"
-            ),
+            format!("≥ {MINIMUM_RESOLUTION} particles across the characteristic length"),
             "use at least 4 (10 is the coarsest study level)",
         ));
     }

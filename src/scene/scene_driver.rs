@@ -1,6 +1,5 @@
-//! The time loop of a scene run. It chooses each step exactly as
-//! `Simulation::step_until` does (so a scene reproduces a built-in case bit for bit) but keeps
-//! time and step itself, which lets a checkpoint restore them; it records the outputs at
+//! The time loop of every run. It chooses each step exactly as `Simulation::step_until` does
+//! but keeps time and step itself, which lets a checkpoint restore them; it records the outputs at
 //! their times, writes snapshots and checkpoints, shows progress and stops cleanly on Ctrl-C.
 
 use std::any::Any;
@@ -10,7 +9,6 @@ use std::time::Instant;
 
 use anyhow::Result;
 use sph_cases::ProfileRow;
-use sph_cases::hard::fluid_kinetic_energy;
 use sph_cases::particle_shifting::minimum_separation;
 use sph_cases::step_hook::{StepHook, density_reinitialisation, particle_shifting};
 use sph_core::error::StepFailure;
@@ -22,6 +20,7 @@ use sph_core::{Particles, StepError, Vector};
 use super::length::LengthScale;
 use super::observation::{
     DrainageObserver, FieldObserver, FrontObserver, ProfileObserver, bounds_at,
+    fluid_kinetic_energy,
 };
 use super::scene_build::BuiltScene;
 use super::series_diagnostics::SeriesDiagnostics;

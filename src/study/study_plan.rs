@@ -9,21 +9,20 @@ use anyhow::Result;
 use rayon::prelude::*;
 use sph_verify::convergence::Refinement;
 
-use crate::built_in_case::BuiltInCase;
 use crate::overrides::Override;
 use crate::run_folder::RunResult;
-use crate::run_spec::{RunSpec, is_scene_path};
-use crate::scheme_preset::{on_refinement, preset, refinement_key, refinement_of, scheme_label};
+use crate::run_spec::RunSpec;
+use crate::scheme_preset::{on_refinement, refinement_key, refinement_of, scheme_label};
 use crate::usage_error::UsageError;
 
-/// One scheme of a study: its preset (or the case's recommended scheme) and the refinement
+/// One scheme of a study: its preset (or the scene's own scheme) and the refinement
 /// path it is run on.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StudyScheme {
-    /// Preset name (`lammps`, `adami`, `adami-wendland-c2`, `adami-growing`); `None`: the
-    /// case's recommended scheme.
+    /// Preset name (`lammps`, `adami`, `adami-wendland-c2`, `adami-growing`, or `scene` for the
+    /// scene's own scheme).
     pub preset: Option<String>,
-    /// The base scheme's name in folders: the preset, else the recommended scheme's label.
+    /// The base scheme's name in folders: the preset, else the scene scheme's label.
     pub base_label: String,
     /// The path, or `None` for the scheme's own.
     pub refinement: Option<Refinement>,
@@ -152,7 +151,7 @@ pub struct StudyPlan {
 
 impl StudyPlan {
     /// Builds the plan, checking the preset names, paths and resolutions. A `None` preset is
-    /// the case's recommended scheme.
+    /// the scene's own scheme.
     pub fn new(
         target: &str,
         resolutions: Vec<usize>,
@@ -176,10 +175,7 @@ impl StudyPlan {
         // A scene file's own scheme goes by the "preset" SCENE_SCHEME.
         let presets: Vec<Option<String>> = presets
             .iter()
-            .map(|name| match name {
-                None if is_scene_path(target) => Some(SCENE_SCHEME.to_string()),
-                other => other.clone(),
-            })
+            .map(|name| name.clone().or_else(|| Some(SCENE_SCHEME.to_string())))
             .collect();
         for name in &presets {
             let scheme = base_scheme(target, name.as_deref())?;
@@ -363,23 +359,16 @@ impl StudyPlan {
 /// The preset name a scene file's own scheme goes by.
 pub const SCENE_SCHEME: &str = "scene";
 
-/// The scheme of preset `name` (`None`: the case's recommended scheme, or the scene's own),
-/// on the scene file `target` when it is one.
+/// The scheme of preset `name` (`None`: the scene's own) on the scene `target`.
 fn base_scheme(target: &str, name: Option<&str>) -> Result<sph_cases::Scheme, UsageError> {
-    if is_scene_path(target) {
-        let spec = RunSpec {
-            target: target.to_string(),
-            resolution: None,
-            scheme_key: Some(name.unwrap_or(SCENE_SCHEME).to_string()),
-            overrides: Vec::new(),
-            out: PathBuf::new(),
-        };
-        return Ok(crate::scene::SceneRun::prepare(&spec)?.scheme);
-    }
-    match name {
-        Some(name) => preset(name),
-        None => Ok(BuiltInCase::named(target)?.info.recommended_scheme()),
-    }
+    let spec = RunSpec {
+        target: target.to_string(),
+        resolution: None,
+        scheme_key: Some(name.unwrap_or(SCENE_SCHEME).to_string()),
+        overrides: Vec::new(),
+        out: PathBuf::new(),
+    };
+    Ok(spec.prepare()?.scheme)
 }
 
 /// Parses `10,20,40`.
