@@ -61,6 +61,9 @@ pub struct Checkpoint {
     pub scheme_key: Option<String>,
     /// `--set` overrides as (key, value).
     pub overrides: Vec<(String, String)>,
+    /// `--vary` values as (key, value).
+    #[serde(default)]
+    pub variant: Vec<(String, String)>,
     /// The scene file's text when the run started.
     pub scene_text: String,
     /// Extra snapshot times of the run, s.

@@ -30,7 +30,7 @@ impl Override {
             _ => Err(UsageError::new(
                 "--set",
                 format!("`{text}`"),
-                "key=value, e.g. scheme.kernel=lucy or case.lid_speed=5e-5",
+                "key=value, e.g. scheme.kernel=lucy or end_time=0.5",
                 "write the key, an equals sign and the value",
             )),
         }

@@ -21,6 +21,9 @@ pub struct RunSpec {
     pub scheme_key: Option<String>,
     /// `--set` overrides, in order.
     pub overrides: Vec<Override>,
+    /// The values a study's `--vary` gives this run, as (key, value) in the study's order:
+    /// applied after the overrides and recorded as the run's `variant` in `summary.json`.
+    pub variant: Vec<(String, String)>,
     /// Output folder.
     pub out: PathBuf,
 }
@@ -50,6 +53,10 @@ impl RunSpec {
             words.push("--set".into());
             words.push(format!("{}={}", item.key, item.value));
         }
+        for (key, value) in &self.variant {
+            words.push("--vary".into());
+            words.push(format!("{key}={value}"));
+        }
         words.push("--out".into());
         words.push(self.out.display().to_string());
         words
@@ -57,6 +64,16 @@ impl RunSpec {
             .map(|word| shell_quote(word))
             .collect::<Vec<_>>()
             .join(" ")
+    }
+
+    /// The overrides, then the variant's values: what the scene is changed by, in order.
+    pub fn all_overrides(&self) -> Vec<Override> {
+        let mut all = self.overrides.clone();
+        all.extend(self.variant.iter().map(|(key, value)| Override {
+            key: key.clone(),
+            value: value.clone(),
+        }));
+        all
     }
 
     /// The preset asked for by name: `None` when no preset is named, or for a scene file

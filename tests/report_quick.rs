@@ -216,3 +216,70 @@ fn a_report_removes_the_case_folders_of_the_earlier_report_it_replaces_and_nothi
     assert!(out.join("notes").exists() && out.join("couette").exists());
     assert!(folder.path().exists());
 }
+
+#[test]
+fn a_planned_varied_study_carries_its_variant_and_collects_with_its_stability_section() {
+    let folder = tempfile::tempdir().expect("temp dir");
+    let planned = folder.path().join("planned");
+    let (code, plan, stderr) = sph(&[
+        "study",
+        "couette",
+        "--resolutions",
+        "10",
+        "--set",
+        "end_time=0.045",
+        "--set",
+        "output.profile.times=[0.0225, 0.045]",
+        "--vary",
+        "scheme.time_step.scale=1,2",
+        "--plan",
+        "--out",
+        path(&planned),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let commands: Vec<&str> = plan.lines().collect();
+    assert_eq!(commands.len(), 2, "{plan}");
+    assert!(
+        commands[1].contains("--vary scheme.time_step.scale=2"),
+        "{plan}"
+    );
+    for line in &commands {
+        let status = Command::new("sh")
+            .arg("-c")
+            .arg(line.replacen("sph", env!("CARGO_BIN_EXE_sph"), 1) + " --quiet")
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .status()
+            .expect("sh");
+        assert!(status.success(), "{line}");
+    }
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(
+            std::fs::read_dir(planned.join("runs"))
+                .expect("runs")
+                .filter_map(|entry| entry.ok())
+                .map(|entry| entry.path().join("summary.json"))
+                .find(|path| path.to_string_lossy().contains("scale-2"))
+                .expect("the scale-2 run"),
+        )
+        .expect("summary"),
+    )
+    .expect("JSON");
+    assert_eq!(
+        summary["variant"],
+        serde_json::json!([["scheme.time_step.scale", "2"]])
+    );
+    let collected = folder.path().join("collected");
+    let (code, _, stderr) = sph(&[
+        "report",
+        "--collect",
+        path(&planned),
+        "--out",
+        path(&collected),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let report = std::fs::read_to_string(collected.join("report.md")).expect("report.md");
+    assert!(
+        report.contains("the largest scale up to which every run held"),
+        "{report}"
+    );
+}

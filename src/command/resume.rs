@@ -123,6 +123,7 @@ pub fn execute(args: ResumeArgs) -> Result<ExitCode> {
                 value: value.clone(),
             })
             .collect(),
+        variant: checkpoint.variant.clone(),
         out: args.folder.clone(),
     };
     let run = SceneRun::from_text(&spec, checkpoint.scene_text.clone())?;

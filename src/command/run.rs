@@ -29,6 +29,11 @@ pub struct RunArgs {
     /// Override any key of the scene, e.g. scheme.kernel=lucy or wall[1].velocity=[5e-5, 0].
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
+    /// One value of a study's varied key (repeatable): applied as `--set` is, after every
+    /// `--set`, and recorded as the run's `variant` in summary.json, so that `sph report
+    /// --collect` finds the study's stability section (`sph study --plan` lines carry it).
+    #[arg(long = "vary", value_name = "KEY=VALUE")]
+    pub vary: Vec<String>,
     /// Output folder (default: runs/<scene>-<scheme>-n<resolution>, <scheme> the preset or the
     /// scene's scheme name).
     #[arg(long)]
@@ -62,11 +67,27 @@ pub fn execute(args: RunArgs) -> Result<ExitCode> {
         .iter()
         .map(|text| Override::parse(text))
         .collect::<Result<Vec<_>, _>>()?;
+    let variant = args
+        .vary
+        .iter()
+        .map(|text| match text.split_once('=') {
+            Some((key, value)) if !key.trim().is_empty() => {
+                Ok((key.trim().to_string(), value.trim().to_string()))
+            }
+            _ => Err(crate::usage_error::UsageError::new(
+                "--vary",
+                format!("`{text}`"),
+                "key=value (one value of the varied key), e.g. scheme.time_step.scale=2",
+                "write the key, an equals sign and the value",
+            )),
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     let mut spec = RunSpec {
         target: args.target.clone(),
         resolution: args.resolution,
         scheme_key: args.scheme.clone(),
         overrides,
+        variant,
         out: PathBuf::new(),
     };
     // A scene runs its own scheme unless a preset is named: the default folder takes the

@@ -124,6 +124,7 @@ pub fn execute(args: ScoreArgs) -> Result<ExitCode> {
         resolution: None,
         scheme_key: None,
         overrides,
+        variant: Vec::new(),
         out: PathBuf::new(),
     })?
     .scene;

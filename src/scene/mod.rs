@@ -106,8 +106,8 @@ impl SceneRun {
             .map_err(|error: toml::de::Error| parse_error(error.to_string()))?;
         let document: toml::Table = toml::from_str(&text)
             .map_err(|error: toml::de::Error| parse_error(error.to_string()))?;
-        let overrides: Vec<(&str, &Override)> = spec
-            .overrides
+        let all_overrides = spec.all_overrides();
+        let overrides: Vec<(&str, &Override)> = all_overrides
             .iter()
             .map(|item| (item.key.as_str(), item))
             .collect();

@@ -365,6 +365,7 @@ pub fn drive<const D: usize>(
                 .iter()
                 .map(|item| (item.key.clone(), item.value.clone()))
                 .collect(),
+            variant: run.spec.variant.clone(),
             scene_text: run.text.clone(),
             snapshots: controls.snapshots.clone(),
             checkpoint_every: controls.checkpoint_every,
@@ -674,7 +675,7 @@ pub fn drive<const D: usize>(
         tool_version: env!("CARGO_PKG_VERSION").to_string(),
         run_id: controls.run_id.clone(),
         adjustments: adjustments.clone(),
-        variant: Vec::new(),
+        variant: run.spec.variant.clone(),
     };
     Ok(RunResult {
         summary: run_summary,
@@ -990,6 +991,7 @@ mod tests {
                 set("end_time", "0.05"),
                 set("output.profile.times", "[0.002, 0.05]"),
             ],
+            variant: Vec::new(),
             out: folder.path().join("run"),
         };
         let run = SceneRun::prepare(&spec).expect("valid scene");

@@ -257,10 +257,6 @@ impl StudyPlan {
                         });
                         name = Some(moved.name.clone());
                     }
-                    overrides.extend(variant.iter().map(|(key, value)| Override {
-                        key: key.clone(),
-                        value: value.clone(),
-                    }));
                     let label = variant_label(&variant);
                     if let Some(name) = name
                         && (scheme.refinement.is_some() || !variant.is_empty())
@@ -290,6 +286,7 @@ impl StudyPlan {
                             resolution: Some(resolution),
                             scheme_key: scheme.preset.clone(),
                             overrides,
+                            variant: variant.clone(),
                             out: self.out.join("runs").join(folder),
                         },
                         variant.clone(),
@@ -317,7 +314,7 @@ impl StudyPlan {
         let results: Vec<Result<RunResult>> = pool.install(|| {
             runs.par_iter()
                 .with_max_len(1)
-                .map(|(spec, variant)| {
+                .map(|(spec, _)| {
                     // A study owns its run folders: an earlier study's run is replaced.
                     let claim = RunFolderClaim::claim(
                         &spec.out,
@@ -327,7 +324,6 @@ impl StudyPlan {
                     )?;
                     let mut result = spec.execute(true)?;
                     result.summary.run_id = claim.run_id.clone();
-                    result.summary.variant = variant.clone();
                     result.write(&spec.out)?;
                     let done = counter.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                     if !quiet {
@@ -366,6 +362,7 @@ fn base_scheme(target: &str, name: Option<&str>) -> Result<sph_cases::Scheme, Us
         resolution: None,
         scheme_key: Some(name.unwrap_or(SCENE_SCHEME).to_string()),
         overrides: Vec::new(),
+        variant: Vec::new(),
         out: PathBuf::new(),
     };
     Ok(spec.prepare()?.scheme)
