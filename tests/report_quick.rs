@@ -22,6 +22,19 @@ fn path(path: &Path) -> &str {
     path.to_str().expect("utf-8 path")
 }
 
+/// Runs each line of a `--plan` in a shell, with this build's binary for `sph`.
+fn run_plan(commands: &[&str]) {
+    for line in commands {
+        let status = Command::new("sh")
+            .arg("-c")
+            .arg(line.replacen("sph", env!("CARGO_BIN_EXE_sph"), 1) + " --quiet")
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .status()
+            .expect("sh");
+        assert!(status.success(), "{line}");
+    }
+}
+
 #[test]
 fn quick_report_writes_every_section_plot_and_table() {
     let folder = tempfile::tempdir().expect("temp dir");
@@ -101,15 +114,7 @@ fn a_planned_study_run_command_by_command_collects_into_the_same_tables() {
     let commands: Vec<&str> = plan.lines().collect();
     assert_eq!(commands.len(), 4, "{plan}");
     assert!(!planned.exists(), "--plan runs nothing");
-    for line in &commands {
-        let status = Command::new("sh")
-            .arg("-c")
-            .arg(line.replacen("sph", env!("CARGO_BIN_EXE_sph"), 1) + " --quiet")
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
-            .status()
-            .expect("sh");
-        assert!(status.success(), "{line}");
-    }
+    run_plan(&commands);
     let collected = folder.path().join("collected");
     let (code, _, stderr) = sph(&[
         "report",
@@ -243,15 +248,7 @@ fn a_planned_varied_study_carries_its_variant_and_collects_with_its_stability_se
         commands[1].contains("--vary scheme.time_step.scale=2"),
         "{plan}"
     );
-    for line in &commands {
-        let status = Command::new("sh")
-            .arg("-c")
-            .arg(line.replacen("sph", env!("CARGO_BIN_EXE_sph"), 1) + " --quiet")
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
-            .status()
-            .expect("sh");
-        assert!(status.success(), "{line}");
-    }
+    run_plan(&commands);
     let summary: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(
             std::fs::read_dir(planned.join("runs"))
