@@ -89,7 +89,9 @@ fn the_lammps_preset_on_the_poiseuille_scene_is_the_lammps_deck() {
             .map(|line| {
                 let fields: Vec<&str> = line.split(',').collect();
                 let number = |k: usize| fields[k].parse::<f64>().expect("number");
-                (fields[0].to_string(), number(1), number(2), number(3))
+                // A row of no coordinate (a wall measure) sorts first.
+                let coordinate = fields[2].parse::<f64>().unwrap_or(f64::NEG_INFINITY);
+                (fields[0].to_string(), number(1), coordinate, number(3))
             })
             .collect();
         rows.sort_by(|a, b| {
@@ -110,10 +112,13 @@ fn the_lammps_preset_on_the_poiseuille_scene_is_the_lammps_deck() {
     };
     for (a, b) in deck_rows.iter().zip(&preset_rows) {
         assert_eq!((&a.0, a.1), (&b.0, b.1));
-        assert!(
-            (a.3 - b.3).abs() <= 1e-12 * peak(&a.0, a.1),
-            "{a:?} vs {b:?}"
-        );
+        // A density layering is a departure of ρ/ρ_bulk from 1: its digits are the ratio's.
+        let scale = if a.0.starts_with("density_layering") {
+            1.0
+        } else {
+            peak(&a.0, a.1)
+        };
+        assert!((a.3 - b.3).abs() <= 1e-12 * scale, "{a:?} vs {b:?}");
     }
 }
 

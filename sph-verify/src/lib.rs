@@ -16,6 +16,7 @@ pub mod norms;
 pub mod plot;
 pub mod profile_reference;
 pub mod table;
+pub mod wall_slip;
 pub mod work_precision;
 
 pub use error::VerifyError;

@@ -138,6 +138,10 @@ pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
         title: None,
     };
     if size != ReportSize::Quick {
+        studies.push(driving_forces(match size {
+            ReportSize::Full => &[20, 40, 80],
+            _ => &[20, 40],
+        }));
         studies.extend(time_step_sweeps());
     }
     match size {
@@ -188,6 +192,22 @@ fn plain_vortex(resolutions: &[usize]) -> CaseStudyConfig {
 /// (acoustic and force, to T = t √(2g/a) = 1) — every integrator at multiples of the default
 /// step factors from 0.25 to 8, at 10 across. A channel run holds while its profile stays
 /// within 50 % relative L2 of the start-up series.
+/// The paper's Poiseuille findings (its Table 1 drives the channel at several forces): the
+/// Poiseuille scene at four body forces spanning 20× at fixed ν, with fixed wall particles
+/// (`lammps`) and Adami walls, for the walls table (slip, layering, flow rate).
+fn driving_forces(resolutions: &[usize]) -> CaseStudyConfig {
+    CaseStudyConfig {
+        variations: vec![Variation {
+            key: "physics.body_force".into(),
+            values: ["[2e-4, 0.0]", "[5e-4, 0.0]", "[1e-3, 0.0]", "[4e-3, 0.0]"]
+                .map(str::to_string)
+                .to_vec(),
+        }],
+        title: Some("poiseuille-driving-forces".to_string()),
+        ..config("poiseuille", resolutions, &["lammps", "adami"], &[])
+    }
+}
+
 pub fn time_step_sweeps() -> Vec<CaseStudyConfig> {
     let variations = vec![
         Variation {

@@ -137,7 +137,8 @@ impl SceneRun {
         let document =
             apply_to_document::<SceneFile>(document, &accepted, &overrides, str::to_string)?;
         check_finite(&document, &|path| path.to_string(), &is_length_slot)?;
-        let scene: SceneFile = deserialize(document, &parse_error)?;
+        let mut scene: SceneFile = deserialize(document, &parse_error)?;
+        scene.resolve_defaults();
         let resolution = spec.resolution.unwrap_or(scene.resolution);
         scene_check::check_file(&scene, resolution)?;
         let spacing = scene.characteristic_length / resolution as f64;

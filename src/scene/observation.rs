@@ -10,6 +10,9 @@ use sph_verify::ProfileReference;
 use sph_verify::analytic::{CouetteStartup, PeriodicHotLayer, PoiseuilleStartup, Torricelli};
 use sph_verify::binning::bin_profile;
 use sph_verify::norms::ErrorNorms;
+use sph_verify::wall_slip::{
+    Parabola, bulk_ratio, integrate, layering_amplitudes, number_density, slip_lengths,
+};
 
 use super::analytic_flow::AnalyticField;
 use super::length::{Length, LengthScale};
@@ -413,7 +416,21 @@ pub struct ProfileObserver {
     table: Option<ReferenceTable>,
     bins: Option<(f64, f64, usize)>,
     region: Option<(Vec<f64>, Vec<f64>)>,
+    /// The channel's walls and the spacing, for the wall analysis.
+    walls: Option<(f64, f64, f64)>,
 }
+
+/// The wall analysis's scalars at each sample, by the names `profiles.csv` and the scalars
+/// give them.
+const WALL_MEASURES: [&str; 7] = [
+    "slip_length_lower_over_spacing",
+    "slip_length_upper_over_spacing",
+    "layering_lower",
+    "layering_upper",
+    "density_layering_lower",
+    "density_layering_upper",
+    "flow_rate_over_reference",
+];
 
 impl ProfileObserver {
     /// The observer of `spec` at `scale`; bins are Δx wide; `table` is the spec's tabulated
@@ -436,6 +453,10 @@ impl ProfileObserver {
             let at = |values: &[Length]| values.iter().map(|v| v.at(scale)).collect::<Vec<f64>>();
             (at(&region.lower), at(&region.upper))
         });
+        let walls = spec
+            .walls
+            .as_ref()
+            .map(|[lower, upper]| (lower.at(scale), upper.at(scale), scale.spacing));
         Self {
             spec: spec.clone(),
             heat_capacity,
@@ -443,6 +464,7 @@ impl ProfileObserver {
             table,
             bins,
             region,
+            walls,
         }
     }
 
@@ -490,6 +512,7 @@ impl ProfileObserver {
         };
         let mut coordinates = Vec::new();
         let mut values = Vec::new();
+        let mut densities = Vec::new();
         let mut references = Vec::new();
         for i in 0..particles.len() {
             if particles.kind[i] != ParticleKind::Fluid
@@ -505,6 +528,7 @@ impl ProfileObserver {
             let exact = self.exact(coordinate, time);
             coordinates.push(coordinate);
             values.push(value);
+            densities.push(particles.density[i]);
             if let Some(exact) = exact {
                 references.push(exact);
             }
@@ -535,7 +559,18 @@ impl ProfileObserver {
             return;
         };
         let (mut centres, mut means) = (Vec::new(), Vec::new());
-        for bin in bin_profile(&coordinates, &values, lower, upper, count) {
+        let binned = bin_profile(&coordinates, &values, lower, upper, count);
+        if let Some(walls) = self.walls {
+            let density = bin_profile(&coordinates, &densities, lower, upper, count);
+            self.record_walls(
+                walls,
+                (&coordinates, &values),
+                (&binned, &density),
+                time,
+                rows,
+            );
+        }
+        for bin in binned {
             if bin.count > 0 {
                 rows.push(ProfileRow {
                     observable: format!("{name}_binned"),
@@ -564,6 +599,88 @@ impl ProfileObserver {
             }
             if let Ok(norms) = ErrorNorms::compute(&profile, &reference) {
                 check(norms);
+            }
+        }
+    }
+}
+
+impl ProfileObserver {
+    /// The wall analysis at `time` (rows of `profiles.csv`): per bin the number density and
+    /// the mean SPH density, each over the bulk's, and the slip lengths, layering (of the
+    /// number and of the SPH density) and flow rate of [`WALL_MEASURES`] (NaN where the fit
+    /// has no crossing or there is no reference).
+    fn record_walls(
+        &self,
+        (lower, upper, spacing): (f64, f64, f64),
+        (coordinates, values): (&[f64], &[f64]),
+        (bins, density_bins): (&[sph_verify::binning::Bin], &[sph_verify::binning::Bin]),
+        time: f64,
+        rows: &mut Vec<ProfileRow>,
+    ) {
+        let density = number_density(bins, lower, upper);
+        let mass_density = bulk_ratio(density_bins, lower, upper);
+        for ((bin, &ratio), &mass_ratio) in bins.iter().zip(&density).zip(&mass_density) {
+            rows.push(ProfileRow {
+                observable: "number_density".into(),
+                time,
+                coordinate: Some(bin.centre),
+                value: ratio,
+                reference: Some(1.0),
+            });
+            rows.push(ProfileRow {
+                observable: "density_over_bulk".into(),
+                time,
+                coordinate: Some(bin.centre),
+                value: mass_ratio,
+                reference: Some(1.0),
+            });
+        }
+        let (slip_lower, slip_upper) = Parabola::fit(coordinates, values)
+            .ok()
+            .and_then(|fit| slip_lengths(&fit, lower, upper, spacing))
+            .unwrap_or((f64::NAN, f64::NAN));
+        let (layering_lower, layering_upper) = layering_amplitudes(&density, 3);
+        let (density_lower, density_upper) = layering_amplitudes(&mass_density, 3);
+        // The flow rate of the bins (each a mean over its width) against the reference's,
+        // integrated between the walls.
+        let width = self
+            .bins
+            .map_or(f64::NAN, |(low, high, count)| (high - low) / count as f64);
+        let flow: f64 = bins
+            .iter()
+            .filter(|bin| bin.count > 0)
+            .map(|bin| bin.mean * width)
+            .sum();
+        let reference_flow = self.reference.as_ref().map_or(f64::NAN, |reference| {
+            integrate(|y| reference.value(y, time), lower, upper, 200)
+        });
+        for (name, value) in WALL_MEASURES.iter().zip([
+            slip_lower,
+            slip_upper,
+            layering_lower,
+            layering_upper,
+            density_lower,
+            density_upper,
+            flow / reference_flow,
+        ]) {
+            rows.push(ProfileRow {
+                observable: name.to_string(),
+                time,
+                coordinate: None,
+                value,
+                reference: None,
+            });
+        }
+    }
+
+    /// The wall analysis's values at the last sample as the run's scalars.
+    pub fn finish(&self, rows: &[ProfileRow], scalars: &mut Vec<(String, f64)>) {
+        if self.walls.is_none() {
+            return;
+        }
+        for name in WALL_MEASURES {
+            if let Some(row) = rows.iter().rev().find(|row| row.observable == name) {
+                scalars.push((name.to_string(), row.value));
             }
         }
     }

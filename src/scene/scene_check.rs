@@ -418,6 +418,14 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
                 dimension,
             )?;
         }
+        if profile.walls.is_some() && profile.bins.is_none() {
+            return Err(UsageError::new(
+                "output.profile.walls",
+                "set",
+                "walls with bins (the number density and flow rate are per bin)",
+                "add bins = [lower, upper] between the walls",
+            ));
+        }
         if let Some(ReferenceSpec::Table {
             coordinate_scale,
             value_scale,

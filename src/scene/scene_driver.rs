@@ -584,6 +584,9 @@ pub fn drive<const D: usize>(
     let wall_seconds = wall_before + started.elapsed().as_secs_f64();
     let removed = removed_before + simulation.removed().count;
     let mut scalars = Vec::new();
+    if let Some(observer) = &profile {
+        observer.finish(&profile_rows, &mut scalars);
+    }
     if let Some(observer) = &drainage {
         observer.finish(
             simulation.particles(),

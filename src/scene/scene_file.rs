@@ -375,6 +375,27 @@ pub struct ReinitialisationSpec {
     pub every: u64,
 }
 
+/// The marker of a reference's body force taken from the physics (resolved when the scene is
+/// read).
+fn body_force_of_physics() -> f64 {
+    f64::NAN
+}
+
+impl SceneFile {
+    /// Fills what the scene left to its physics: a Poiseuille reference's omitted body force
+    /// is `physics.body_force` along the profile's component.
+    pub fn resolve_defaults(&mut self) {
+        let forces = self.physics.body_force.clone();
+        if let Some(profile) = &mut self.output.profile
+            && let Some(ReferenceSpec::PoiseuilleStartup { body_force, .. }) =
+                &mut profile.reference
+            && body_force.is_nan()
+        {
+            *body_force = forces.get(profile.component).copied().unwrap_or(0.0);
+        }
+    }
+}
+
 fn default_true() -> bool {
     true
 }
@@ -689,6 +710,13 @@ pub struct ProfileOutput {
     /// The largest error that passes (a gate): `sph run` reports pass or fail per sample
     /// time and exits with 4 when one fails.
     pub bound: Option<BoundSpec>,
+    /// The coordinates of a channel's two walls (at rest) along `axis`: at each sample the
+    /// profile also gives the least-squares parabola's slip length at each wall (in Δx), the
+    /// particles' number density per bin over the bulk's and its largest departure in the
+    /// three rows next to each wall (the layering), and the flow rate over the reference's;
+    /// the last sample's values are the run's scalars. Needs `bins`.
+    #[serde(default)]
+    pub walls: Option<[Length; 2]>,
 }
 
 /// What a profile samples per particle.
@@ -769,7 +797,9 @@ pub enum ReferenceSpec {
     PoiseuilleStartup {
         /// Channel width, m.
         width: f64,
-        /// Body force per unit mass, m/s².
+        /// Body force per unit mass, m/s² (omitted: the scene's `physics.body_force` along the
+        /// profile's component, so that a study can vary the force alone).
+        #[serde(default = "body_force_of_physics")]
         body_force: f64,
         /// ν, m²/s.
         kinematic_viscosity: f64,

@@ -97,6 +97,17 @@ pub fn write_case_section(
         text.push_str(&demote(&table.to_markdown()));
         text.push('\n');
     }
+    if let Some(table) = walls_table(runs) {
+        write_atomic(&file("walls.csv"), table.to_csv())?;
+        text.push_str(&demote(&table.to_markdown()));
+        text.push_str(
+            "\nSlip: how far past each wall the least-squares parabola through the particles \
+             reaches zero, in Δx (positive: the fluid slips). Layering: the largest departure \
+             from the bulk's of the particles per Δx bin, and of the mean SPH density, in the \
+             three rows next to each wall. Flow rate: the binned profile's over the \
+             reference's. dp/dx: the pressure gradient the body force stands for, −ρ0 F.\n\n",
+        );
+    }
 
     // Convergence per refinement path (its tables only where a scheme ran at two
     // resolutions or more; the CSV files always).
@@ -307,6 +318,54 @@ fn gates_table(runs: &[RunResult]) -> Option<Table> {
 }
 
 /// Discharge coefficient and fit residuals per run (tank drainage), `None` without any.
+/// The wall analysis of a channel's runs (`output.profile.walls`) at their last sample.
+fn walls_table(runs: &[RunResult]) -> Option<Table> {
+    if !runs.iter().any(|run| {
+        run.summary
+            .scalar("slip_length_lower_over_spacing")
+            .is_some()
+    }) {
+        return None;
+    }
+    let mut table = Table::new(
+        "Walls: slip, layering and flow rate at the last sample",
+        &[
+            "scheme",
+            "resolution",
+            "F [m/s²]",
+            "dp/dx [Pa/m]",
+            "slip lower [Δx]",
+            "slip upper [Δx]",
+            "layering lower",
+            "layering upper",
+            "density layering lower",
+            "density layering upper",
+            "flow rate / reference",
+        ],
+    );
+    for run in runs {
+        let summary = &run.summary;
+        let physics = &summary.parameters["physics"];
+        let force = physics["body_force"][0].as_f64();
+        let density = physics["density"].as_f64();
+        let scalar = |name: &str| Cell::optional_float(summary.scalar(name));
+        table.push_row(vec![
+            Cell::Text(summary.scheme.name.clone()),
+            Cell::from(summary.resolution),
+            Cell::optional_float(force),
+            Cell::optional_float(force.zip(density).map(|(force, density)| -density * force)),
+            scalar("slip_length_lower_over_spacing"),
+            scalar("slip_length_upper_over_spacing"),
+            scalar("layering_lower"),
+            scalar("layering_upper"),
+            scalar("density_layering_lower"),
+            scalar("density_layering_upper"),
+            scalar("flow_rate_over_reference"),
+        ]);
+    }
+    Some(table)
+}
+
 fn discharge_table(runs: &[RunResult]) -> Option<Table> {
     if !runs
         .iter()

@@ -116,6 +116,7 @@ pub fn cross_check_table(runs: &[RunResult]) -> Table {
 /// lid speed or body force, and viscosity).
 fn scene_reference(name: &str) -> Option<Box<dyn ProfileReference + Send + Sync>> {
     let file = crate::shipped_scenes::scene(name)?;
-    let scene: crate::scene::scene_file::SceneFile = toml::from_str(file.text).ok()?;
+    let mut scene: crate::scene::scene_file::SceneFile = toml::from_str(file.text).ok()?;
+    scene.resolve_defaults();
     crate::scene::observation::reference(scene.output.profile?.reference.as_ref()?)
 }

@@ -62,7 +62,8 @@ impl CouetteStartup {
         loop {
             let bound = 2.0 / (n * PI) * (-n * n * decay).exp();
             sum += self.lid_speed * bound * sign * (n * PI * y / self.width).sin();
-            if bound < SERIES_TOLERANCE {
+            // A NaN bound (a NaN parameter) ends the series too: its sum is NaN.
+            if bound.is_nan() || bound < SERIES_TOLERANCE {
                 break;
             }
             n += 1.0;
@@ -83,7 +84,7 @@ impl CouetteStartup {
             let leading = error_function_complement((offset - y) / diffusion_length);
             let trailing = error_function_complement((offset + y) / diffusion_length);
             sum += leading - trailing;
-            if leading < SERIES_TOLERANCE {
+            if leading.is_nan() || leading < SERIES_TOLERANCE {
                 break;
             }
             k += 1.0;

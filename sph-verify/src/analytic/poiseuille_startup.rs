@@ -54,7 +54,8 @@ impl PoiseuilleStartup {
         loop {
             let bound = amplitude / (k * k * k) * (-k * k * decay).exp();
             sum -= bound * (k * PI * y / self.width).sin();
-            if bound < threshold {
+            // A NaN bound (a NaN parameter) ends the series too: its sum is NaN.
+            if bound.is_nan() || bound < threshold {
                 break;
             }
             k += 2.0;
@@ -72,6 +73,16 @@ impl ProfileReference for PoiseuilleStartup {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_nan_parameter_gives_a_nan_velocity_and_ends_the_series() {
+        let flow = PoiseuilleStartup {
+            width: 1e-3,
+            body_force: f64::NAN,
+            kinematic_viscosity: 1e-6,
+        };
+        assert!(flow.velocity(5e-4, 0.1).is_nan());
+    }
 
     fn flow() -> PoiseuilleStartup {
         PoiseuilleStartup::morris_1997()
