@@ -4,10 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
+use anyhow::Result;
+
 use crate::overrides::Override;
 use crate::run_folder::RunResult;
 use crate::usage_error::UsageError;
-use anyhow::Result;
 
 /// One run, fully described.
 #[derive(Debug, Clone, PartialEq)]
