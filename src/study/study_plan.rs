@@ -227,15 +227,11 @@ impl StudyPlan {
         Ok(self)
     }
 
-    /// One spec per (scheme, resolution), schemes outer, resolutions coarse → fine.
+    /// Every run, with the variant it takes (`RunSpec::variant`): schemes outer, then the
+    /// combinations of the varied values (the last key fastest), then resolutions coarse →
+    /// fine. A varied run's scheme name carries its variant (`adami-quintic scale=2`), so
+    /// tables keep them apart.
     pub fn runs(&self) -> Vec<RunSpec> {
-        self.expanded().into_iter().map(|(spec, _)| spec).collect()
-    }
-
-    /// Every run with the variant it takes: schemes outer, then the combinations of the
-    /// varied values (the last key fastest), then resolutions coarse → fine. A varied run's
-    /// scheme name carries its variant (`adami-quintic scale=2`), so tables keep them apart.
-    pub fn expanded(&self) -> Vec<(RunSpec, Vec<(String, String)>)> {
         let coarsest = self.resolutions[0];
         let mut runs = Vec::new();
         for scheme in &self.schemes {
@@ -280,17 +276,14 @@ impl StudyPlan {
                             crate::study::case_section::file_label(&label.replace('=', "-"))
                         )
                     };
-                    runs.push((
-                        RunSpec {
-                            target: self.target.clone(),
-                            resolution: Some(resolution),
-                            scheme_key: scheme.preset.clone(),
-                            overrides,
-                            variant: variant.clone(),
-                            out: self.out.join("runs").join(folder),
-                        },
-                        variant.clone(),
-                    ));
+                    runs.push(RunSpec {
+                        target: self.target.clone(),
+                        resolution: Some(resolution),
+                        scheme_key: scheme.preset.clone(),
+                        overrides,
+                        variant: variant.clone(),
+                        out: self.out.join("runs").join(folder),
+                    });
                 }
             }
         }
@@ -301,8 +294,8 @@ impl StudyPlan {
     /// back in plan order, whatever the thread count. Every spec is checked first, so input
     /// errors stop the study before anything runs or is written.
     pub fn execute(&self, jobs: usize, quiet: bool) -> Result<Vec<RunResult>> {
-        let runs = self.expanded();
-        for (spec, _) in &runs {
+        let runs = self.runs();
+        for spec in &runs {
             spec.check()?;
         }
         let total = runs.len();
@@ -314,7 +307,7 @@ impl StudyPlan {
         let results: Vec<Result<RunResult>> = pool.install(|| {
             runs.par_iter()
                 .with_max_len(1)
-                .map(|(spec, _)| {
+                .map(|spec| {
                     // A study owns its run folders: an earlier study's run is replaced.
                     let claim = RunFolderClaim::claim(
                         &spec.out,
@@ -440,12 +433,16 @@ mod tests {
                 Variation::parse("scheme.time_step.scale=1,2").expect("ok"),
             ])
             .expect("variations");
-        let runs = plan.expanded();
+        let runs = plan.runs();
         assert_eq!(runs.len(), 8);
         let labels: Vec<String> = runs
             .iter()
-            .map(|(spec, variant)| {
-                format!("{} {}", variant_label(variant), spec.resolution.unwrap())
+            .map(|spec| {
+                format!(
+                    "{} {}",
+                    variant_label(&spec.variant),
+                    spec.resolution.unwrap()
+                )
             })
             .collect();
         assert_eq!(
@@ -457,7 +454,7 @@ mod tests {
                 "integrator=kick-drift-kick scale=2 20",
             ]
         );
-        let (spec, _) = &runs[7];
+        let spec = &runs[7];
         assert!(
             spec.out
                 .ends_with("runs/scene-integrator-lammps-verlet_scale-2-n20")
