@@ -38,6 +38,8 @@ pub const SCENES: &[ShippedFile] = shipped![
 pub const DATA: &[ShippedFile] = shipped![
     "data/ghia-1982-re100-u-vertical-centreline.csv",
     "data/dam-break-surge-front.csv",
+    "data/martin-moyce-1952-table2.csv",
+    "data/martin-moyce-1952-table6.csv",
 ];
 
 /// The name a shipped scene is run by: its file name without `.toml`.

@@ -148,7 +148,7 @@ pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
         ReportSize::Quick => {}
         ReportSize::Default => studies.extend([
             scene("still-water", &[15, 30]),
-            scene("dam-break", &[20]),
+            scene("dam-break", &[20, 40]),
             scene("heat-conduction", &[40, 80, 160]),
             scene("taylor-green", &[25, 50]),
             plain_vortex(&[25, 50]),

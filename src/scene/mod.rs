@@ -15,6 +15,7 @@ pub mod scene_file;
 pub mod scene_preset;
 pub mod series_diagnostics;
 pub mod time_series;
+pub mod wall_pressure;
 
 use anyhow::Result;
 use sph_cases::Scheme;
@@ -62,6 +63,8 @@ pub struct SceneRun {
     pub reference_table: Option<reference_table::ReferenceTable>,
     /// The data sets of `output.front`, read, in order.
     pub front_tables: Vec<reference_table::ReferenceTable>,
+    /// The data sets of `output.column`, read, in order.
+    pub column_tables: Vec<reference_table::ReferenceTable>,
 }
 
 /// What to do with a built scene.
@@ -191,27 +194,35 @@ impl SceneRun {
             )?),
             _ => None,
         };
-        let mut front_tables = Vec::new();
-        for (index, data) in scene
-            .output
-            .front
-            .iter()
-            .flat_map(|front| front.data.iter())
-            .enumerate()
-        {
-            front_tables.push(reference_table::ReferenceTable::read(
-                &format!("output.front.data[{index}]"),
-                &reference_table::TableSource::of(spec, &data.path, shipped_scene(spec).is_some()),
-                (&data.time, data.time_scale),
-                (&data.value, data.value_scale),
-                data.select
-                    .as_ref()
-                    .map(|select| (select.column.as_str(), select.value.as_str())),
-            )?);
-        }
+        let read_tables = |key: &str, output: Option<&scene_file::FrontOutput>| {
+            let mut tables = Vec::new();
+            for (index, data) in output
+                .iter()
+                .flat_map(|front| front.data.iter())
+                .enumerate()
+            {
+                tables.push(reference_table::ReferenceTable::read(
+                    &format!("{key}.data[{index}]"),
+                    &reference_table::TableSource::of(
+                        spec,
+                        &data.path,
+                        shipped_scene(spec).is_some(),
+                    ),
+                    (&data.time, data.time_scale),
+                    (&data.value, data.value_scale),
+                    data.select
+                        .as_ref()
+                        .map(|select| (select.column.as_str(), select.value.as_str())),
+                )?);
+            }
+            Ok::<_, UsageError>(tables)
+        };
+        let front_tables = read_tables("output.front", scene.output.front.as_ref())?;
+        let column_tables = read_tables("output.column", scene.output.column.as_ref())?;
         let run = Self {
             spec: spec.clone(),
             front_tables,
+            column_tables,
             text,
             scene,
             resolution,

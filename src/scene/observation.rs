@@ -19,8 +19,8 @@ use super::length::{Length, LengthScale};
 use super::reference_table::ReferenceTable;
 use super::scene_build::equation_of_state;
 use super::scene_file::{
-    BoundSpec, DrainageOutput, ErrorNorm, FieldOutput, FrontOutput, OutputSpec, ProfileOutput,
-    ProfileQuantity, ReferenceSpec, SceneFile,
+    BoundSpec, DrainageOutput, ErrorNorm, FieldOutput, OutputSpec, ProfileOutput, ProfileQuantity,
+    ReferenceSpec, SceneFile,
 };
 use crate::run_summary::{CheckSummary, GateResult};
 
@@ -102,10 +102,20 @@ pub fn bounds_at(output: &OutputSpec, resolution: usize) -> (OutputSpec, Vec<Str
             }
         }
     }
-    if let Some(front) = &mut output.front {
-        for (index, data) in front.data.iter_mut().enumerate() {
-            keep(format!("output.front.data[{index}].bound"), &mut data.bound);
+    for (key, front) in [
+        ("output.front", &mut output.front),
+        ("output.column", &mut output.column),
+    ] {
+        for (index, data) in front.iter_mut().flat_map(|f| f.data.iter_mut()).enumerate() {
+            keep(format!("{key}.data[{index}].bound"), &mut data.bound);
+            keep(
+                format!("{key}.data[{index}].speed_bound"),
+                &mut data.speed_bound,
+            );
         }
+    }
+    if let Some(pressure) = &mut output.wall_pressure {
+        keep("output.wall_pressure.bound".into(), &mut pressure.bound);
     }
     (output, remarks)
 }
@@ -131,7 +141,7 @@ fn gate(bound: Option<&BoundSpec>, norms: &ErrorNorms, time: f64) -> Option<Gate
 }
 
 /// A check of `name` at `time` with its norms and the gate of `bound`.
-fn check_summary(
+pub(super) fn check_summary(
     name: &str,
     time: f64,
     norms: &ErrorNorms,
@@ -838,90 +848,5 @@ impl DrainageObserver {
             .count();
         scalars.push(("penetrated_particles".into(), penetrated as f64));
         scalars.push(("remaining_in_tank".into(), self.in_tank(particles) as f64));
-    }
-}
-
-/// Records a surge front at every multiple of its interval and compares it with its data sets
-/// at the end (from the rows it wrote, so a resumed run compares the same samples).
-pub struct FrontObserver {
-    spec: FrontOutput,
-    tables: Vec<ReferenceTable>,
-    spacing: f64,
-    /// Sample times, s.
-    pub times: Vec<f64>,
-}
-
-impl FrontObserver {
-    /// The observer of `spec` with its data sets' `tables` (in order), up to `end_time`.
-    pub fn new(spec: &FrontOutput, tables: &[ReferenceTable], spacing: f64, end_time: f64) -> Self {
-        Self {
-            spec: spec.clone(),
-            tables: tables.to_vec(),
-            spacing,
-            times: Self::sample_times(spec, end_time),
-        }
-    }
-
-    /// The sample times of `spec` up to `end_time`: every multiple of its interval.
-    pub fn sample_times(spec: &FrontOutput, end_time: f64) -> Vec<f64> {
-        let samples = (end_time / spec.every * (1.0 + 1e-12)).floor() as usize;
-        (1..=samples).map(|k| k as f64 * spec.every).collect()
-    }
-
-    /// Whether `time` is a sample time.
-    pub fn samples_at(&self, time: f64) -> bool {
-        self.times.contains(&time)
-    }
-
-    /// The front at `time` as a `front` row.
-    pub fn record(&self, particles: &Particles<2>, time: f64, rows: &mut Vec<ProfileRow>) {
-        rows.push(ProfileRow {
-            observable: "front".into(),
-            time,
-            coordinate: None,
-            value: self.spec.definition.front(particles, self.spacing),
-            reference: None,
-        });
-    }
-
-    /// Per data set, at `time` (the run's end): the check `front:<name>` over the data points
-    /// inside the sampled times and up to `up_to`, and the scalars.
-    pub fn finish(
-        &self,
-        time: f64,
-        rows: &[ProfileRow],
-        checks: &mut Vec<CheckSummary>,
-        scalars: &mut Vec<(String, f64)>,
-    ) {
-        let (mut times, mut fronts) = (Vec::new(), Vec::new());
-        for row in rows.iter().filter(|row| row.observable == "front") {
-            times.push(row.time);
-            fronts.push(row.value);
-        }
-        for (data, table) in self.spec.data.iter().zip(&self.tables) {
-            let (pairs, _) = table.compare(&times, &fronts);
-            let pairs: Vec<(f64, f64)> = pairs
-                .into_iter()
-                .filter(|&(_, reference)| data.up_to.is_none_or(|limit| reference <= limit))
-                .collect();
-            let worst = pairs
-                .iter()
-                .map(|&(value, reference)| value / reference - 1.0)
-                .fold(0.0_f64, |worst, relative| {
-                    if relative.abs() > worst.abs() {
-                        relative
-                    } else {
-                        worst
-                    }
-                });
-            let prefix = format!("front.{}", data.name);
-            scalars.push((format!("{prefix}.worst_relative_error"), worst));
-            scalars.push((format!("{prefix}.points_compared"), pairs.len() as f64));
-            let (values, references): (Vec<f64>, Vec<f64>) = pairs.into_iter().unzip();
-            if let Ok(norms) = ErrorNorms::compute(&values, &references) {
-                let name = format!("front:{}", data.name);
-                checks.push(check_summary(&name, time, &norms, data.bound.as_ref()));
-            }
-        }
     }
 }

@@ -6,9 +6,11 @@ use sph_core::model::DensityMethod;
 use super::analytic_flow::AnalyticField;
 use super::length::Length;
 use super::scene_file::{
-    AnalyticFlow, BoundSpec, EquationOfStateKind, LatticeKind, ProfileQuantity, ReferenceSpec,
-    SceneFile, SmoothingRatioSpec, TimeStepSpec,
+    AnalyticFlow, BoundSpec, EquationOfStateKind, FrontOutput, LatticeKind, PressureReference,
+    ProfileQuantity, ReferenceSpec, SceneFile, SmoothingRatioSpec, TimeStepSpec,
+    WallPressureOutput,
 };
+use super::wall_pressure::WallPressureObserver;
 use crate::usage_error::UsageError;
 
 fn positive(key: &str, value: f64, fix: &str) -> Result<(), UsageError> {
@@ -526,55 +528,16 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
         }
     }
     check_heat(scene)?;
-    if let Some(front) = &scene.output.front {
-        if dimension != 2 {
-            return Err(UsageError::new(
-                "output.front",
-                format!("in a {dimension}D scene"),
-                "a front in 2D (along x, over the floor y = 0)",
-                "remove output.front, or set dimension = 2",
-            ));
+    for (key, front) in [
+        ("output.front", &scene.output.front),
+        ("output.column", &scene.output.column),
+    ] {
+        if let Some(front) = front {
+            check_front(scene, dimension, key, front)?;
         }
-        positive(
-            "output.front.every",
-            front.every,
-            "the interval between samples in s, e.g. end_time / 100",
-        )?;
-        if front.every * 3.0 > scene.end_time * (1.0 + 1e-12) || front.every * 1e6 < scene.end_time
-        {
-            return Err(UsageError::new(
-                "output.front.every",
-                front.every,
-                format!(
-                    "an interval giving 3 to 1e6 samples before end_time = {} s",
-                    scene.end_time
-                ),
-                "e.g. every = end_time / 100",
-            ));
-        }
-        for (index, data) in front.data.iter().enumerate() {
-            let key = format!("output.front.data[{index}]");
-            for (field, scale) in [
-                ("time_scale", data.time_scale),
-                ("value_scale", data.value_scale),
-            ] {
-                if !(scale.is_finite() && scale != 0.0) {
-                    return Err(UsageError::new(
-                        format!("{key}.{field}"),
-                        scale,
-                        "a finite, non-zero factor",
-                        "e.g. the time or length unit of nondimensional data",
-                    ));
-                }
-            }
-            if let Some(limit) = data.up_to {
-                positive(&format!("{key}.up_to"), limit, "a position in m")?;
-            }
-            if let Some(bound) = &data.bound {
-                // The check is made once, at the end of the run.
-                check_bound(&format!("{key}.bound"), bound, &[])?;
-            }
-        }
+    }
+    if let Some(pressure) = &scene.output.wall_pressure {
+        check_wall_pressure(scene, dimension, pressure)?;
     }
     times("output.snapshots", &scene.output.snapshots, scene.end_time)?;
     if let Some(series) = &scene.output.series {
@@ -962,4 +925,189 @@ fn times(key: &str, values: &[f64], end_time: f64) -> Result<(), UsageError> {
             "list the times in seconds in increasing order, none after end_time",
         ))
     }
+}
+
+/// The checks of a front's (or a column's) output `key`.
+fn check_front(
+    scene: &SceneFile,
+    dimension: usize,
+    key: &str,
+    front: &FrontOutput,
+) -> Result<(), UsageError> {
+    let floor = key == "output.front";
+    if front.definition.is_floor_front() != floor {
+        return Err(UsageError::new(
+            format!("{key}.definition"),
+            format!("{:?}", front.definition),
+            if floor {
+                "floor-tongue or rightmost-particle"
+            } else {
+                "back-wall-column"
+            },
+            "a front is read along the floor, a column up the back wall",
+        ));
+    }
+    if dimension != 2 {
+        return Err(UsageError::new(
+            key,
+            format!("in a {dimension}D scene"),
+            "a front in 2D (along x, over the floor y = 0)",
+            format!("remove {key}, or set dimension = 2"),
+        ));
+    }
+    positive(
+        &format!("{key}.every"),
+        front.every,
+        "the interval between samples in s, e.g. end_time / 100",
+    )?;
+    if front.every * 3.0 > scene.end_time * (1.0 + 1e-12) || front.every * 1e6 < scene.end_time {
+        return Err(UsageError::new(
+            format!("{key}.every"),
+            front.every,
+            format!(
+                "an interval giving 3 to 1e6 samples before end_time = {} s",
+                scene.end_time
+            ),
+            "e.g. every = end_time / 100",
+        ));
+    }
+    for (index, data) in front.data.iter().enumerate() {
+        let key = format!("{key}.data[{index}]");
+        for (field, scale) in [
+            ("time_scale", data.time_scale),
+            ("value_scale", data.value_scale),
+        ] {
+            if !(scale.is_finite() && scale != 0.0) {
+                return Err(UsageError::new(
+                    format!("{key}.{field}"),
+                    scale,
+                    "a finite, non-zero factor",
+                    "e.g. the time or length unit of nondimensional data",
+                ));
+            }
+        }
+        if let Some(limit) = data.up_to {
+            positive(&format!("{key}.up_to"), limit, "a position in m")?;
+        }
+        if let Some(bound) = &data.bound {
+            // The check is made once, at the end of the run.
+            check_bound(&format!("{key}.bound"), bound, &[])?;
+        }
+        if let Some(clock) = data.clock
+            && !(clock.time.is_finite() && clock.value.is_finite())
+        {
+            return Err(UsageError::new(
+                format!("{key}.clock"),
+                format!("time = {}, value = {}", clock.time, clock.value),
+                "finite numbers in the data's units",
+                "give where the data's clock puts the front, e.g. { time = 1.19, value = 1.44 }",
+            ));
+        }
+        if let Some([lower, upper]) = data.speed_over
+            && !(lower.is_finite() && upper.is_finite() && lower < upper)
+        {
+            return Err(UsageError::new(
+                format!("{key}.speed_over"),
+                format!("[{lower}, {upper}]"),
+                "an increasing pair of positions in the data's units",
+                "e.g. speed_over = [5.0, 9.0]",
+            ));
+        }
+        if let Some(bound) = &data.speed_bound {
+            check_bound(&format!("{key}.speed_bound"), bound, &[])?;
+        }
+    }
+    Ok(())
+}
+
+/// The checks of a wall-pressure output.
+fn check_wall_pressure(
+    scene: &SceneFile,
+    dimension: usize,
+    pressure: &WallPressureOutput,
+) -> Result<(), UsageError> {
+    let key = "output.wall_pressure";
+    if dimension != 2 {
+        return Err(UsageError::new(
+            key,
+            format!("in a {dimension}D scene"),
+            "a wall pressure in 2D (the released column is a 2D field)",
+            "remove output.wall_pressure, or set dimension = 2",
+        ));
+    }
+    positive(
+        &format!("{key}.every"),
+        pressure.every,
+        "the interval between samples in s",
+    )?;
+    let [from, to] = pressure.window;
+    if !(from.is_finite() && to.is_finite() && 0.0 <= from && from < to && to <= scene.end_time) {
+        return Err(UsageError::new(
+            format!("{key}.window"),
+            format!("[{from}, {to}]"),
+            format!("0 ≤ from < to ≤ end_time = {} s", scene.end_time),
+            "give the times the average runs over",
+        ));
+    }
+    let samples = WallPressureObserver::sample_times(pressure).len();
+    if !(2..=100_000).contains(&samples) {
+        return Err(UsageError::new(
+            format!("{key}.every"),
+            pressure.every,
+            format!("an interval giving 2 to 100 000 samples inside the window [{from}, {to}] s"),
+            "e.g. every = (to − from) / 40",
+        ));
+    }
+    let PressureReference::ReleasedColumn { width, height } = pressure.reference;
+    positive(
+        &format!("{key}.reference.width"),
+        width,
+        "the column's width in m",
+    )?;
+    positive(
+        &format!("{key}.reference.height"),
+        height,
+        "the column's height in m",
+    )?;
+    if scene.physics.body_force.iter().all(|&g| g == 0.0) {
+        return Err(UsageError::new(
+            "physics.body_force",
+            "zero",
+            "gravity, for a released column's pressure",
+            "set physics.body_force, or remove output.wall_pressure",
+        ));
+    }
+    if pressure.probes.is_empty() {
+        return Err(UsageError::new(
+            format!("{key}.probes"),
+            "none",
+            "at least one line of points",
+            "add [[output.wall_pressure.probes]] with name, from, to and points",
+        ));
+    }
+    for (index, probe) in pressure.probes.iter().enumerate() {
+        let probe_key = format!("{key}.probes[{index}]");
+        for (field, end) in [("from", &probe.from), ("to", &probe.to)] {
+            if end.len() != 2 {
+                return Err(UsageError::new(
+                    format!("{probe_key}.{field}"),
+                    format!("{} coordinates", end.len()),
+                    "two coordinates (x, y)",
+                    "give the point as [x, y]",
+                ));
+            }
+        }
+        if probe.points < 2 {
+            return Err(UsageError::new(
+                format!("{probe_key}.points"),
+                probe.points,
+                "at least 2 (both ends)",
+                "e.g. points = 21",
+            ));
+        }
+    }
+    if let Some(bound) = &pressure.bound {
+        check_bound(&format!("{key}.bound"), bound, &[])?;
+    }
+    Ok(())
 }

@@ -17,14 +17,15 @@ use sph_core::terms::ParticleRate;
 use sph_core::time_step::{TimeStepControl, TimeStepLimit};
 use sph_core::{Particles, StepError, Vector};
 
+use super::front::FrontObserver;
 use super::length::LengthScale;
 use super::observation::{
-    DrainageObserver, FieldObserver, FrontObserver, ProfileObserver, bounds_at,
-    fluid_kinetic_energy,
+    DrainageObserver, FieldObserver, ProfileObserver, bounds_at, fluid_kinetic_energy,
 };
 use super::scene_build::BuiltScene;
 use super::series_diagnostics::SeriesDiagnostics;
 use super::time_series::{SeriesRecorder, limit_name};
+use super::wall_pressure::WallPressureObserver;
 use super::{RunControls, SceneRun};
 use crate::atomic_write::write_atomic;
 use crate::checkpoint::{
@@ -170,10 +171,32 @@ pub fn drive<const D: usize>(
             fluid_kinetic_energy(simulation.particles()),
         )
     });
-    let front = gated
-        .front
-        .as_ref()
-        .map(|spec| FrontObserver::new(spec, &run.front_tables, run.spacing, scene.end_time));
+    let front = gated.front.as_ref().map(|spec| {
+        FrontObserver::new(
+            spec,
+            "front",
+            &run.front_tables,
+            run.spacing,
+            scene.end_time,
+        )
+    });
+    let column = gated.column.as_ref().map(|spec| {
+        FrontObserver::new(
+            spec,
+            "column",
+            &run.column_tables,
+            run.spacing,
+            scene.end_time,
+        )
+    });
+    let wall_pressure = gated.wall_pressure.as_ref().map(|spec| {
+        WallPressureObserver::new(
+            spec,
+            scene,
+            LengthScale::new(run.spacing, simulation.support_radius()),
+            simulation.smoothing_length(),
+        )
+    });
     // What the scene does after every step, outside the solver, in this order.
     let mut after_step: Vec<Box<dyn StepHook<D>>> = Vec::new();
     if let Some(shifting) = scene.scheme.shifting {
@@ -227,7 +250,10 @@ pub fn drive<const D: usize>(
     if let Some(spec) = &scene.output.field {
         stops.extend(spec.times.iter().copied());
     }
-    if let Some(observer) = &front {
+    for observer in [&front, &column].into_iter().flatten() {
+        stops.extend(observer.times.iter().copied());
+    }
+    if let Some(observer) = &wall_pressure {
         stops.extend(observer.times.iter().copied());
     }
     stops.extend(snapshot_times.iter().copied());
@@ -547,13 +573,20 @@ pub fn drive<const D: usize>(
         {
             observer.record(simulation.particles());
         }
-        // A front is 2D (the scene's check): the particles are of the second dimension.
-        if let Some(observer) = &front
-            && observer.samples_at(stop)
-            && let Some(particles) =
-                (simulation.particles() as &dyn Any).downcast_ref::<Particles<2>>()
+        // A front, a column and a wall pressure are 2D (the scene's check): the particles are
+        // of the second dimension.
+        if let Some(particles) = (simulation.particles() as &dyn Any).downcast_ref::<Particles<2>>()
         {
-            observer.record(particles, stop, &mut profile_rows);
+            for observer in [&front, &column].into_iter().flatten() {
+                if observer.samples_at(stop) {
+                    observer.record(particles, stop, &mut profile_rows);
+                }
+            }
+            if let Some(observer) = &wall_pressure
+                && observer.samples_at(stop)
+            {
+                observer.record(particles, stop, &mut profile_rows);
+            }
         }
         if let Some(observer) = &field
             && observer.samples_at(stop)
@@ -595,8 +628,11 @@ pub fn drive<const D: usize>(
             &mut scalars,
         );
     }
-    if let Some(observer) = &front {
+    for observer in [&front, &column].into_iter().flatten() {
         observer.finish(time, &profile_rows, &mut checks, &mut scalars);
+    }
+    if let Some(observer) = &wall_pressure {
+        observer.finish(time, &mut profile_rows, &mut checks, &mut scalars);
     }
     if let Some(observer) = &field {
         observer.finish(&checks, &mut scalars);
@@ -698,8 +734,11 @@ fn profile_times(scene: &super::scene_file::SceneFile) -> Vec<f64> {
     if let Some(field) = &output.field {
         times.extend(field.times.iter().copied());
     }
-    if let Some(front) = &output.front {
+    for front in [&output.front, &output.column].into_iter().flatten() {
         times.extend(FrontObserver::sample_times(front, scene.end_time));
+    }
+    if let Some(pressure) = &output.wall_pressure {
+        times.extend(WallPressureObserver::sample_times(pressure));
     }
     times.sort_by(f64::total_cmp);
     times.dedup();

@@ -564,13 +564,73 @@ pub struct OutputSpec {
     /// A surge front's position over time against tabulated experiments (2D).
     #[serde(default)]
     pub front: Option<FrontOutput>,
+    /// The height of the fluid at the back wall over time against tabulated experiments (2D;
+    /// `definition = "back-wall-column"`).
+    #[serde(default)]
+    pub column: Option<FrontOutput>,
+    /// The pressure on walls, averaged over a time window, against an analytic field (2D).
+    #[serde(default)]
+    pub wall_pressure: Option<WallPressureOutput>,
+}
+
+/// The fluid's pressure at points along wall lines, sampled at every multiple of `every`
+/// inside `window` (rows `wall_pressure:<probe>` in profiles.csv) and averaged over the
+/// window: at each point the Shepard average Σ Wⱼ pⱼ / Σ Wⱼ of the fluid particles' pressures
+/// (the scene's kernel and equation of state), against the same average of the reference at
+/// the same particles (so the filter's one-sidedness at a wall cancels). A check
+/// `wall_pressure:<probe>` per line on p / (ρ0 g H), and the scalar
+/// `wall_pressure.<probe>.worst_over_rho_g_h` (signed).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallPressureOutput {
+    /// The interval between samples, s (each ends a step: the steps are shortened to it).
+    pub every: f64,
+    /// The samples averaged: from, to, s.
+    pub window: [f64; 2],
+    /// The analytic pressure.
+    pub reference: PressureReference,
+    /// The lines of points.
+    pub probes: Vec<ProbeLine>,
+    /// The largest error of the averaged p / (ρ0 g H) that passes, on every line.
+    pub bound: Option<BoundSpec>,
+}
+
+/// An analytic pressure field.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum PressureReference {
+    /// A rectangular column released at t = 0 (Penney & Thornhill 1952): at rest against a
+    /// wall at x = 0 on a floor at y = 0, its face x = `width` and top y = `height` free; the
+    /// density and gravity are the scene's. ρ0 g H scales the check.
+    ReleasedColumn {
+        /// a, m.
+        width: f64,
+        /// H, m.
+        height: f64,
+    },
+}
+
+/// Points evenly spaced on a segment, both ends included.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProbeLine {
+    /// The name of the check.
+    pub name: String,
+    /// One end.
+    pub from: Vec<Length>,
+    /// The other end.
+    pub to: Vec<Length>,
+    /// How many points (at least 2).
+    pub points: usize,
 }
 
 /// The front of the fluid moving along x over the floor (y = 0), sampled at every multiple of
 /// `every` (rows `front` in profiles.csv), compared at the end with each data set at its
 /// points (the simulated front interpolated linearly between samples): a check
-/// `front:<name>` and the scalars `front.<name>.worst_relative_error` (the largest
-/// |Z/Z_data − 1|, signed) and `front.<name>.points_compared`.
+/// `front:<name>` on Z / Z_data against 1 (its linf is the worst relative error at a point)
+/// and the scalars `front.<name>.worst_relative_error` (the largest |Z/Z_data − 1|, signed)
+/// and `front.<name>.points_compared`. The same for a column's height (`output.column`: rows,
+/// checks and scalars `column`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FrontOutput {
@@ -612,6 +672,28 @@ pub struct FrontData {
     pub source: String,
     /// The largest error that passes (a gate on the end-of-run check).
     pub bound: Option<BoundSpec>,
+    /// The data's own clock, for an experiment that normalised it: the simulated clock is
+    /// shifted so that the simulated front passes `value` at `time` (the data's units, before
+    /// the scales), the same rule for every run, never fitted. Omit to compare on the run's
+    /// clock. The shift is the scalar `<observable>.<name>.clock_shift`, s.
+    pub clock: Option<ClockSpec>,
+    /// A clock-free comparison: the least-squares slope d(value)/d(time) of the data points
+    /// whose value lies in this range (the data's units) against that of the run's samples in
+    /// it: the check `<observable>_speed:<name>` and the scalars `….speed`,
+    /// `….speed_reference` (the data's units).
+    pub speed_over: Option<[f64; 2]>,
+    /// The largest error of the speed that passes.
+    pub speed_bound: Option<BoundSpec>,
+}
+
+/// Where an experiment's normalised clock puts its front.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClockSpec {
+    /// The time, in the data's units.
+    pub time: f64,
+    /// The front's position then, in the data's units.
+    pub value: f64,
 }
 
 /// Rows of a CSV file by the value of one column.

@@ -1,6 +1,6 @@
 //! Analytic reference solutions, each a plain struct with its formula and source: channel
-//! start-up flows, Torricelli drainage, hydrostatics, Taylor–Green decay, the Sod shock tube
-//! and 1D heat conduction.
+//! start-up flows, Torricelli drainage, hydrostatics, a released column's pressure, Taylor–Green
+//! decay, the Sod shock tube and 1D heat conduction.
 
 mod couette_startup;
 mod discharge_fit;
@@ -10,6 +10,7 @@ mod gas_state;
 mod heat_conduction;
 mod hydrostatic;
 mod poiseuille_startup;
+mod released_column;
 mod sod_shock_tube;
 mod star_state;
 mod taylor_green;
@@ -22,6 +23,7 @@ pub use gas_state::GasState;
 pub use heat_conduction::{HeatConduction, PeriodicHotLayer};
 pub use hydrostatic::Hydrostatic;
 pub use poiseuille_startup::PoiseuilleStartup;
+pub use released_column::ReleasedColumn;
 pub use sod_shock_tube::SodShockTube;
 pub use star_state::StarState;
 pub use taylor_green::TaylorGreen;
