@@ -91,6 +91,35 @@ fn quick_report_writes_every_section_plot_and_table() {
             assert!(out.join(target).is_file(), "broken link {target}");
         }
     }
+    // The leaderboard: a row per scheme of each case, its order the convergence summary's.
+    assert!(
+        report.contains("## Leaderboard"),
+        "report.md lacks the leaderboard"
+    );
+    assert!(
+        out.join("leaderboard.md").is_file(),
+        "missing leaderboard.md"
+    );
+    let read = |file: &Path| -> Vec<csv::StringRecord> {
+        csv::Reader::from_path(file)
+            .unwrap_or_else(|error| panic!("{}: {error}", file.display()))
+            .records()
+            .map(|record| record.expect("a row"))
+            .collect()
+    };
+    let board = read(&out.join("leaderboard.csv"));
+    let summary = read(&out.join("couette/convergence-summary.csv"));
+    assert!(!summary.is_empty());
+    for row in &summary {
+        let scheme = &row[0];
+        let entry = board
+            .iter()
+            .find(|entry| &entry[0] == "couette-2d" && &entry[1] == scheme)
+            .unwrap_or_else(|| panic!("no leaderboard row for couette-2d {scheme}"));
+        assert_eq!(&entry[3], "20", "{scheme}: the finest N");
+        assert_eq!(&entry[6], &row[3], "{scheme}: the observed order");
+        assert_eq!(&entry[10], "none", "{scheme}: failed runs");
+    }
 }
 
 #[test]

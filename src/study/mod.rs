@@ -5,6 +5,7 @@
 pub mod case_section;
 pub mod convergence_tables;
 pub mod lammps_cross_check;
+pub mod leaderboard;
 pub mod plots;
 pub mod stability;
 pub mod study_plan;

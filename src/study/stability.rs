@@ -110,11 +110,55 @@ pub fn stability_tables(case: &str, runs: &[RunResult]) -> Option<(Table, Table)
         ),
         &columns,
     );
+    for limit in limits(runs) {
+        let held_up_to = match (&limit.held_up_to, limit.first_not.is_some()) {
+            (Some(value), _) => Cell::Text(value.clone()),
+            (None, true) => Cell::Text("none".to_string()),
+            (None, false) => Cell::Missing,
+        };
+        let first_not = match limit.first_not {
+            Some(value) => Cell::Text(value),
+            None => Cell::Text("— (every value held)".to_string()),
+        };
+        let mut row = vec![Cell::Text(limit.scheme)];
+        row.extend(limit.others.into_iter().map(Cell::Text));
+        row.extend([Cell::from(limit.resolution), held_up_to, first_not]);
+        largest.push_row(row);
+    }
+    Some((every, largest))
+}
+
+/// Where one scheme at one resolution and one set of the other keys' values stopped holding
+/// along the last varied key.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Limit {
+    /// The case the runs are of.
+    pub case: String,
+    /// The base scheme name.
+    pub scheme: String,
+    /// The other keys' values (quotes removed), in order.
+    pub others: Vec<String>,
+    /// N.
+    pub resolution: usize,
+    /// The last key's value before the first run that did not hold (`None`: the first did not).
+    pub held_up_to: Option<String>,
+    /// The first value that did not hold (`None`: every one held).
+    pub first_not: Option<String>,
+}
+
+/// The [`Limit`]s of a varied study's `runs` (in plan order: the last key's values in the
+/// order given); none when no run was varied.
+pub fn limits(runs: &[RunResult]) -> Vec<Limit> {
+    let keys = keys(runs);
+    let Some((_, others)) = keys.split_last() else {
+        return Vec::new();
+    };
+    let unquoted = |value: &String| value.trim_matches('"').to_string();
     let group_of = |run: &RunResult| {
         let others: Vec<String> = run.summary.variant
             [..others.len().min(run.summary.variant.len())]
             .iter()
-            .map(|(_, value)| value.clone())
+            .map(|(_, value)| unquoted(value))
             .collect();
         (base_name(run), others, run.summary.resolution)
     };
@@ -125,37 +169,32 @@ pub fn stability_tables(case: &str, runs: &[RunResult]) -> Option<(Table, Table)
             groups.push(group);
         }
     }
-    for group in groups {
-        let members: Vec<&RunResult> = runs.iter().filter(|run| group_of(run) == group).collect();
-        let value = |run: &RunResult| {
-            run.summary
-                .variant
-                .last()
-                .map_or(String::new(), |(_, value)| {
-                    value.trim_matches('"').to_string()
-                })
-        };
-        let first_failure = members.iter().position(|run| !held(run));
-        let held_up_to = match first_failure {
-            Some(0) => Cell::Text("none".to_string()),
-            Some(k) => Cell::Text(value(members[k - 1])),
-            None => members
-                .last()
-                .map_or(Cell::Missing, |run| Cell::Text(value(run))),
-        };
-        let first_not = match first_failure {
-            Some(k) => Cell::Text(value(members[k])),
-            None => Cell::Text("— (every value held)".to_string()),
-        };
-        let (scheme, other_values, resolution) = group;
-        let mut row = vec![Cell::Text(scheme)];
-        row.extend(
-            other_values
-                .into_iter()
-                .map(|value| Cell::Text(value.trim_matches('"').to_string())),
-        );
-        row.extend([Cell::from(resolution), held_up_to, first_not]);
-        largest.push_row(row);
-    }
-    Some((every, largest))
+    groups
+        .into_iter()
+        .map(|group| {
+            let members: Vec<&RunResult> =
+                runs.iter().filter(|run| group_of(run) == group).collect();
+            let value = |run: &RunResult| {
+                run.summary
+                    .variant
+                    .last()
+                    .map_or(String::new(), |(_, value)| unquoted(value))
+            };
+            let first_failure = members.iter().position(|run| !held(run));
+            let held_up_to = match first_failure {
+                Some(0) => None,
+                Some(k) => Some(value(members[k - 1])),
+                None => members.last().map(|run| value(run)),
+            };
+            let (scheme, others, resolution) = group;
+            Limit {
+                case: members[0].summary.case.clone(),
+                scheme,
+                others,
+                resolution,
+                held_up_to,
+                first_not: first_failure.map(|k| value(members[k])),
+            }
+        })
+        .collect()
 }
