@@ -129,3 +129,62 @@ fn couette_error_table_snapshot() {
     let table = common::error_table("Couette: relative L2 velocity error", &runs);
     insta::assert_snapshot!(table.to_markdown());
 }
+
+#[test]
+fn a_three_dimensional_slab_on_fcc_sites_matches_the_series_as_the_cubic_one_does() {
+    // The paper's Couette flow starts on fcc sites. The slab's scene on them keeps the cubic
+    // slab's 1 % at N = 20 from t = 0.045 s on, and its transient error falls with N.
+    let folder = tempfile::tempdir().expect("temp dir");
+    let errors = |resolution: usize| -> Vec<(f64, f64)> {
+        let out = folder.path().join(format!("fcc-{resolution}"));
+        let output = common::run_scene(
+            "scenes/couette-3d.toml",
+            &out,
+            &[
+                "--resolution",
+                &resolution.to_string(),
+                "--set",
+                "lattice=\"fcc\"",
+            ],
+        );
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let summary = common::read_summary(&out);
+        let adjustments = summary["adjustments"].to_string();
+        assert!(adjustments.contains("fcc lattice"), "{adjustments}");
+        summary["checks"]
+            .as_array()
+            .expect("checks")
+            .iter()
+            .map(|check| {
+                (
+                    check["time"].as_f64().expect("time"),
+                    check["relative_l2"].as_f64().expect("error"),
+                )
+            })
+            .collect()
+    };
+    let fine = errors(20);
+    for &(time, error) in fine.iter().filter(|(time, _)| *time >= 0.045) {
+        assert!(
+            error <= 0.01,
+            "fcc N=20 t={time}: relative L2 {error:.3e} > 1 %"
+        );
+    }
+    let at_transient = |rows: &[(f64, f64)]| {
+        rows.iter()
+            .find(|(time, _)| (time - TRANSIENT).abs() < 1e-12)
+            .expect("the transient sample")
+            .1
+    };
+    let coarse = errors(10);
+    assert!(
+        at_transient(&fine) < at_transient(&coarse),
+        "fcc does not converge at t={TRANSIENT}: {:.3e} → {:.3e}",
+        at_transient(&coarse),
+        at_transient(&fine)
+    );
+}

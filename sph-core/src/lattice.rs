@@ -1,4 +1,5 @@
-//! Initial particle arrangements: square/cubic and hexagonal lattices filling a box.
+//! Initial particle arrangements: square/cubic, hexagonal (2D) and face-centred cubic (3D)
+//! lattices filling a box.
 
 use crate::dimension::Vector;
 
@@ -143,6 +144,73 @@ pub fn hexagonal_lattice(
     }
 }
 
+/// A face-centred cubic lattice fitted to a box: its points and the volume each stands for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FccLattice {
+    /// The points.
+    pub points: Vec<Vector<3>>,
+    /// Volume per point, m³ (the box's volume over the points).
+    pub volume_per_point: f64,
+}
+
+/// Points of a face-centred cubic lattice of volume per particle ≈ `spacing³` (cube side
+/// 4^{1/3} Δx, four points per cube; nearest neighbours 2^{-1/6} Δx·√2 ≈ 1.12 Δx apart) fitted
+/// to the box `[lower, upper)`: the sites of a cubic lattice of pitch p = 2^{-1/3} Δx whose
+/// indices sum to an even number, the pitch along each axis stretched to a whole number of
+/// planes (even along the `periodic` axes, so the pattern continues across them), every face
+/// half a pitch from its outermost plane, as on the square lattice. The LAMMPS paper's
+/// Couette flow starts on fcc sites.
+pub fn fcc_lattice(
+    lower: Vector<3>,
+    upper: Vector<3>,
+    spacing: f64,
+    periodic: [bool; 3],
+) -> FccLattice {
+    let nominal = spacing / 2f64.powf(1.0 / 3.0);
+    let mut counts = [0usize; 3];
+    let mut pitches = [0.0; 3];
+    let mut volume = 1.0;
+    for axis in 0..3 {
+        let extent = upper[axis] - lower[axis];
+        if !(extent >= 0.5 * nominal) {
+            return FccLattice {
+                points: Vec::new(),
+                volume_per_point: spacing.powi(3),
+            };
+        }
+        let mut count = (extent / nominal).round().max(1.0) as usize;
+        if periodic[axis] && count % 2 == 1 {
+            count = if count as f64 * nominal < extent {
+                count + 1
+            } else {
+                (count - 1).max(2)
+            };
+        }
+        counts[axis] = count;
+        pitches[axis] = extent / count as f64;
+        volume *= extent;
+    }
+    let mut points = Vec::with_capacity(counts.iter().product::<usize>() / 2 + 1);
+    for k in 0..counts[2] {
+        for j in 0..counts[1] {
+            for i in 0..counts[0] {
+                if (i + j + k) % 2 == 0 {
+                    points.push(Vector::<3>::new(
+                        lower[0] + (i as f64 + 0.5) * pitches[0],
+                        lower[1] + (j as f64 + 0.5) * pitches[1],
+                        lower[2] + (k as f64 + 0.5) * pitches[2],
+                    ));
+                }
+            }
+        }
+    }
+    let volume_per_point = volume / points.len().max(1) as f64;
+    FccLattice {
+        points,
+        volume_per_point,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -221,5 +289,49 @@ mod tests {
         );
         let rows = lattice.points.len() as f64 / (1.0 / (spacing * 1.0746)).round();
         assert_eq!(rows % 2.0, 0.0, "{rows} rows");
+    }
+
+    #[test]
+    fn an_fcc_lattice_has_twelve_nearest_neighbours_at_the_fcc_distance_and_fills_its_box() {
+        // A spacing whose planes nearly fit the box (12 planes of 0.0833 against a nominal
+        // 0.0833): about one point per Δx³, the volume shared exactly.
+        let spacing = 0.105;
+        let (lower, upper) = (Vector::<3>::zeros(), Vector::<3>::new(1.0, 1.0, 1.0));
+        let lattice = fcc_lattice(lower, upper, spacing, [true, true, true]);
+        let count = lattice.points.len() as f64;
+        assert!(
+            (count * spacing.powi(3) - 1.0).abs() < 0.01,
+            "{count} points"
+        );
+        assert!((lattice.volume_per_point * count - 1.0).abs() < 1e-12);
+        // The planes along x: an even count (periodic), evenly pitched, the faces half a pitch
+        // from the outermost.
+        let mut planes: Vec<f64> = lattice.points.iter().map(|p| p[0]).collect();
+        planes.sort_by(f64::total_cmp);
+        planes.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+        assert_eq!(planes.len() % 2, 0, "{} planes", planes.len());
+        let pitch = 1.0 / planes.len() as f64;
+        assert!((planes[0] - 0.5 * pitch).abs() < 1e-12, "{}", planes[0]);
+        let nominal = spacing / 2f64.powf(1.0 / 3.0);
+        assert!((pitch / nominal - 1.0).abs() < 0.1, "pitch {pitch}");
+        // Periodic in every axis: each point has 12 neighbours at the nearest distance.
+        let nearest = pitch * 2f64.sqrt();
+        let image = |d: f64| d - d.round();
+        for point in lattice.points.iter().step_by(97) {
+            let close = lattice
+                .points
+                .iter()
+                .filter(|other| {
+                    let r = Vector::<3>::new(
+                        image(other[0] - point[0]),
+                        image(other[1] - point[1]),
+                        image(other[2] - point[2]),
+                    )
+                    .norm();
+                    r > 0.0 && r < 1.01 * nearest
+                })
+                .count();
+            assert_eq!(close, 12, "at {point:?}");
+        }
     }
 }

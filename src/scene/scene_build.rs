@@ -10,7 +10,7 @@ use sph_cases::{
     ThermalTermChoice, ThermalTerms,
 };
 use sph_core::equation_of_state::{EquationOfState, IdealGas, Linear, Tait};
-use sph_core::lattice::{cubic_lattice, fitted_lattice, hexagonal_lattice, perturb};
+use sph_core::lattice::{cubic_lattice, fcc_lattice, fitted_lattice, hexagonal_lattice, perturb};
 use sph_core::model::{DensityMethod, ModelSettings};
 use sph_core::neighbor_grid::Domain;
 use sph_core::simulation::Stepper;
@@ -283,14 +283,34 @@ pub fn build_scene<const D: usize>(
                     .collect();
                 (points, lattice.area_per_point)
             }
+            LatticeKind::Fcc => {
+                // 3D only (the scene's check).
+                let corner = |v: Vector<D>| {
+                    Vector::<3>::from_fn(|axis, _| v.get(axis).copied().unwrap_or(0.0))
+                };
+                let axes: [bool; 3] =
+                    std::array::from_fn(|axis| periodic.get(axis).copied().unwrap_or(false));
+                let lattice = fcc_lattice(corner(block_lower), corner(block_upper), spacing, axes);
+                let points = lattice
+                    .points
+                    .into_iter()
+                    .map(|point| Vector::<D>::from_fn(|axis, _| point[axis]))
+                    .collect();
+                (points, lattice.volume_per_point)
+            }
         }
     };
 
     // What the hexagonal fit did to a block, said in the adjustments.
     let fit_note = |label: &str, sites: usize, volume: f64| {
-        (scene.lattice == LatticeKind::Hexagonal && sites > 0).then(|| {
+        let kind = match scene.lattice {
+            LatticeKind::Square => None,
+            LatticeKind::Hexagonal => Some("hexagonal lattice fitted to the block"),
+            LatticeKind::Fcc => Some("fcc lattice fitted to the block"),
+        };
+        kind.filter(|_| sites > 0).map(|kind| {
             format!(
-                "{label}: hexagonal lattice fitted to the block, {sites} sites of {:.4} Δx² each",
+                "{label}: {kind}, {sites} sites of {:.4} Δx^{D} each",
                 volume / spacing.powi(D as i32)
             )
         })

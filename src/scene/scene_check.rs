@@ -107,6 +107,14 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
             "use lattice = \"square\"",
         ));
     }
+    if scene.lattice == LatticeKind::Fcc && dimension != 3 {
+        return Err(UsageError::new(
+            "lattice",
+            "\"fcc\"",
+            "\"square\" or \"hexagonal\" in 2D (fcc is 3D only)",
+            "use lattice = \"hexagonal\" for the 2D close packing",
+        ));
+    }
     if scene.fluid.is_empty() {
         return Err(UsageError::new(
             "fluid",
@@ -154,7 +162,7 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
             if scene.lattice != LatticeKind::Square {
                 return Err(UsageError::new(
                     format!("{key}.spacing"),
-                    "set on a hexagonal lattice",
+                    format!("set on the {:?} lattice", scene.lattice),
                     "a block's own spacing on the square lattice",
                     "remove the block's spacing, or set lattice = \"square\"",
                 ));

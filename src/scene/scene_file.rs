@@ -75,6 +75,9 @@ pub enum LatticeKind {
     Square,
     /// Hexagonal rows (2D only), same area per particle.
     Hexagonal,
+    /// Face-centred cubic (3D only), same volume per particle (the LAMMPS paper's Couette
+    /// start).
+    Fcc,
 }
 
 /// An axis-aligned box.
