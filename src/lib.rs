@@ -13,6 +13,7 @@ mod checkpoint;
 mod command;
 mod interrupt;
 mod machine_info;
+mod named_scalars;
 mod overrides;
 mod profiles_csv;
 mod progress;

@@ -6,6 +6,8 @@ use sph_cases::Scheme;
 use sph_core::StepError;
 use sph_core::time_step::TimeStepLimit;
 
+use crate::named_scalars::NamedScalars;
+
 /// The format tag written into every summary.json.
 pub const SUMMARY_FORMAT: &str = "sph-run-summary/1";
 
@@ -169,9 +171,8 @@ pub struct RunSummary {
     pub outcome: RunOutcome,
     /// Each check's errors.
     pub checks: Vec<CheckSummary>,
-    /// Named scalar results (e.g. `discharge_coefficient`).
-    #[serde(deserialize_with = "scalars_null_as_nan")]
-    pub scalars: Vec<(String, f64)>,
+    /// Named scalar results (e.g. `discharge_coefficient`), an object name → value.
+    pub scalars: NamedScalars,
     /// A command that reproduces the run.
     pub command: String,
     /// Version of the tool that wrote it.
@@ -193,10 +194,7 @@ pub struct RunSummary {
 impl RunSummary {
     /// The named scalar result.
     pub fn scalar(&self, name: &str) -> Option<f64> {
-        self.scalars
-            .iter()
-            .find(|(key, _)| key == name)
-            .map(|(_, value)| *value)
+        self.scalars.get(name)
     }
 
     /// Total particles at the start.
@@ -252,15 +250,4 @@ fn not_recorded() -> f64 {
 
 fn null_as_nan<'de, D: Deserializer<'de>>(deserializer: D) -> Result<f64, D::Error> {
     Ok(Option::<f64>::deserialize(deserializer)?.unwrap_or(f64::NAN))
-}
-
-/// [`null_as_nan`] for each value of the named scalars.
-fn scalars_null_as_nan<'de, D: Deserializer<'de>>(
-    deserializer: D,
-) -> Result<Vec<(String, f64)>, D::Error> {
-    let scalars = Vec::<(String, Option<f64>)>::deserialize(deserializer)?;
-    Ok(scalars
-        .into_iter()
-        .map(|(name, value)| (name, value.unwrap_or(f64::NAN)))
-        .collect())
 }

@@ -23,12 +23,7 @@ fn scene_run() -> &'static Path {
 }
 
 fn scalar(name: &str) -> f64 {
-    common::read_summary(scene_run())["scalars"]
-        .as_array()
-        .expect("scalars")
-        .iter()
-        .find(|pair| pair[0] == name)
-        .and_then(|pair| pair[1].as_f64())
+    common::scalar(&common::read_summary(scene_run()), name)
         .unwrap_or_else(|| panic!("no scalar {name}"))
 }
 

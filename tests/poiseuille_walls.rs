@@ -131,13 +131,7 @@ fn the_slip_does_not_change_with_a_twenty_times_stronger_driving_force() {
             String::from_utf8_lossy(&output.stderr)
         );
         let summary = common::read_summary(&out);
-        let strong = summary["scalars"]
-            .as_array()
-            .expect("scalars")
-            .iter()
-            .find(|pair| pair[0] == "slip_length_lower_over_spacing")
-            .and_then(|pair| pair[1].as_f64())
-            .expect("slip");
+        let strong = common::scalar(&summary, "slip_length_lower_over_spacing").expect("slip");
         let weak = measure(&base, "slip_length_lower_over_spacing");
         eprintln!("{scheme} N = 20: slip {weak:.4} Δx at 2e-4 m/s², {strong:.4} at 4e-3");
         assert!(

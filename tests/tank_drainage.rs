@@ -38,12 +38,7 @@ fn run(resolution: usize) -> &'static serde_json::Value {
 
 /// The summary's scalar `name` at `resolution`.
 fn scalar(resolution: usize, name: &str) -> f64 {
-    run(resolution)["scalars"]
-        .as_array()
-        .expect("scalars")
-        .iter()
-        .find(|pair| pair[0] == name)
-        .and_then(|pair| pair[1].as_f64())
+    common::scalar(run(resolution), name)
         .unwrap_or_else(|| panic!("N={resolution}: no scalar {name}"))
 }
 
@@ -95,4 +90,18 @@ fn tank_drains_to_the_hole_with_no_water_left_on_the_walls() {
             "N={n}: pool {pool_height:.2e} m above the hole top"
         );
     }
+}
+
+#[test]
+fn the_summary_writes_its_scalars_as_an_object_with_particle_counts_as_integers() {
+    let scalars = &run(RESOLUTIONS[0])["scalars"];
+    for count in [
+        "removed_particles",
+        "stuck_particles",
+        "penetrated_particles",
+        "remaining_in_tank",
+    ] {
+        assert!(scalars[count].is_u64(), "{count}: {}", scalars[count]);
+    }
+    assert!(scalars["discharge_coefficient"].is_f64());
 }

@@ -44,13 +44,7 @@ fn checks(name: &str) -> Vec<(f64, f64)> {
 
 /// The summary's smallest particle separation, in Δx.
 fn minimum_separation(summary: &serde_json::Value) -> f64 {
-    summary["scalars"]
-        .as_array()
-        .expect("scalars")
-        .iter()
-        .find(|pair| pair[0] == "minimum_separation_over_spacing")
-        .and_then(|pair| pair[1].as_f64())
-        .expect("minimum separation")
+    common::scalar(summary, "minimum_separation_over_spacing").expect("minimum separation")
 }
 
 /// The exact decay rate of the kinetic energy, 4 ν k², k = 2π/L (L = 1 m).

@@ -282,7 +282,7 @@ pub fn print_result(result: &RunResult, spec: &RunSpec) {
             check.relative_linf
         );
     }
-    for (name, value) in &summary.scalars {
+    for (name, value) in summary.scalars.iter() {
         outln!("  {name} = {value:.6}");
     }
     outln!("wrote {}", spec.out.display());

@@ -22,6 +22,7 @@ use super::scene_file::{
     BoundSpec, DrainageOutput, ErrorNorm, FieldOutput, FrontOutput, OutputSpec, ProfileOutput,
     ProfileQuantity, ReferenceSpec, SceneFile,
 };
+use crate::named_scalars::NamedScalars;
 use crate::run_summary::{CheckSummary, GateResult};
 
 const AXIS_NAMES: [&str; 3] = ["x", "y", "z"];
@@ -227,13 +228,13 @@ impl FieldObserver {
 
     /// The scalars of the run's checks: a shock tube's L1 errors at its last sample,
     /// `<check>_l1`.
-    pub fn finish(&self, checks: &[CheckSummary], scalars: &mut Vec<(String, f64)>) {
+    pub fn finish(&self, checks: &[CheckSummary], scalars: &mut NamedScalars) {
         if !matches!(self.flow, AnalyticField::ShockTube(_)) {
             return;
         }
         for name in AnalyticField::check_names(&self.spec.reference) {
             if let Some(check) = checks.iter().rev().find(|check| check.name == *name) {
-                scalars.push((format!("{name}_l1"), check.l1));
+                scalars.push(format!("{name}_l1"), check.l1);
             }
         }
     }
@@ -674,13 +675,13 @@ impl ProfileObserver {
     }
 
     /// The wall analysis's values at the last sample as the run's scalars.
-    pub fn finish(&self, rows: &[ProfileRow], scalars: &mut Vec<(String, f64)>) {
+    pub fn finish(&self, rows: &[ProfileRow], scalars: &mut NamedScalars) {
         if self.walls.is_none() {
             return;
         }
         for name in WALL_MEASURES {
             if let Some(row) = rows.iter().rev().find(|row| row.observable == name) {
-                scalars.push((name.to_string(), row.value));
+                scalars.push(name, row.value);
             }
         }
     }
@@ -760,14 +761,11 @@ impl DrainageObserver {
         particles: &Particles<D>,
         removed: usize,
         rows: &mut Vec<ProfileRow>,
-        scalars: &mut Vec<(String, f64)>,
+        scalars: &mut NamedScalars,
     ) {
         let recorded_times = &self.times[..self.heads.len()];
-        scalars.push((
-            "particle_count_conserved".to_string(),
-            if self.conserved { 1.0 } else { 0.0 },
-        ));
-        scalars.push(("removed_particles".to_string(), removed as f64));
+        scalars.push("particle_count_conserved", usize::from(self.conserved));
+        scalars.push("removed_particles", removed);
         let initial_head = self.spec.water_height - 0.5 * self.spec.hole_height;
         let fit = self.torricelli(1.0).fit_discharge_coefficient(
             recorded_times,
@@ -775,15 +773,15 @@ impl DrainageObserver {
             2.0 * self.spec.hole_height,
         );
         if let Ok(fit) = fit {
-            scalars.push(("discharge_coefficient".into(), fit.discharge_coefficient));
-            scalars.push((
-                "fit_rms_residual_over_initial_head".into(),
+            scalars.push("discharge_coefficient", fit.discharge_coefficient);
+            scalars.push(
+                "fit_rms_residual_over_initial_head",
                 fit.rms_residual / initial_head,
-            ));
-            scalars.push((
-                "fit_max_residual_over_initial_head".into(),
+            );
+            scalars.push(
+                "fit_max_residual_over_initial_head",
                 fit.max_residual / initial_head,
-            ));
+            );
             let torricelli = self.torricelli(fit.discharge_coefficient);
             let dopri5 = torricelli.dopri5(recorded_times).unwrap_or_default();
             let rk4 = torricelli
@@ -826,7 +824,7 @@ impl DrainageObserver {
                     && particles.position[k][1] > pool_surface + 2.0 * spacing
             })
             .count();
-        scalars.push(("stuck_particles".into(), stuck as f64));
+        scalars.push("stuck_particles", stuck);
         // Fluid sunk into the floor or the left wall by more than half a spacing.
         let penetrated = (0..particles.len())
             .filter(|&k| {
@@ -836,8 +834,8 @@ impl DrainageObserver {
                     && (position[1] < -0.5 * spacing || position[0] < -0.5 * spacing)
             })
             .count();
-        scalars.push(("penetrated_particles".into(), penetrated as f64));
-        scalars.push(("remaining_in_tank".into(), self.in_tank(particles) as f64));
+        scalars.push("penetrated_particles", penetrated);
+        scalars.push("remaining_in_tank", self.in_tank(particles));
     }
 }
 
@@ -891,7 +889,7 @@ impl FrontObserver {
         time: f64,
         rows: &[ProfileRow],
         checks: &mut Vec<CheckSummary>,
-        scalars: &mut Vec<(String, f64)>,
+        scalars: &mut NamedScalars,
     ) {
         let (mut times, mut fronts) = (Vec::new(), Vec::new());
         for row in rows.iter().filter(|row| row.observable == "front") {
@@ -915,8 +913,8 @@ impl FrontObserver {
                     }
                 });
             let prefix = format!("front.{}", data.name);
-            scalars.push((format!("{prefix}.worst_relative_error"), worst));
-            scalars.push((format!("{prefix}.points_compared"), pairs.len() as f64));
+            scalars.push(format!("{prefix}.worst_relative_error"), worst);
+            scalars.push(format!("{prefix}.points_compared"), pairs.len());
             let (values, references): (Vec<f64>, Vec<f64>) = pairs.into_iter().unzip();
             if let Ok(norms) = ErrorNorms::compute(&values, &references) {
                 let name = format!("front:{}", data.name);

@@ -30,6 +30,7 @@ use crate::atomic_write::write_atomic;
 use crate::checkpoint::{
     CHECKPOINT_FILE, CHECKPOINT_FORMAT, Checkpoint, RateState, StoredParticles,
 };
+use crate::named_scalars::NamedScalars;
 use crate::profiles_csv::{profiles_from_csv, profiles_to_csv};
 use crate::run_folder::RunResult;
 use crate::run_summary::{
@@ -583,7 +584,7 @@ pub fn drive<const D: usize>(
     }
     let wall_seconds = wall_before + started.elapsed().as_secs_f64();
     let removed = removed_before + simulation.removed().count;
-    let mut scalars = Vec::new();
+    let mut scalars = NamedScalars::default();
     if let Some(observer) = &profile {
         observer.finish(&profile_rows, &mut scalars);
     }
@@ -605,10 +606,7 @@ pub fn drive<const D: usize>(
         // Clumping, the failure a vortex shows first (a lattice has Δx).
         let separation =
             minimum_separation(simulation.particles(), domain, simulation.support_radius())?;
-        scalars.push((
-            "minimum_separation_over_spacing".to_string(),
-            separation / run.spacing,
-        ));
+        scalars.push("minimum_separation_over_spacing", separation / run.spacing);
     }
     let _ = last_limit;
     // A requested check that could not be made is said, never dropped in silence.

@@ -78,6 +78,15 @@ pub fn read_summary(out: &Path) -> serde_json::Value {
     serde_json::from_str(&text).expect("JSON")
 }
 
+/// The summary's scalar `name` (`scalars` is an object name → value), `None` when absent.
+pub fn scalar(summary: &serde_json::Value, name: &str) -> Option<f64> {
+    summary["scalars"]
+        .as_object()
+        .expect("scalars is an object")
+        .get(name)
+        .and_then(serde_json::Value::as_f64)
+}
+
 /// The output times of the LAMMPS fixture: every 240 steps of 9.375e-5 s up to 1.125 s.
 pub fn lammps_block_times() -> Vec<f64> {
     (1..=50).map(|k| k as f64 * 240.0 * 9.375e-5).collect()
