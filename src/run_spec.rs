@@ -41,7 +41,31 @@ impl RunSpec {
     /// The `sph run …` command that performs this run, with every argument quoted for a POSIX
     /// shell, so one line runs unchanged under Slurm or GNU parallel.
     pub fn command_line(&self) -> String {
-        let mut words = vec!["sph".to_string(), "run".to_string(), self.target.clone()];
+        self.command_words("sph".to_string(), self.target.clone(), &self.out)
+    }
+
+    /// [`command_line`](Self::command_line) runnable from any folder (a `sph study --plan`
+    /// line): `program` (the binary's absolute path) for `sph`, a scene file and the output
+    /// folder as absolute paths (a shipped scene's name stays a name: it is in the binary).
+    pub fn command_line_from_anywhere(&self, program: &Path) -> String {
+        let absolute = |path: &Path| std::path::absolute(path).unwrap_or_else(|_| path.into());
+        let shipped = crate::shipped_scenes::scene(&self.target).is_some()
+            && !Path::new(&self.target).is_file();
+        let target = if shipped {
+            self.target.clone()
+        } else {
+            absolute(Path::new(&self.target)).display().to_string()
+        };
+        self.command_words(
+            absolute(program).display().to_string(),
+            target,
+            &absolute(&self.out),
+        )
+    }
+
+    /// The words of the `sph run` command with `program`, `target` and `out` as given.
+    fn command_words(&self, program: String, target: String, out: &Path) -> String {
+        let mut words = vec![program, "run".to_string(), target];
         if let Some(resolution) = self.resolution {
             words.push("--resolution".into());
             words.push(resolution.to_string());
@@ -59,7 +83,7 @@ impl RunSpec {
             words.push(format!("{key}={value}"));
         }
         words.push("--out".into());
-        words.push(self.out.display().to_string());
+        words.push(out.display().to_string());
         words
             .iter()
             .map(|word| shell_quote(word))

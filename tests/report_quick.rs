@@ -22,13 +22,16 @@ fn path(path: &Path) -> &str {
     path.to_str().expect("utf-8 path")
 }
 
-/// Runs each line of a `--plan` in a shell, with this build's binary for `sph`.
+/// Runs each line of a `--plan` in a shell, as written, from a folder that is neither the
+/// repository nor the study's: each line names the binary and its paths absolutely.
 fn run_plan(commands: &[&str]) {
+    let elsewhere = tempfile::tempdir().expect("temp dir");
     for line in commands {
+        assert!(line.starts_with(env!("CARGO_BIN_EXE_sph")), "{line}");
         let status = Command::new("sh")
             .arg("-c")
-            .arg(line.replacen("sph", env!("CARGO_BIN_EXE_sph"), 1) + " --quiet")
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .arg(line.to_string() + " --quiet")
+            .current_dir(elsewhere.path())
             .status()
             .expect("sh");
         assert!(status.success(), "{line}");
@@ -226,9 +229,10 @@ fn a_report_removes_the_case_folders_of_the_earlier_report_it_replaces_and_nothi
 fn a_planned_varied_study_carries_its_variant_and_collects_with_its_stability_section() {
     let folder = tempfile::tempdir().expect("temp dir");
     let planned = folder.path().join("planned");
+    // The scene by its path relative to the repository: each line names it absolutely.
     let (code, plan, stderr) = sph(&[
         "study",
-        "couette",
+        "scenes/couette.toml",
         "--resolutions",
         "10",
         "--set",

@@ -454,12 +454,9 @@ pub fn write_report(
          files beside each section hold full precision.\n\n",
     );
     text.push_str("## Contents\n\n");
-    for group in groups {
-        text.push_str(&format!(
-            "- [{}](#{})\n",
-            group.case,
-            group.case.to_lowercase()
-        ));
+    let titles = section_titles(groups);
+    for title in &titles {
+        text.push_str(&format!("- [{title}](#{})\n", heading_anchor(title)));
     }
     // The LAMMPS cross-check only beside a run of the LAMMPS scheme on a 2D channel.
     let cross_check =
@@ -468,9 +465,9 @@ pub fn write_report(
         text.push_str("- [LAMMPS cross-check](#lammps-cross-check)\n");
     }
     text.push('\n');
-    for group in groups {
+    for (group, title) in groups.iter().zip(&titles) {
         let section = write_case_section(
-            &group.case,
+            title,
             &group.runs,
             &out.join(&group.folder),
             &format!("{}/", group.folder),
@@ -498,4 +495,83 @@ pub fn write_report(
     let path = out.join("report.md");
     write_atomic(&path, text)?;
     Ok(path)
+}
+
+/// Each group's section title: its case, or its report folder when another group reports the
+/// same case (two studies of one scene), so that no two sections and no two contents lines
+/// share a name.
+fn section_titles(groups: &[CaseGroup]) -> Vec<String> {
+    let shared = |case: &str| groups.iter().filter(|group| group.case == case).count() > 1;
+    let mut titles: Vec<String> = Vec::with_capacity(groups.len());
+    for group in groups {
+        let base = if shared(&group.case) && group.folder != group.case {
+            group.folder.clone()
+        } else {
+            group.case.clone()
+        };
+        let mut title = base.clone();
+        let mut copy = 1;
+        while titles.contains(&title) {
+            copy += 1;
+            title = format!("{base} ({copy})");
+        }
+        titles.push(title);
+    }
+    titles
+}
+
+/// The anchor a markdown renderer (GitHub's) gives the heading `title`: lower case, spaces as
+/// hyphens, punctuation other than `-` and `_` dropped.
+fn heading_anchor(title: &str) -> String {
+    title
+        .to_lowercase()
+        .chars()
+        .filter_map(|c| match c {
+            ' ' => Some('-'),
+            c if c.is_alphanumeric() || c == '-' || c == '_' => Some(c),
+            _ => None,
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn group(case: &str, folder: &str) -> CaseGroup {
+        CaseGroup {
+            case: case.to_string(),
+            folder: folder.to_string(),
+            runs: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn two_studies_of_one_case_get_sections_of_different_names() {
+        let groups = [
+            group("couette-2d", "couette"),
+            group("taylor-green", "taylor-green"),
+            group("taylor-green", "taylor-green-plain"),
+            group("taylor-green", "taylor-green-plain"),
+        ];
+        assert_eq!(
+            section_titles(&groups),
+            [
+                "couette-2d",
+                "taylor-green",
+                "taylor-green-plain",
+                "taylor-green-plain (2)"
+            ]
+        );
+    }
+
+    #[test]
+    fn a_heading_anchor_is_what_a_markdown_renderer_links_to() {
+        assert_eq!(heading_anchor("LAMMPS cross-check"), "lammps-cross-check");
+        assert_eq!(heading_anchor("couette-2d"), "couette-2d");
+        assert_eq!(
+            heading_anchor("taylor-green-plain (2)"),
+            "taylor-green-plain-2"
+        );
+    }
 }

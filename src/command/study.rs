@@ -107,10 +107,16 @@ pub fn execute(args: StudyArgs) -> Result<ExitCode> {
         for spec in plan.runs() {
             spec.check()?;
         }
+        // Each line runs from any folder: this binary and every path absolute.
+        let program = std::env::current_exe()
+            .map_err(|error| anyhow::anyhow!("finding the sph binary's path: {error}"))?;
         for spec in plan.runs() {
             // The plan is the product: a reader that has gone (`| head`) ends it quietly,
             // any other failure to write it is an error.
-            match crate::standard_output::try_line(format_args!("{}", spec.command_line())) {
+            match crate::standard_output::try_line(format_args!(
+                "{}",
+                spec.command_line_from_anywhere(&program)
+            )) {
                 Ok(()) => {}
                 Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => {
                     return Ok(ExitCode::SUCCESS);
@@ -122,10 +128,12 @@ pub fn execute(args: StudyArgs) -> Result<ExitCode> {
                 }
             }
         }
+        let out = std::path::absolute(&plan.out).unwrap_or_else(|_| plan.out.clone());
         eprintln!(
-            "then: sph report --collect {} --out {}",
-            shell_quote(&plan.out.display().to_string()),
-            shell_quote(&plan.out.join("report").display().to_string())
+            "then: {} report --collect {} --out {}",
+            shell_quote(&program.display().to_string()),
+            shell_quote(&out.display().to_string()),
+            shell_quote(&out.join("report").display().to_string())
         );
         return Ok(ExitCode::SUCCESS);
     }

@@ -33,23 +33,36 @@ impl ConvergenceAnalysis {
             &["quantity", "value"],
         );
         let finest_pair = self.pairwise_orders.last().copied();
+        // Richardson's estimate and the GCI rest on an observed order, which two rows give
+        // only by assuming it: with fewer than three, the table says so instead of a number.
+        let three_rows = self.pairwise_orders.len() >= 2;
+        let needs_three = |value: Cell| {
+            if three_rows {
+                value
+            } else {
+                Cell::Text("needs 3 rows".to_string())
+            }
+        };
         let rows: Vec<(&str, Cell)> = vec![
             ("refinement", Cell::Text(self.refinement.name().to_string())),
             ("least-squares order", Cell::Float(self.least_squares_order)),
             ("finest pairwise order", Cell::optional_float(finest_pair)),
             (
                 "Richardson-extrapolated error",
-                Cell::Float(self.richardson),
+                needs_three(Cell::Float(self.richardson)),
             ),
-            ("GCI order", Cell::Float(self.gci.order)),
-            ("GCI safety factor", Cell::Float(self.gci.safety_factor)),
+            ("GCI order", needs_three(Cell::Float(self.gci.order))),
+            (
+                "GCI safety factor",
+                needs_three(Cell::Float(self.gci.safety_factor)),
+            ),
             (
                 "GCI (finest, absolute)",
-                Cell::Float(self.gci.fine_absolute),
+                needs_three(Cell::Float(self.gci.fine_absolute)),
             ),
             (
                 "asymptotic ratio",
-                Cell::optional_float(self.gci.asymptotic_ratio),
+                needs_three(Cell::optional_float(self.gci.asymptotic_ratio)),
             ),
             (
                 "classification",

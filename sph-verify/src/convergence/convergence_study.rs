@@ -176,6 +176,22 @@ mod tests {
     }
 
     #[test]
+    fn a_summary_of_two_rows_gives_no_richardson_error_or_gci() {
+        let mut study = lammps_couette();
+        study.rows.truncate(2);
+        let table = study.analyse().expect("two rows").summary_table();
+        let markdown = table.to_markdown();
+        for quantity in ["Richardson-extrapolated error", "GCI (finest, absolute)"] {
+            let line = markdown
+                .lines()
+                .find(|line| line.contains(quantity))
+                .unwrap_or_else(|| panic!("{quantity} row: {markdown}"));
+            assert!(line.contains("needs 3 rows"), "{line}");
+        }
+        assert!(!markdown.contains("NaN"), "{markdown}");
+    }
+
+    #[test]
     fn a_single_row_cannot_be_analysed() {
         let mut study = lammps_couette();
         study.rows.truncate(1);
