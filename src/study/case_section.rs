@@ -160,8 +160,13 @@ pub fn write_case_section(
              index of the finest run.\n\n",
         );
     }
-    if let Some(svg) =
-        convergence_svg(&groups, &format!("{case}: error against Δx")).filter(|_| !single)
+    let (error_axis, error_time) = error_axis_title(&runs[0].summary);
+    if let Some(svg) = convergence_svg(
+        &groups,
+        &format!("{case}: error{error_time} against Δx"),
+        &error_axis,
+    )
+    .filter(|_| !single)
     {
         write_atomic(&file("convergence.svg"), svg)?;
         text.push_str(&format!(
@@ -180,7 +185,11 @@ pub fn write_case_section(
     let reach = time_to_reach_table(&records, "Wall time to reach 1 % and 0.1 % error");
     text.push_str(&demote(&reach.to_markdown()));
     text.push('\n');
-    if let Some(svg) = work_precision_svg(&records, &format!("{case}: error against wall time")) {
+    if let Some(svg) = work_precision_svg(
+        &records,
+        &format!("{case}: error{error_time} against wall time"),
+        &error_axis,
+    ) {
         write_atomic(&file("work-precision.svg"), svg)?;
         text.push_str(&format!(
             "![{case} work precision]({})\n\n",
@@ -405,4 +414,22 @@ fn discharge_table(runs: &[RunResult]) -> Option<Table> {
         ]);
     }
     Some(table)
+}
+
+/// The headline error as a plot's y title (which norm of what, short enough for the axis) and
+/// the time it is taken at, ` at t = … s` for the plot's title (empty when it has none).
+fn error_axis_title(summary: &crate::run_summary::RunSummary) -> (String, String) {
+    match summary.checks.first() {
+        Some(_) => {
+            let description = summary.headline_description().replace('`', "");
+            match description.split_once(" at t = ") {
+                Some((what, time)) => (what.to_string(), format!(" at t = {time}")),
+                None => (description, String::new()),
+            }
+        }
+        None => (
+            "Torricelli fit RMS / initial head".to_string(),
+            String::new(),
+        ),
+    }
 }

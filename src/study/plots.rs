@@ -1,13 +1,16 @@
 //! The SVGs of a study: profiles against the reference, convergence (log–log), work
 //! precision, and drainage height against time.
 
+use sph_verify::ProfileReference;
 use sph_verify::plot::{
-    LabelledSeries, convergence_plot, drainage_plot, profile_plot, work_precision_plot,
+    LabelledSeries, ProfileSample, convergence_plot, drainage_plot, profile_plot,
+    work_precision_plot,
 };
 use sph_verify::work_precision::RunRecord;
 
 use super::convergence_tables::SchemeRuns;
 use crate::run_folder::RunResult;
+use crate::scene::scene_file::{ReferenceSpec, SceneFile};
 
 /// Velocity profiles of `run` against the reference at each sample time: the binned profile
 /// where the run has one, else the per-particle values.
@@ -34,29 +37,62 @@ pub fn channel_profile_svg(run: &RunResult, title: &str) -> Option<String> {
     if times.is_empty() {
         return None;
     }
-    let mut sph: Vec<LabelledSeries> = Vec::new();
-    let mut reference: Vec<LabelledSeries> = Vec::new();
-    for time in times {
-        let mut points: Vec<(f64, f64, Option<f64>)> = run
-            .profiles
-            .iter()
-            .filter(|row| row.observable == observable && row.time == time)
-            .filter_map(|row| Some((row.coordinate?, row.value, row.reference)))
-            .collect();
-        points.sort_by(|a, b| a.0.total_cmp(&b.0));
-        sph.push((
-            format!("SPH t = {time} s"),
-            points.iter().map(|&(y, u, _)| (y, u)).collect(),
-        ));
-        reference.push((
-            format!("analytic t = {time} s"),
-            points
+    let smooth = smooth_reference(run);
+    let samples: Vec<ProfileSample> = times
+        .into_iter()
+        .map(|time| {
+            let mut points: Vec<(f64, f64, Option<f64>)> = run
+                .profiles
                 .iter()
-                .filter_map(|&(y, _, exact)| Some((y, exact?)))
-                .collect(),
-        ));
-    }
-    profile_plot(title, &sph, &reference, "y [m]", "velocity x [m/s]").ok()
+                .filter(|row| row.observable == observable && row.time == time)
+                .filter_map(|row| Some((row.coordinate?, row.value, row.reference)))
+                .collect();
+            points.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let reference = match &smooth {
+                Some((reference, (low, high))) => (0..=REFERENCE_POINTS)
+                    .map(|k| low + (high - low) * k as f64 / REFERENCE_POINTS as f64)
+                    .map(|y| (y, reference.value(y, time)))
+                    .collect(),
+                None => points
+                    .iter()
+                    .filter_map(|&(y, _, exact)| Some((y, exact?)))
+                    .collect(),
+            };
+            ProfileSample {
+                label: format!("t = {time} s"),
+                measured: points.iter().map(|&(y, u, _)| (y, u)).collect(),
+                reference,
+            }
+        })
+        .collect();
+    profile_plot(
+        title,
+        &samples,
+        ["SPH", "analytic"],
+        ["y [m]", "velocity x [m/s]"],
+    )
+    .ok()
+}
+
+/// Points on which a smooth reference curve is drawn.
+const REFERENCE_POINTS: usize = 200;
+
+/// The run's analytic profile reference and the span it is drawn over (the whole channel),
+/// read from the scene as run; `None` for a tabulated reference or a scene that does not
+/// read back (the plot then joins the reference values at the samples).
+fn smooth_reference(
+    run: &RunResult,
+) -> Option<(Box<dyn ProfileReference + Send + Sync>, (f64, f64))> {
+    let mut scene: SceneFile = serde_json::from_value(run.summary.parameters.clone()).ok()?;
+    scene.resolve_defaults();
+    let spec = scene.output.profile?.reference?;
+    let span = match spec {
+        ReferenceSpec::CouetteStartup { width, .. }
+        | ReferenceSpec::PoiseuilleStartup { width, .. } => (0.0, width),
+        ReferenceSpec::PeriodicHotLayer { length, .. } => (0.0, length),
+        ReferenceSpec::Table { .. } => return None,
+    };
+    Some((crate::scene::observation::reference(&spec)?, span))
 }
 
 /// Drainage head against time: SPH, Torricelli closed form, Dopri5 and RK4.
@@ -88,8 +124,12 @@ pub fn drainage_svg(run: &RunResult, title: &str) -> Option<String> {
     .ok()
 }
 
-/// Headline error against Δx for every scheme.
-pub fn convergence_svg(groups: &[SchemeRuns<'_>], title: &str) -> Option<String> {
+/// Headline error (`error_label`: which norm of what) against Δx for every scheme.
+pub fn convergence_svg(
+    groups: &[SchemeRuns<'_>],
+    title: &str,
+    error_label: &str,
+) -> Option<String> {
     let series: Vec<LabelledSeries> = groups
         .iter()
         .filter_map(|group| {
@@ -110,10 +150,11 @@ pub fn convergence_svg(groups: &[SchemeRuns<'_>], title: &str) -> Option<String>
     if series.is_empty() {
         return None;
     }
-    convergence_plot(title, &series).ok()
+    convergence_plot(title, &series, error_label).ok()
 }
 
-/// Error against wall time, Pareto front, failed runs marked.
-pub fn work_precision_svg(records: &[RunRecord], title: &str) -> Option<String> {
-    work_precision_plot(title, records).ok()
+/// Error (`error_label`: which norm of what) against wall time, Pareto front, failed runs
+/// marked.
+pub fn work_precision_svg(records: &[RunRecord], title: &str, error_label: &str) -> Option<String> {
+    work_precision_plot(title, records, error_label).ok()
 }

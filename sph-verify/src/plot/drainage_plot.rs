@@ -1,10 +1,10 @@
 //! Tank head against time: SPH against Torricelli's closed form, Dopri5 and RK4.
 
-use super::PLOT_SIZE;
 use super::axis_range::linear_range;
+use super::legend::{LegendEntry, Mark};
+use super::plot_frame::{linear_chart, render};
 use super::series_style::series_colour;
 use crate::VerifyError;
-use crate::table::format_significant;
 use plotters::prelude::*;
 
 /// SVG of the drainage head against time: SPH as markers, the closed form as a line, Dopri5
@@ -16,99 +16,63 @@ pub fn drainage_plot(
     dopri5: &[(f64, f64)],
     rk4: &[(f64, f64)],
 ) -> Result<String, VerifyError> {
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, PLOT_SIZE).into_drawing_area();
-        draw(&root, title, [sph, closed_form, dopri5, rk4])
-            .map_err(|error| VerifyError::Plot(error.to_string()))?;
-    }
-    Ok(svg)
-}
-
-fn draw(
-    root: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
-    title: &str,
-    [sph, closed_form, dopri5, rk4]: [&[(f64, f64)]; 4],
-) -> Result<(), Box<dyn std::error::Error>> {
-    root.fill(&WHITE)?;
-    let all = || {
-        [sph, closed_form, dopri5, rk4]
-            .into_iter()
-            .flat_map(|points| points.iter())
-    };
-    let (x_low, x_high) = linear_range(all().map(|point| point.0));
-    let (y_low, y_high) = linear_range(all().map(|point| point.1));
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, ("sans-serif", 22))
-        .margin(12)
-        .x_label_area_size(45)
-        .y_label_area_size(75)
-        .build_cartesian_2d(x_low..x_high, y_low..y_high)?;
-    chart
-        .configure_mesh()
-        .x_desc("t [s]")
-        .y_desc("head [m]")
-        .x_label_formatter(&|value| format_significant(*value))
-        .y_label_formatter(&|value| format_significant(*value))
-        .draw()?;
     let (sph_colour, closed_colour, dopri5_colour, rk4_colour) = (
         series_colour(0),
         series_colour(6),
         series_colour(1),
         series_colour(2),
     );
-    chart
-        .draw_series(LineSeries::new(
+    let legend = [
+        LegendEntry::new("SPH", sph_colour, Mark::Dot),
+        LegendEntry::new("closed form", closed_colour, Mark::Line),
+        LegendEntry::new("Dopri5", dopri5_colour, Mark::Cross),
+        LegendEntry::new("RK4", rk4_colour, Mark::Dashed),
+    ];
+    render(&legend, |area| {
+        let all = || {
+            [sph, closed_form, dopri5, rk4]
+                .into_iter()
+                .flat_map(|points| points.iter())
+        };
+        let (x_low, x_high) = linear_range(all().map(|point| point.0));
+        let (y_low, y_high) = linear_range(all().map(|point| point.1));
+        let mut chart = linear_chart(
+            area,
+            title,
+            [(x_low, x_high), (y_low, y_high)],
+            ["t [s]", "head [m]"],
+        )?;
+        chart.draw_series(LineSeries::new(
             closed_form.iter().copied(),
             closed_colour.stroke_width(2),
-        ))?
-        .label("closed form")
-        .legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + 20, y)], closed_colour.stroke_width(2))
-        });
-    chart
-        .draw_series(DashedLineSeries::new(
+        ))?;
+        chart.draw_series(DashedLineSeries::new(
             rk4.iter().copied(),
             8,
             5,
             rk4_colour.stroke_width(2),
-        ))?
-        .label("RK4")
-        .legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + 20, y)], rk4_colour.stroke_width(2))
-        });
-    chart
-        .draw_series(
+        ))?;
+        chart.draw_series(
             dopri5
                 .iter()
                 .map(|&point| Cross::new(point, 4, dopri5_colour.stroke_width(1))),
-        )?
-        .label("Dopri5")
-        .legend(move |(x, y)| Cross::new((x + 10, y), 4, dopri5_colour.stroke_width(1)));
-    chart
-        .draw_series(
+        )?;
+        chart.draw_series(
             sph.iter()
                 .map(|&point| Circle::new(point, 3, sph_colour.filled())),
-        )?
-        .label("SPH")
-        .legend(move |(x, y)| Circle::new((x + 10, y), 3, sph_colour.filled()));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()?;
-    root.present()?;
-    Ok(())
+        )?;
+        Ok(())
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::analytic::Torricelli;
+    use crate::plot::svg_outline::svg_outline;
 
     #[test]
-    fn drainage_plot_renders_all_four_curves() {
+    fn a_drainage_plot_shows_the_four_curves_and_the_head_in_a_power_of_ten() {
         let law = Torricelli {
             initial_head: 0.95e-3,
             area_ratio: 0.0952,
@@ -135,16 +99,6 @@ mod tests {
         ];
         let svg =
             drainage_plot("Tank drainage N=42", &sph, &closed, &dopri5, &rk4).expect("renders");
-        for label in [
-            "Tank drainage N=42",
-            "SPH",
-            "closed form",
-            "Dopri5",
-            "RK4",
-            "t [s]",
-            "head [m]",
-        ] {
-            assert!(svg.contains(label), "missing {label}");
-        }
+        insta::assert_snapshot!(svg_outline(&svg));
     }
 }

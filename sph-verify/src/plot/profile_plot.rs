@@ -1,132 +1,133 @@
 //! Profiles (for example velocity across a channel) from SPH against reference curves.
 
 use super::axis_range::linear_range;
+use super::legend::{LegendEntry, Mark};
+use super::plot_frame::{linear_chart, render};
 use super::series_style::series_colour;
-use super::{LabelledSeries, PLOT_SIZE};
 use crate::VerifyError;
-use crate::table::format_significant;
 use plotters::prelude::*;
 
-/// SVG of SPH profiles as markers and reference profiles as lines, one colour per series
-/// index (pair SPH series i with reference series i to share a colour), e.g. velocity
-/// against y at several times.
-pub fn profile_plot(
-    title: &str,
-    series_sph: &[LabelledSeries],
-    series_reference: &[LabelledSeries],
-    x_label: &str,
-    y_label: &str,
-) -> Result<String, VerifyError> {
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, PLOT_SIZE).into_drawing_area();
-        draw(&root, title, series_sph, series_reference, x_label, y_label)
-            .map_err(|error| VerifyError::Plot(error.to_string()))?;
-    }
-    Ok(svg)
+/// One sample of a profile plot, drawn in one colour: its label (`t = 0.0225 s`), the
+/// measured points (markers) and the reference curve (a line; give it densely, over the whole
+/// width, so it is drawn smooth to the walls).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProfileSample {
+    /// The legend label of the sample.
+    pub label: String,
+    /// Measured (coordinate, value) points.
+    pub measured: Vec<(f64, f64)>,
+    /// Reference (coordinate, value) points, in order along the coordinate.
+    pub reference: Vec<(f64, f64)>,
 }
 
-fn draw(
-    root: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+/// SVG of profile samples, each in its colour: measured values as markers, the reference as a
+/// line. The legend names each sample once and the two kinds once (`names`: what the markers
+/// and the lines are, e.g. `["SPH", "analytic"]`); `axes` are the x and y titles.
+pub fn profile_plot(
     title: &str,
-    series_sph: &[LabelledSeries],
-    series_reference: &[LabelledSeries],
-    x_label: &str,
-    y_label: &str,
-) -> Result<(), Box<dyn std::error::Error>> {
-    root.fill(&WHITE)?;
-    let all = || {
-        series_sph
-            .iter()
-            .chain(series_reference)
-            .flat_map(|(_, points)| points.iter())
-    };
-    let (x_low, x_high) = linear_range(all().map(|point| point.0));
-    let (y_low, y_high) = linear_range(all().map(|point| point.1));
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, ("sans-serif", 22))
-        .margin(12)
-        .x_label_area_size(45)
-        .y_label_area_size(75)
-        .build_cartesian_2d(x_low..x_high, y_low..y_high)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .x_label_formatter(&|value| format_significant(*value))
-        .y_label_formatter(&|value| format_significant(*value))
-        .draw()?;
-    for (index, (label, points)) in series_reference.iter().enumerate() {
-        let colour = series_colour(index);
-        chart
-            .draw_series(LineSeries::new(
-                points.iter().copied(),
-                colour.stroke_width(2),
-            ))?
-            .label(label.as_str())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-            });
+    samples: &[ProfileSample],
+    names: [&str; 2],
+    axes: [&str; 2],
+) -> Result<String, VerifyError> {
+    let mut legend: Vec<LegendEntry> = samples
+        .iter()
+        .enumerate()
+        .map(|(index, sample)| {
+            LegendEntry::new(
+                sample.label.as_str(),
+                series_colour(index),
+                Mark::LineAndDot,
+            )
+        })
+        .collect();
+    if !samples.is_empty() {
+        let grey = RGBColor(90, 90, 90);
+        legend.push(LegendEntry::new(names[0], grey, Mark::Dot));
+        legend.push(LegendEntry::new(names[1], grey, Mark::Line));
     }
-    for (index, (label, points)) in series_sph.iter().enumerate() {
-        let colour = series_colour(index);
-        chart
-            .draw_series(
-                points
+    render(&legend, |area| {
+        let all = || {
+            samples
+                .iter()
+                .flat_map(|sample| sample.measured.iter().chain(&sample.reference))
+        };
+        let (x_low, x_high) = linear_range(all().map(|point| point.0));
+        let (y_low, y_high) = linear_range(all().map(|point| point.1));
+        let mut chart = linear_chart(area, title, [(x_low, x_high), (y_low, y_high)], axes)?;
+        for (index, sample) in samples.iter().enumerate() {
+            let colour = series_colour(index);
+            chart.draw_series(LineSeries::new(
+                sample.reference.iter().copied(),
+                colour.stroke_width(2),
+            ))?;
+            chart.draw_series(
+                sample
+                    .measured
                     .iter()
                     .map(|&point| Circle::new(point, 3, colour.filled())),
-            )?
-            .label(label.as_str())
-            .legend(move |(x, y)| Circle::new((x + 10, y), 3, colour.filled()));
-    }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()?;
-    root.present()?;
-    Ok(())
+            )?;
+        }
+        Ok(())
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ProfileReference;
+    use crate::analytic::PoiseuilleStartup;
+    use crate::plot::PLOT_WIDTH;
+    use crate::plot::svg_outline::{smallest_font_at_one_column_in_points, svg_outline};
+
+    /// The Poiseuille start-up at three times: 20 particle rows, the series on 101 points.
+    fn poiseuille_samples() -> Vec<ProfileSample> {
+        let series = PoiseuilleStartup {
+            width: 1e-3,
+            body_force: 2e-4,
+            kinematic_viscosity: 1e-6,
+        };
+        [0.0225, 0.1125, 1.125]
+            .into_iter()
+            .map(|time| ProfileSample {
+                label: format!("t = {time} s"),
+                measured: (0..20)
+                    .map(|k| (f64::from(k) + 0.5) * 5e-5)
+                    .map(|y| (y, 1.02 * series.value(y, time)))
+                    .collect(),
+                reference: (0..=100)
+                    .map(|k| f64::from(k) * 1e-5)
+                    .map(|y| (y, series.value(y, time)))
+                    .collect(),
+            })
+            .collect()
+    }
+
+    fn poiseuille_plot() -> String {
+        profile_plot(
+            "Poiseuille start-up",
+            &poiseuille_samples(),
+            ["SPH", "analytic"],
+            ["y [m]", "velocity x [m/s]"],
+        )
+        .expect("renders")
+    }
 
     #[test]
-    fn profile_plot_renders_with_its_labels() {
-        let sph = vec![(
-            "SPH t = 0.0225 s".to_string(),
-            vec![(0.0, 0.0), (0.5, 1.0), (1.0, 0.0)],
-        )];
-        let reference = vec![(
-            "series t = 0.0225 s".to_string(),
-            (0..=20)
-                .map(|i| f64::from(i) / 20.0)
-                .map(|y| (y, 4.0 * y * (1.0 - y)))
-                .collect(),
-        )];
-        let svg = profile_plot("Poiseuille start-up", &sph, &reference, "y [m]", "u [m/s]")
-            .expect("renders");
-        assert!(svg.starts_with("<svg"));
-        for label in [
-            "Poiseuille start-up",
-            "SPH t = 0.0225 s",
-            "series t = 0.0225 s",
-            "y [m]",
-            "u [m/s]",
-        ] {
-            assert!(svg.contains(label), "missing {label}");
-        }
-        // Same input, same bytes.
-        let again = profile_plot("Poiseuille start-up", &sph, &reference, "y [m]", "u [m/s]")
-            .expect("renders");
-        assert_eq!(svg, again);
+    fn a_profile_plot_names_each_sample_once_with_ticks_written_alike() {
+        insta::assert_snapshot!(svg_outline(&poiseuille_plot()));
+    }
+
+    #[test]
+    fn a_profile_plot_renders_the_same_bytes_twice_and_reads_at_one_column() {
+        let svg = poiseuille_plot();
+        assert_eq!(svg, poiseuille_plot());
+        let points = smallest_font_at_one_column_in_points(&svg, PLOT_WIDTH);
+        assert!(points >= 6.5, "smallest text {points:.1} pt at 85 mm");
     }
 
     #[test]
     fn profile_plot_renders_without_data() {
-        let svg = profile_plot("empty", &[], &[], "x", "y").expect("renders");
+        let svg = profile_plot("empty", &[], ["SPH", "analytic"], ["x", "y"]).expect("renders");
         assert!(svg.contains("empty"));
     }
 }
