@@ -73,6 +73,15 @@ pub const EXIT_CHECK_FAILED: u8 = 4;
 /// profiles so far and checkpoint written; `sph resume` continues it.
 pub const EXIT_INTERRUPTED: u8 = 130;
 
+/// Whether `arguments` (the words after `sph`) parse as an `sph` command line, with the
+/// parser the tool itself uses; the error is clap's message. The README's command test checks
+/// every documented command with it, so a renamed command or option fails a test.
+pub fn parse_arguments(arguments: &[&str]) -> Result<(), String> {
+    Cli::try_parse_from(std::iter::once("sph").chain(arguments.iter().copied()))
+        .map(|_| ())
+        .map_err(|error| error.to_string())
+}
+
 /// Parses the command line, runs the command and returns the process's exit code.
 pub fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
