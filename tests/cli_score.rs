@@ -1,5 +1,5 @@
 //! `sph score` on real LAMMPS output: the errors of the fixture profiles against the series
-//! match the notes' table (notes/lammps-sph-measured.md §3, N = 40).
+//! match a table computed from the same files by a separate script (N = 40).
 
 use std::process::Command;
 

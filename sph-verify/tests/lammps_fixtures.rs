@@ -1,7 +1,7 @@
-//! Scores real LAMMPS SPH output (copied from `shared/fixtures/lammps/` into
-//! `tests/fixtures/lammps/` so a clean clone can run it) against the Morris, Fox & Zhu 1997
-//! series, and checks the errors against facts measured independently of this crate: the
-//! fixture README and the error table in `notes/lammps-sph-measured.md` §3.
+//! Scores real LAMMPS SPH output (kept in `tests/fixtures/lammps/` with the deck that wrote
+//! it, so a clean clone can run it) against the Morris, Fox & Zhu 1997 series, and checks the
+//! errors against facts measured independently of this crate: the fixture README and an
+//! error table computed from the same files by a separate script.
 
 use sph_verify::ProfileReference;
 use sph_verify::analytic::{CouetteStartup, PoiseuilleStartup};
@@ -13,7 +13,7 @@ use sph_verify::table::{Cell, Table};
 /// Time step of the N = 40 runs (fixture README): block n is at t = n · 9.375e-5 s.
 const TIME_STEP: f64 = 9.375e-5;
 
-/// The comparison times of notes §3 as LAMMPS time steps: 0.0225, 0.045, 0.1125, 0.225,
+/// The comparison times of that table as LAMMPS time steps: 0.0225, 0.045, 0.1125, 0.225,
 /// 1.125 s.
 const TIMESTEPS: [u64; 5] = [240, 480, 1200, 2400, 12000];
 
@@ -65,7 +65,7 @@ fn fixtures_hold_the_stated_blocks() {
     }
 }
 
-/// notes/lammps-sph-measured.md §3, N = 40 rows: (rel. L2, max |err| / u_ref) at
+/// The separate script's table, N = 40 rows: (rel. L2, max |err| / u_ref) at
 /// t = 0.0225, 0.045, 0.1125, 0.225 and 1.125 s, computed there by a separate script.
 const NOTES_POISEUILLE: [(f64, f64); 5] = [
     (0.048, 0.018),
@@ -85,7 +85,7 @@ const NOTES_COUETTE: [(f64, f64); 5] = [
 /// The notes print three decimals; allow that rounding and a little more.
 const NOTES_TOLERANCE: f64 = 0.001;
 
-/// u_ref = F L²/(8ν) = V = 2.5e-5 m/s for both cases (notes §3).
+/// u_ref = F L²/(8ν) = V = 2.5e-5 m/s for both cases (that table).
 const VELOCITY_SCALE: f64 = 2.5e-5;
 
 fn poiseuille_scores() -> Vec<(f64, f64)> {

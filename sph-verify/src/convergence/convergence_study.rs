@@ -101,8 +101,9 @@ impl ConvergenceStudy {
 mod tests {
     use super::*;
 
-    /// The N = 20, 40, 80 steady Couette errors measured with LAMMPS
-    /// (notes/lammps-sph-measured.md §3): 0.028, 0.014, 0.007, "first order".
+    /// The N = 20, 40, 80 steady Couette errors measured with LAMMPS's SPH package (Lucy
+    /// kernel, fixed wall particles; scored by a script independent of this crate): 0.028,
+    /// 0.014, 0.007, "first order".
     fn lammps_couette() -> ConvergenceStudy {
         ConvergenceStudy {
             refinement: Refinement::FixedRatio,
@@ -160,7 +161,7 @@ mod tests {
 
     #[test]
     fn convergence_summary_renders_stably() {
-        // Steady Poiseuille errors at N = 20, 40, 80 from notes/lammps-sph-measured.md §3.
+        // Steady Poiseuille errors at N = 20, 40, 80 measured with LAMMPS's SPH package.
         let study = ConvergenceStudy {
             refinement: Refinement::FixedRatio,
             rows: [(20, 0.161), (40, 0.077), (80, 0.036)]
