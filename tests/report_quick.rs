@@ -164,7 +164,8 @@ fn a_planned_study_run_command_by_command_collects_into_the_same_tables() {
 }
 
 #[test]
-fn a_collected_report_of_two_resolutions_says_what_it_cannot_estimate_and_leaves_out_lammps() {
+fn a_collected_report_of_two_resolutions_says_what_it_cannot_estimate_plots_its_time_series_and_leaves_out_lammps()
+ {
     // A two-resolution study of the Couette scene under its own (Adami) scheme, collected.
     let folder = tempfile::tempdir().expect("temp dir");
     let study = folder.path().join("study");
@@ -177,6 +178,8 @@ fn a_collected_report_of_two_resolutions_says_what_it_cannot_estimate_and_leaves
         "end_time=0.05",
         "--set",
         "output.profile.times=[0.05]",
+        "--set",
+        "output.series={ every = 0.01 }",
         "--quiet",
         "--out",
         path(&study),
@@ -202,6 +205,18 @@ fn a_collected_report_of_two_resolutions_says_what_it_cannot_estimate_and_leaves
         !report.contains("LAMMPS cross-check") && !out.join("lammps-cross-check.csv").exists(),
         "no LAMMPS-scheme channel run, no cross-check"
     );
+    // The runs record a time series: the section plots it.
+    assert!(report.contains("### Time series"), "{report}");
+    for plot in [
+        "timeseries-kinetic-energy.svg",
+        "timeseries-density-deviation.svg",
+    ] {
+        let svg = std::fs::read_to_string(out.join("couette-2d").join(plot)).expect(plot);
+        assert!(
+            svg.contains("kinetic energy") || svg.contains("ρ/ρ0"),
+            "{plot}"
+        );
+    }
 }
 
 #[test]

@@ -8,7 +8,9 @@ use anyhow::Result;
 use sph_verify::table::{Cell, Table};
 
 use super::convergence_tables::{by_scheme, errors_by_time_table, summary_table};
-use super::plots::{channel_profile_svg, convergence_svg, drainage_svg, work_precision_svg};
+use super::plots::{
+    channel_profile_svg, convergence_svg, drainage_svg, time_series_svg, work_precision_svg,
+};
 use super::work_precision_tables::{
     failed_runs_markdown, records, time_to_reach_table, work_precision_table,
 };
@@ -107,6 +109,54 @@ pub fn write_case_section(
              three rows next to each wall. Flow rate: the binned profile's over the \
              reference's. dp/dx: the pressure gradient the body force stands for, −ρ0 F.\n\n",
         );
+    }
+
+    // The time series of the finest run of each scheme that recorded one.
+    let series_runs: Vec<(String, &RunResult)> = groups
+        .iter()
+        .filter_map(|group| {
+            let run = group
+                .runs
+                .iter()
+                .rev()
+                .find(|run| run.timeseries.is_some())?;
+            Some((
+                format!("{} N = {}", group.scheme, run.summary.resolution),
+                *run,
+            ))
+        })
+        .collect();
+    if !series_runs.is_empty() {
+        text.push_str(&format!(
+            "{sub} Time series
+
+"
+        ));
+        let energy_unit = if runs[0].summary.dimension == 2 {
+            "J/m"
+        } else {
+            "J"
+        };
+        for (column, name, what, y_title) in [
+            (
+                "kinetic_energy",
+                "timeseries-kinetic-energy.svg",
+                "kinetic energy",
+                format!("kinetic energy [{energy_unit}]"),
+            ),
+            (
+                "max_density_deviation",
+                "timeseries-density-deviation.svg",
+                "largest density deviation",
+                "largest |ρ/ρ0 − 1|".to_string(),
+            ),
+        ] {
+            let title = format!("{case}: {what}");
+            if let Some(svg) = time_series_svg(&series_runs, column, &title, &y_title) {
+                write_atomic(&file(name), svg)?;
+                text.push_str(&format!("![{title}]({})\n\n", link(name)));
+            }
+        }
     }
 
     // Convergence per refinement path (its tables only where a scheme ran at two

@@ -3,7 +3,7 @@
 
 use sph_verify::ProfileReference;
 use sph_verify::plot::{
-    LabelledSeries, ProfileSample, convergence_plot, drainage_plot, profile_plot,
+    LabelledSeries, ProfileSample, convergence_plot, drainage_plot, profile_plot, time_series_plot,
     work_precision_plot,
 };
 use sph_verify::work_precision::RunRecord;
@@ -157,4 +157,64 @@ pub fn convergence_svg(
 /// marked.
 pub fn work_precision_svg(records: &[RunRecord], title: &str, error_label: &str) -> Option<String> {
     work_precision_plot(title, records, error_label).ok()
+}
+
+/// One column of time series of `runs` (label, run) against time, `y_title` naming it; `None`
+/// when no run's `timeseries.csv` has the column.
+pub fn time_series_svg(
+    runs: &[(String, &RunResult)],
+    column: &str,
+    title: &str,
+    y_title: &str,
+) -> Option<String> {
+    let series: Vec<LabelledSeries> = runs
+        .iter()
+        .filter_map(|(label, run)| {
+            let points = series_column(run.timeseries.as_deref()?, column)?;
+            Some((label.clone(), points))
+        })
+        .collect();
+    if series.is_empty() {
+        return None;
+    }
+    time_series_plot(title, &series, y_title).ok()
+}
+
+/// The (time, `column`) points of a `timeseries.csv` text; `None` without that column. A
+/// value that does not read as a number is NaN (the plot leaves it out).
+fn series_column(text: &str, column: &str) -> Option<Vec<(f64, f64)>> {
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next()?.split(',').collect();
+    let time = header.iter().position(|name| *name == "time")?;
+    let value = header.iter().position(|name| *name == column)?;
+    let number = |field: Option<&str>| field.and_then(|f| f.parse().ok()).unwrap_or(f64::NAN);
+    Some(
+        lines
+            .filter(|line| !line.trim().is_empty())
+            .map(|line| {
+                let fields: Vec<&str> = line.split(',').collect();
+                (
+                    number(fields.get(time).copied()),
+                    number(fields.get(value).copied()),
+                )
+            })
+            .collect(),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_time_series_column_reads_by_its_header_name() {
+        let text = "time,step,kinetic_energy,max_density_deviation\n\
+                    0.0,0,0.0,0.0\n\
+                    0.1,31,7.9e-4,NaN\n";
+        let points = series_column(text, "kinetic_energy").expect("column");
+        assert_eq!(points, [(0.0, 0.0), (0.1, 7.9e-4)]);
+        let deviation = series_column(text, "max_density_deviation").expect("column");
+        assert!(deviation[1].1.is_nan());
+        assert_eq!(series_column(text, "momentum_z"), None);
+    }
 }

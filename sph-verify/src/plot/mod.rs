@@ -19,12 +19,14 @@ mod profile_plot;
 mod series_style;
 #[cfg(test)]
 mod svg_outline;
+mod time_series_plot;
 mod work_precision_plot;
 
 pub use convergence_plot::convergence_plot;
 pub use drainage_plot::drainage_plot;
 pub use labelled_series::LabelledSeries;
 pub use profile_plot::{ProfileSample, profile_plot};
+pub use time_series_plot::time_series_plot;
 pub use work_precision_plot::work_precision_plot;
 
 /// Width of every plot, in SVG pixels.
