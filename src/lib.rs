@@ -13,6 +13,7 @@ mod checkpoint;
 mod command;
 mod interrupt;
 mod machine_info;
+mod named_scalars;
 mod overrides;
 mod profiles_csv;
 mod progress;
@@ -71,6 +72,15 @@ pub const EXIT_CHECK_FAILED: u8 = 4;
 /// Exit code of a run stopped cleanly (Ctrl-C, SIGTERM, SIGHUP or `--stop-after`): summary,
 /// profiles so far and checkpoint written; `sph resume` continues it.
 pub const EXIT_INTERRUPTED: u8 = 130;
+
+/// Whether `arguments` (the words after `sph`) parse as an `sph` command line, with the
+/// parser the tool itself uses; the error is clap's message. The README's command test checks
+/// every documented command with it, so a renamed command or option fails a test.
+pub fn parse_arguments(arguments: &[&str]) -> Result<(), String> {
+    Cli::try_parse_from(std::iter::once("sph").chain(arguments.iter().copied()))
+        .map(|_| ())
+        .map_err(|error| error.to_string())
+}
 
 /// Parses the command line, runs the command and returns the process's exit code.
 pub fn main() -> ExitCode {

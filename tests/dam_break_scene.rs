@@ -25,16 +25,7 @@ fn scene_run() -> &'static Path {
 }
 
 fn scalar(name: &str) -> f64 {
-    let scalars = &common::read_summary(scene_run())["scalars"];
-    let value = match scalars.as_array() {
-        Some(pairs) => pairs
-            .iter()
-            .find(|pair| pair[0] == name)
-            .map(|pair| pair[1].clone()),
-        None => scalars.get(name).cloned(),
-    };
-    value
-        .and_then(|value| value.as_f64())
+    common::scalar(&common::read_summary(scene_run()), name)
         .unwrap_or_else(|| panic!("no scalar {name}"))
 }
 

@@ -22,13 +22,16 @@ fn path(path: &Path) -> &str {
     path.to_str().expect("utf-8 path")
 }
 
-/// Runs each line of a `--plan` in a shell, with this build's binary for `sph`.
+/// Runs each line of a `--plan` in a shell, as written, from a folder that is neither the
+/// repository nor the study's: each line names the binary and its paths absolutely.
 fn run_plan(commands: &[&str]) {
+    let elsewhere = tempfile::tempdir().expect("temp dir");
     for line in commands {
+        assert!(line.starts_with(env!("CARGO_BIN_EXE_sph")), "{line}");
         let status = Command::new("sh")
             .arg("-c")
-            .arg(line.replacen("sph", env!("CARGO_BIN_EXE_sph"), 1) + " --quiet")
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .arg(line.to_string() + " --quiet")
+            .current_dir(elsewhere.path())
             .status()
             .expect("sh");
         assert!(status.success(), "{line}");
@@ -190,7 +193,8 @@ fn a_planned_study_run_command_by_command_collects_into_the_same_tables() {
 }
 
 #[test]
-fn a_collected_report_of_two_resolutions_says_what_it_cannot_estimate_and_leaves_out_lammps() {
+fn a_collected_report_of_two_resolutions_says_what_it_cannot_estimate_plots_its_time_series_and_leaves_out_lammps()
+ {
     // A two-resolution study of the Couette scene under its own (Adami) scheme, collected.
     let folder = tempfile::tempdir().expect("temp dir");
     let study = folder.path().join("study");
@@ -203,6 +207,8 @@ fn a_collected_report_of_two_resolutions_says_what_it_cannot_estimate_and_leaves
         "end_time=0.05",
         "--set",
         "output.profile.times=[0.05]",
+        "--set",
+        "output.series={ every = 0.01 }",
         "--quiet",
         "--out",
         path(&study),
@@ -228,6 +234,18 @@ fn a_collected_report_of_two_resolutions_says_what_it_cannot_estimate_and_leaves
         !report.contains("LAMMPS cross-check") && !out.join("lammps-cross-check.csv").exists(),
         "no LAMMPS-scheme channel run, no cross-check"
     );
+    // The runs record a time series: the section plots it.
+    assert!(report.contains("### Time series"), "{report}");
+    for plot in [
+        "timeseries-kinetic-energy.svg",
+        "timeseries-density-deviation.svg",
+    ] {
+        let svg = std::fs::read_to_string(out.join("couette-2d").join(plot)).expect(plot);
+        assert!(
+            svg.contains("kinetic energy") || svg.contains("ρ/ρ0"),
+            "{plot}"
+        );
+    }
 }
 
 #[test]
@@ -255,9 +273,10 @@ fn a_report_removes_the_case_folders_of_the_earlier_report_it_replaces_and_nothi
 fn a_planned_varied_study_carries_its_variant_and_collects_with_its_stability_section() {
     let folder = tempfile::tempdir().expect("temp dir");
     let planned = folder.path().join("planned");
+    // The scene by its path relative to the repository: each line names it absolutely.
     let (code, plan, stderr) = sph(&[
         "study",
-        "couette",
+        "scenes/couette.toml",
         "--resolutions",
         "10",
         "--set",

@@ -172,7 +172,7 @@ pub fn fcc_lattice(
     let mut volume = 1.0;
     for axis in 0..3 {
         let extent = upper[axis] - lower[axis];
-        if !(extent >= 0.5 * nominal) {
+        if extent.is_nan() || extent < 0.5 * nominal {
             return FccLattice {
                 points: Vec::new(),
                 volume_per_point: spacing.powi(3),

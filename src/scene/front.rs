@@ -10,6 +10,7 @@ use sph_verify::norms::ErrorNorms;
 use super::observation::check_summary;
 use super::reference_table::ReferenceTable;
 use super::scene_file::FrontOutput;
+use crate::named_scalars::NamedScalars;
 use crate::run_summary::CheckSummary;
 
 /// How the surge front Z is read from the particles.
@@ -140,7 +141,7 @@ impl FrontObserver {
         time: f64,
         rows: &[ProfileRow],
         checks: &mut Vec<CheckSummary>,
-        scalars: &mut Vec<(String, f64)>,
+        scalars: &mut NamedScalars,
     ) {
         let (mut times, mut fronts) = (Vec::new(), Vec::new());
         for row in rows.iter().filter(|row| row.observable == self.observable) {
@@ -153,7 +154,7 @@ impl FrontObserver {
             if let Some(clock) = data.clock {
                 let shift = crossing(&times, &fronts, clock.value * data.value_scale)
                     .map_or(f64::NAN, |crossed| clock.time * data.time_scale - crossed);
-                scalars.push((format!("{prefix}.clock_shift"), shift));
+                scalars.push(format!("{prefix}.clock_shift"), shift);
                 shifted.iter_mut().for_each(|t| *t += shift);
             }
             let (pairs, _) = if shifted.iter().all(|t| t.is_finite()) {
@@ -175,8 +176,8 @@ impl FrontObserver {
                         worst
                     }
                 });
-            scalars.push((format!("{prefix}.worst_relative_error"), worst));
-            scalars.push((format!("{prefix}.points_compared"), pairs.len() as f64));
+            scalars.push(format!("{prefix}.worst_relative_error"), worst);
+            scalars.push(format!("{prefix}.points_compared"), pairs.len());
             // The check is on Z / Z_data against 1: its linf is the worst relative error at
             // a point, whatever the range the data span.
             let (values, references): (Vec<f64>, Vec<f64>) = pairs
@@ -211,8 +212,8 @@ impl FrontObserver {
                 let unit = data.time_scale / data.value_scale;
                 let speed = slope(&in_run.0, &in_run.1) * unit;
                 let reference = slope(&in_data.0, &in_data.1) * unit;
-                scalars.push((format!("{prefix}.speed"), speed));
-                scalars.push((format!("{prefix}.speed_reference"), reference));
+                scalars.push(format!("{prefix}.speed"), speed);
+                scalars.push(format!("{prefix}.speed_reference"), reference);
                 if let Ok(norms) = ErrorNorms::compute(&[speed], &[reference]) {
                     let name = format!("{}_speed:{}", self.observable, data.name);
                     checks.push(check_summary(

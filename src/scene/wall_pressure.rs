@@ -14,6 +14,7 @@ use super::length::LengthScale;
 use super::observation::check_summary;
 use super::scene_build::equation_of_state;
 use super::scene_file::{PressureReference, SceneFile, WallPressureOutput};
+use crate::named_scalars::NamedScalars;
 use crate::run_summary::CheckSummary;
 
 /// One line of points.
@@ -154,7 +155,7 @@ impl WallPressureObserver {
         time: f64,
         rows: &mut Vec<ProfileRow>,
         checks: &mut Vec<CheckSummary>,
-        scalars: &mut Vec<(String, f64)>,
+        scalars: &mut NamedScalars,
     ) {
         for probe in &self.probes {
             let observable = format!("wall_pressure:{}", probe.name);
@@ -186,9 +187,9 @@ impl WallPressureObserver {
                     }
                 });
             let prefix = format!("wall_pressure.{}", probe.name);
-            scalars.push((format!("{prefix}.worst_over_rho_g_h"), worst));
+            scalars.push(format!("{prefix}.worst_over_rho_g_h"), worst);
             let samples = self.times.iter().filter(|&&t| t <= time).count();
-            scalars.push((format!("{prefix}.samples"), samples as f64));
+            scalars.push(format!("{prefix}.samples"), samples);
             let (values, references): (Vec<f64>, Vec<f64>) = means
                 .iter()
                 .map(|&(_, value, reference)| (value / self.scale, reference / self.scale))

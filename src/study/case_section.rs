@@ -8,7 +8,9 @@ use anyhow::Result;
 use sph_verify::table::{Cell, Table};
 
 use super::convergence_tables::{by_scheme, errors_by_time_table, summary_table};
-use super::plots::{channel_profile_svg, convergence_svg, drainage_svg, work_precision_svg};
+use super::plots::{
+    channel_profile_svg, convergence_svg, drainage_svg, time_series_svg, work_precision_svg,
+};
 use super::work_precision_tables::{
     failed_runs_markdown, records, time_to_reach_table, work_precision_table,
 };
@@ -109,6 +111,54 @@ pub fn write_case_section(
         );
     }
 
+    // The time series of the finest run of each scheme that recorded one.
+    let series_runs: Vec<(String, &RunResult)> = groups
+        .iter()
+        .filter_map(|group| {
+            let run = group
+                .runs
+                .iter()
+                .rev()
+                .find(|run| run.timeseries.is_some())?;
+            Some((
+                format!("{} N = {}", group.scheme, run.summary.resolution),
+                *run,
+            ))
+        })
+        .collect();
+    if !series_runs.is_empty() {
+        text.push_str(&format!(
+            "{sub} Time series
+
+"
+        ));
+        let energy_unit = if runs[0].summary.dimension == 2 {
+            "J/m"
+        } else {
+            "J"
+        };
+        for (column, name, what, y_title) in [
+            (
+                "kinetic_energy",
+                "timeseries-kinetic-energy.svg",
+                "kinetic energy",
+                format!("kinetic energy [{energy_unit}]"),
+            ),
+            (
+                "max_density_deviation",
+                "timeseries-density-deviation.svg",
+                "largest density deviation",
+                "largest |ρ/ρ0 − 1|".to_string(),
+            ),
+        ] {
+            let title = format!("{case}: {what}");
+            if let Some(svg) = time_series_svg(&series_runs, column, &title, &y_title) {
+                write_atomic(&file(name), svg)?;
+                text.push_str(&format!("![{title}]({})\n\n", link(name)));
+            }
+        }
+    }
+
     // Convergence per refinement path (its tables only where a scheme ran at two
     // resolutions or more; the CSV files always).
     let single = groups.iter().all(|group| group.runs.len() < 2);
@@ -160,8 +210,13 @@ pub fn write_case_section(
              index of the finest run.\n\n",
         );
     }
-    if let Some(svg) =
-        convergence_svg(&groups, &format!("{case}: error against Δx")).filter(|_| !single)
+    let (error_axis, error_time) = error_axis_title(&runs[0].summary);
+    if let Some(svg) = convergence_svg(
+        &groups,
+        &format!("{case}: error{error_time} against Δx"),
+        &error_axis,
+    )
+    .filter(|_| !single)
     {
         write_atomic(&file("convergence.svg"), svg)?;
         text.push_str(&format!(
@@ -180,7 +235,11 @@ pub fn write_case_section(
     let reach = time_to_reach_table(&records, "Wall time to reach 1 % and 0.1 % error");
     text.push_str(&demote(&reach.to_markdown()));
     text.push('\n');
-    if let Some(svg) = work_precision_svg(&records, &format!("{case}: error against wall time")) {
+    if let Some(svg) = work_precision_svg(
+        &records,
+        &format!("{case}: error{error_time} against wall time"),
+        &error_axis,
+    ) {
         write_atomic(&file("work-precision.svg"), svg)?;
         text.push_str(&format!(
             "![{case} work precision]({})\n\n",
@@ -405,4 +464,22 @@ fn discharge_table(runs: &[RunResult]) -> Option<Table> {
         ]);
     }
     Some(table)
+}
+
+/// The headline error as a plot's y title (which norm of what, short enough for the axis) and
+/// the time it is taken at, ` at t = … s` for the plot's title (empty when it has none).
+fn error_axis_title(summary: &crate::run_summary::RunSummary) -> (String, String) {
+    match summary.checks.first() {
+        Some(_) => {
+            let description = summary.headline_description().replace('`', "");
+            match description.split_once(" at t = ") {
+                Some((what, time)) => (what.to_string(), format!(" at t = {time}")),
+                None => (description, String::new()),
+            }
+        }
+        None => (
+            "Torricelli fit RMS / initial head".to_string(),
+            String::new(),
+        ),
+    }
 }

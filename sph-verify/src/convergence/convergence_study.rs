@@ -101,8 +101,9 @@ impl ConvergenceStudy {
 mod tests {
     use super::*;
 
-    /// The N = 20, 40, 80 steady Couette errors measured with LAMMPS
-    /// (notes/lammps-sph-measured.md §3): 0.028, 0.014, 0.007, "first order".
+    /// The N = 20, 40, 80 steady Couette errors measured with LAMMPS's SPH package (Lucy
+    /// kernel, fixed wall particles; scored by a script independent of this crate): 0.028,
+    /// 0.014, 0.007, "first order".
     fn lammps_couette() -> ConvergenceStudy {
         ConvergenceStudy {
             refinement: Refinement::FixedRatio,
@@ -160,7 +161,7 @@ mod tests {
 
     #[test]
     fn convergence_summary_renders_stably() {
-        // Steady Poiseuille errors at N = 20, 40, 80 from notes/lammps-sph-measured.md §3.
+        // Steady Poiseuille errors at N = 20, 40, 80 measured with LAMMPS's SPH package.
         let study = ConvergenceStudy {
             refinement: Refinement::FixedRatio,
             rows: [(20, 0.161), (40, 0.077), (80, 0.036)]
@@ -173,6 +174,22 @@ mod tests {
                 .collect(),
         };
         insta::assert_snapshot!(study.analyse().expect("rows").summary_table().to_markdown());
+    }
+
+    #[test]
+    fn a_summary_of_two_rows_gives_no_richardson_error_or_gci() {
+        let mut study = lammps_couette();
+        study.rows.truncate(2);
+        let table = study.analyse().expect("two rows").summary_table();
+        let markdown = table.to_markdown();
+        for quantity in ["Richardson-extrapolated error", "GCI (finest, absolute)"] {
+            let line = markdown
+                .lines()
+                .find(|line| line.contains(quantity))
+                .unwrap_or_else(|| panic!("{quantity} row: {markdown}"));
+            assert!(line.contains("needs 3 rows"), "{line}");
+        }
+        assert!(!markdown.contains("NaN"), "{markdown}");
     }
 
     #[test]
