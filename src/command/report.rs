@@ -24,7 +24,7 @@ pub struct ReportArgs {
     /// A tiny configuration (seconds): channels at 10 and 20, a short tank run.
     #[arg(long, conflicts_with = "full")]
     pub quick: bool,
-    /// Finer resolutions: channels to 160, tank to 84 (hours).
+    /// Finer resolutions: channels to 160, tank to 168 (hours).
     #[arg(long)]
     pub full: bool,
     /// Report folder.
@@ -126,7 +126,7 @@ pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
     studies.push(match size {
         ReportSize::Quick => config("tank-drainage", &[21], &["adami"], &[("end_time", "0.05")]),
         ReportSize::Default => config("tank-drainage", &[21, 42], &fixed, &[]),
-        ReportSize::Full => config("tank-drainage", &[21, 42, 84], &fixed, &[]),
+        ReportSize::Full => config("tank-drainage", &[21, 42, 84, 168], &fixed, &[]),
     });
     // The other shipped scenes, with their own scheme.
     let scene = |name: &str, resolutions: &[usize]| CaseStudyConfig {
