@@ -9,7 +9,8 @@ use sph_verify::table::{Cell, Table};
 
 use super::convergence_tables::{by_scheme, errors_by_time_table, summary_table};
 use super::plots::{
-    channel_profile_svg, convergence_svg, drainage_svg, time_series_svg, work_precision_svg,
+    channel_density_svg, channel_profile_svg, convergence_svg, drainage_svg, time_series_svg,
+    work_precision_svg,
 };
 use super::work_precision_tables::{
     failed_runs_markdown, records, time_to_reach_table, work_precision_table,
@@ -85,6 +86,13 @@ pub fn write_case_section(
         write_atomic(&file(&name), svg)?;
         text.push_str(&format!("![{title}]({})\n\n", link(&name)));
         any_profile = true;
+        // A channel with walls measured: its density across it (the layering), per scheme.
+        let density_title = format!("{title}, density across the channel");
+        if let Some(svg) = channel_density_svg(run, &density_title) {
+            let name = format!("density-{label}.svg");
+            write_atomic(&file(&name), svg)?;
+            text.push_str(&format!("![{density_title}]({})\n\n", link(&name)));
+        }
     }
     if !any_profile {
         text.push_str("No profiles were recorded.\n\n");

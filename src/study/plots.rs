@@ -3,8 +3,8 @@
 
 use sph_verify::ProfileReference;
 use sph_verify::plot::{
-    LabelledSeries, ProfileSample, convergence_plot, drainage_plot, profile_plot, time_series_plot,
-    work_precision_plot,
+    LabelledSeries, ProfileSample, convergence_plot, drainage_plot, line_plot, profile_plot,
+    time_series_plot, work_precision_plot,
 };
 use sph_verify::work_precision::RunRecord;
 
@@ -70,6 +70,40 @@ pub fn channel_profile_svg(run: &RunResult, title: &str) -> Option<String> {
         &samples,
         ["SPH", "analytic"],
         ["y [m]", "velocity x [m/s]"],
+    )
+    .ok()
+}
+
+/// A channel's density across it at the run's last wall sample (`output.profile.walls`): the
+/// particles per Δx bin and the mean SPH density per bin, each over the bulk's; `None` without
+/// those rows.
+pub fn channel_density_svg(run: &RunResult, title: &str) -> Option<String> {
+    let last = run
+        .profiles
+        .iter()
+        .filter(|row| row.observable == "number_density")
+        .map(|row| row.time)
+        .fold(None, |last: Option<f64>, time| Some(last.map_or(time, |l| l.max(time))))?;
+    let series: Vec<LabelledSeries> = [
+        ("number_density", "particles per bin / bulk"),
+        ("density_over_bulk", "SPH density / bulk"),
+    ]
+    .into_iter()
+    .map(|(observable, label)| {
+        let mut points: Vec<(f64, f64)> = run
+            .profiles
+            .iter()
+            .filter(|row| row.observable == observable && row.time == last)
+            .filter_map(|row| Some((row.coordinate?, row.value)))
+            .collect();
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        (label.to_string(), points)
+    })
+    .collect();
+    line_plot(
+        &format!("{title}, t = {last} s"),
+        &series,
+        ["y [m]", "over the bulk's"],
     )
     .ok()
 }

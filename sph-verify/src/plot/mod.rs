@@ -26,7 +26,7 @@ pub use convergence_plot::convergence_plot;
 pub use drainage_plot::drainage_plot;
 pub use labelled_series::LabelledSeries;
 pub use profile_plot::{ProfileSample, profile_plot};
-pub use time_series_plot::time_series_plot;
+pub use time_series_plot::{line_plot, time_series_plot};
 pub use work_precision_plot::work_precision_plot;
 
 /// Width of every plot, in SVG pixels.

@@ -1,5 +1,6 @@
 //! One quantity of a run's time series (kinetic energy, the largest density deviation)
-//! against time, a line per run.
+//! against time, a line per run; and any quantity against any coordinate, a line per series
+//! (a channel's density across it).
 
 use super::LabelledSeries;
 use super::axis_range::linear_range;
@@ -15,6 +16,16 @@ pub fn time_series_plot(
     title: &str,
     series: &[LabelledSeries],
     y_title: &str,
+) -> Result<String, VerifyError> {
+    line_plot(title, series, ["t [s]", y_title])
+}
+
+/// SVG of each (label, (x, y) points) series as a line, the axes titled `axis_titles`;
+/// non-finite values are left out.
+pub fn line_plot(
+    title: &str,
+    series: &[LabelledSeries],
+    axis_titles: [&str; 2],
 ) -> Result<String, VerifyError> {
     let legend: Vec<LegendEntry> = series
         .iter()
@@ -40,7 +51,7 @@ pub fn time_series_plot(
                 linear_range(all().map(|point| point.0)),
                 linear_range(all().map(|point| point.1)),
             ],
-            ["t [s]", y_title],
+            axis_titles,
         )?;
         for (index, points) in cleaned.iter().enumerate() {
             chart.draw_series(LineSeries::new(
