@@ -82,6 +82,7 @@ fn quick_report_writes_every_section_plot_and_table() {
         "couette/runs/adami-n10/summary.json",
         "couette/runs/lammps-n20/profiles.csv",
         "tank-drainage/drainage-adami-quintic.svg",
+        "poiseuille/density-adami-quintic.svg",
         "tank-drainage/discharge.csv",
         "lammps-cross-check.csv",
     ] {
