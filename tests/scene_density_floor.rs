@@ -1,15 +1,16 @@
 //! A scene's density floor (`scheme.density_floor`): in the draining tank, whose jet thins to
-//! a few particles, fluid densities fall below ρ0 without it and never with it; a floor on a
-//! summation density, or one that is not positive, is refused by name.
+//! a few particles, fluid densities fall below ρ0 without it (the shipped scene with its floor
+//! line removed) and never with it (the shipped scene); a floor on a summation density, or one
+//! that is not positive, is refused by name.
 
 mod common;
 
 use std::path::Path;
 
-/// The fluid densities of the tank's snapshot at t = 0.3 s, run with `extra`.
-fn fluid_densities(out: &Path, extra: &[&str]) -> Vec<f64> {
-    let arguments = [&["--set", "end_time=0.3", "--snapshots", "0.3"], extra].concat();
-    let output = common::run_scene("scenes/tank-drainage.toml", out, &arguments);
+/// The fluid densities of the tank's snapshot at t = 0.3 s of the scene at `scene`.
+fn fluid_densities(scene: &str, out: &Path) -> Vec<f64> {
+    let arguments = ["--set", "end_time=0.3", "--snapshots", "0.3"];
+    let output = common::run_scene(scene, out, &arguments);
     assert!(
         output.status.success(),
         "{}",
@@ -30,11 +31,20 @@ fn fluid_densities(out: &Path, extra: &[&str]) -> Vec<f64> {
 #[test]
 fn the_density_floor_keeps_every_fluid_particle_at_or_above_it() {
     let folder = tempfile::tempdir().expect("temp dir");
-    let plain = fluid_densities(&folder.path().join("plain"), &[]);
-    let floored = fluid_densities(
-        &folder.path().join("floored"),
-        &["--set", "scheme.density_floor=1000.0"],
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/tank-drainage.toml");
+    let text = std::fs::read_to_string(&shipped).expect("the tank scene");
+    let floor_line = "density_floor = 1000.0\n";
+    assert!(
+        text.contains(floor_line),
+        "the shipped tank floors its density"
     );
+    let unfloored = folder.path().join("tank-without-floor.toml");
+    std::fs::write(&unfloored, text.replace(floor_line, "")).expect("written");
+    let plain = fluid_densities(
+        unfloored.to_str().expect("path"),
+        &folder.path().join("plain"),
+    );
+    let floored = fluid_densities("scenes/tank-drainage.toml", &folder.path().join("floored"));
     // Measured: 2 of 42 fluid particles below ρ0 (998.9 kg/m² the lowest) without the floor.
     assert!(
         plain.iter().any(|&density| density < 1000.0),
