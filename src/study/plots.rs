@@ -83,7 +83,9 @@ pub fn channel_density_svg(run: &RunResult, title: &str) -> Option<String> {
         .iter()
         .filter(|row| row.observable == "number_density")
         .map(|row| row.time)
-        .fold(None, |last: Option<f64>, time| Some(last.map_or(time, |l| l.max(time))))?;
+        .fold(None, |last: Option<f64>, time| {
+            Some(last.map_or(time, |l| l.max(time)))
+        })?;
     let series: Vec<LabelledSeries> = [
         ("number_density", "particles per bin / bulk"),
         ("density_over_bulk", "SPH density / bulk"),
