@@ -402,7 +402,7 @@ fn the_density_floor_lets_the_wider_kernel_run_to_the_end() {
 }
 
 #[test]
-fn a_sound_speed_below_the_fall_speed_a_sparse_front_or_a_missing_column_is_refused() {
+fn a_sound_speed_below_the_fall_speed_and_other_bad_settings_are_refused_by_name() {
     let folder = tempfile::tempdir().expect("temp dir");
     for (set, key) in [
         // Mach ≥ 1 against the column's free-fall speed √(2 g 2a) = 2.39 m/s.
@@ -419,6 +419,16 @@ fn a_sound_speed_below_the_fall_speed_a_sparse_front_or_a_missing_column_is_refu
             "output.front.data[2].select={ column = \"dataset\", value = \"x\" }",
             "output.front.data[2].path",
         ),
+        // A column read along the floor, a window past the end, fcc in 2D.
+        (
+            "output.column.definition=\"floor-tongue\"",
+            "output.column.definition",
+        ),
+        (
+            "output.wall_pressure.window=[0.5, 2.0]",
+            "output.wall_pressure.window",
+        ),
+        ("lattice=\"fcc\"", "lattice"),
     ] {
         let output = common::run_scene(
             "scenes/dam-break.toml",

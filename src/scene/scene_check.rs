@@ -162,7 +162,10 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
             if scene.lattice != LatticeKind::Square {
                 return Err(UsageError::new(
                     format!("{key}.spacing"),
-                    format!("set on the {:?} lattice", scene.lattice),
+                    format!(
+                        "set on the {} lattice",
+                        serde_json::to_string(&scene.lattice).unwrap_or_default()
+                    ),
                     "a block's own spacing on the square lattice",
                     "remove the block's spacing, or set lattice = \"square\"",
                 ));
@@ -946,7 +949,7 @@ fn check_front(
     if front.definition.is_floor_front() != floor {
         return Err(UsageError::new(
             format!("{key}.definition"),
-            format!("{:?}", front.definition),
+            serde_json::to_string(&front.definition).unwrap_or_default(),
             if floor {
                 "floor-tongue or rightmost-particle"
             } else {
