@@ -92,24 +92,6 @@ fn at(samples: &[(f64, f64)], time: f64) -> Option<f64> {
     Some(z0 + (time - t0) / (t1 - t0) * (z1 - z0))
 }
 
-/// (T, Z/a) of one experiment, from the shipped file.
-fn data(dataset: &str) -> Vec<(f64, f64)> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/data/dam-break-surge-front.csv");
-    std::fs::read_to_string(path)
-        .expect("data")
-        .lines()
-        .filter(|line| line.starts_with(dataset))
-        .map(|line| {
-            let fields: Vec<f64> = line
-                .split(',')
-                .skip(1)
-                .map(|f| f.parse().unwrap())
-                .collect();
-            (fields[0], fields[1])
-        })
-        .collect()
-}
-
 /// The front rows of the run in `out` as (T, Z/a).
 fn front(out: &Path) -> Vec<(f64, f64)> {
     rows(out, "front")
@@ -125,7 +107,7 @@ fn worst_error_of(front: &[(f64, f64)], dataset: &str, from: f64, up_to: f64) ->
     let (first, last) = (front[0].0, front[front.len() - 1].0);
     let mut worst: f64 = 0.0;
     let mut points = 0;
-    for (time, expected) in data(dataset) {
+    for (time, expected) in table("dam-break-surge-front.csv", Some(dataset)) {
         let up_to = if dataset == "koshizuka-oka-1996" {
             up_to.min(3.8)
         } else {
@@ -134,9 +116,7 @@ fn worst_error_of(front: &[(f64, f64)], dataset: &str, from: f64, up_to: f64) ->
         if !(first.max(from)..=last).contains(&time) || expected > up_to * (1.0 + 1e-12) {
             continue;
         }
-        let k = front.partition_point(|&(t, _)| t < time).max(1);
-        let ((t0, z0), (t1, z1)) = (front[k - 1], front[k]);
-        let z = z0 + (time - t0) / (t1 - t0) * (z1 - z0);
+        let z = at(front, time).expect("inside the sampled times");
         let relative = z / expected - 1.0;
         if relative.abs() > worst.abs() {
             worst = relative;

@@ -5,9 +5,10 @@
 use serde::{Deserialize, Serialize};
 use sph_cases::ProfileRow;
 use sph_core::{ParticleKind, Particles};
+use sph_verify::convergence::least_squares_slope;
 use sph_verify::norms::ErrorNorms;
 
-use super::observation::check_summary;
+use super::observation::{check_summary, signed_largest};
 use super::reference_table::ReferenceTable;
 use super::scene_file::FrontOutput;
 use crate::named_scalars::NamedScalars;
@@ -166,16 +167,11 @@ impl FrontObserver {
                 .into_iter()
                 .filter(|&(_, reference)| data.up_to.is_none_or(|limit| reference <= limit))
                 .collect();
-            let worst = pairs
-                .iter()
-                .map(|&(value, reference)| value / reference - 1.0)
-                .fold(0.0_f64, |worst, relative| {
-                    if relative.abs() > worst.abs() {
-                        relative
-                    } else {
-                        worst
-                    }
-                });
+            let worst = signed_largest(
+                pairs
+                    .iter()
+                    .map(|&(value, reference)| value / reference - 1.0),
+            );
             scalars.push(format!("{prefix}.worst_relative_error"), worst);
             scalars.push(format!("{prefix}.points_compared"), pairs.len());
             // The check is on Z / Z_data against 1: its linf is the worst relative error at
@@ -210,8 +206,10 @@ impl FrontObserver {
                     .map(|(&t, &value)| (t, value))
                     .unzip();
                 let unit = data.time_scale / data.value_scale;
-                let speed = slope(&in_run.0, &in_run.1) * unit;
-                let reference = slope(&in_data.0, &in_data.1) * unit;
+                let slope = |(xs, ys): &(Vec<f64>, Vec<f64>)| {
+                    least_squares_slope(xs, ys).unwrap_or(f64::NAN) * unit
+                };
+                let (speed, reference) = (slope(&in_run), slope(&in_data));
                 scalars.push(format!("{prefix}.speed"), speed);
                 scalars.push(format!("{prefix}.speed_reference"), reference);
                 if let Ok(norms) = ErrorNorms::compute(&[speed], &[reference]) {
@@ -239,25 +237,6 @@ fn crossing(times: &[f64], values: &[f64], level: f64) -> Option<f64> {
     Some(t0 + (level - v0) / (v1 - v0) * (t1 - t0))
 }
 
-/// The least-squares slope of (`xs`, `ys`); NaN for fewer than two distinct points.
-fn slope(xs: &[f64], ys: &[f64]) -> f64 {
-    let n = xs.len() as f64;
-    if xs.len() < 2 {
-        return f64::NAN;
-    }
-    let (mean_x, mean_y) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
-    let (mut covariance, mut variance) = (0.0, 0.0);
-    for (&x, &y) in xs.iter().zip(ys) {
-        covariance += (x - mean_x) * (y - mean_y);
-        variance += (x - mean_x) * (x - mean_x);
-    }
-    if variance > 0.0 {
-        covariance / variance
-    } else {
-        f64::NAN
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -270,8 +249,9 @@ mod tests {
         assert_eq!(crossing(&times, &values, 3.0), Some(1.5));
         assert_eq!(crossing(&times, &values, 0.5), None);
         assert_eq!(crossing(&times, &values, 6.0), None);
-        assert!((slope(&times, &values) - 1.4).abs() < 1e-12);
-        assert!(slope(&[1.0], &[2.0]).is_nan());
+        let slope = least_squares_slope(&times, &values).expect("a slope");
+        assert!((slope - 1.4).abs() < 1e-12);
+        assert_eq!(least_squares_slope(&[1.0], &[2.0]), None);
     }
 
     #[test]

@@ -141,6 +141,17 @@ fn gate(bound: Option<&BoundSpec>, norms: &ErrorNorms, time: f64) -> Option<Gate
     })
 }
 
+/// The value of largest magnitude, with its sign (0 for none).
+pub(super) fn signed_largest(values: impl Iterator<Item = f64>) -> f64 {
+    values.fold(0.0, |largest, value| {
+        if value.abs() > largest.abs() {
+            value
+        } else {
+            largest
+        }
+    })
+}
+
 /// A check of `name` at `time` with its norms and the gate of `bound`.
 pub(super) fn check_summary(
     name: &str,

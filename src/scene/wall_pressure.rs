@@ -11,7 +11,7 @@ use sph_verify::analytic::ReleasedColumn;
 use sph_verify::norms::ErrorNorms;
 
 use super::length::LengthScale;
-use super::observation::check_summary;
+use super::observation::{check_summary, signed_largest};
 use super::scene_build::equation_of_state;
 use super::scene_file::{PressureReference, SceneFile, WallPressureOutput};
 use crate::named_scalars::NamedScalars;
@@ -176,16 +176,11 @@ impl WallPressureObserver {
                     means.push((distance, value / count as f64, reference / count as f64));
                 }
             }
-            let worst = means
-                .iter()
-                .map(|&(_, value, reference)| (value - reference) / self.scale)
-                .fold(0.0_f64, |worst, error| {
-                    if error.abs() > worst.abs() {
-                        error
-                    } else {
-                        worst
-                    }
-                });
+            let worst = signed_largest(
+                means
+                    .iter()
+                    .map(|&(_, value, reference)| (value - reference) / self.scale),
+            );
             let prefix = format!("wall_pressure.{}", probe.name);
             scalars.push(format!("{prefix}.worst_over_rho_g_h"), worst);
             let samples = self.times.iter().filter(|&&t| t <= time).count();

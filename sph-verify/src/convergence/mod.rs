@@ -19,6 +19,6 @@ pub use grid_convergence_index::{
     GridConvergenceIndex, SAFETY_FACTOR_THREE_GRIDS, SAFETY_FACTOR_TWO_GRIDS,
     grid_convergence_index,
 };
-pub use observed_order::{least_squares_order, observed_order};
+pub use observed_order::{least_squares_order, least_squares_slope, observed_order};
 pub use refinement::Refinement;
 pub use richardson::richardson_extrapolate;

@@ -44,24 +44,32 @@ pub fn least_squares_order(spacings: &[f64], errors: &[f64]) -> Result<f64, Veri
             }
         }
     }
-    let count = spacings.len() as f64;
     let log_spacings: Vec<f64> = spacings.iter().map(|h| h.ln()).collect();
     let log_errors: Vec<f64> = errors.iter().map(|e| e.ln()).collect();
-    let mean_spacing = log_spacings.iter().sum::<f64>() / count;
-    let mean_error = log_errors.iter().sum::<f64>() / count;
+    least_squares_slope(&log_spacings, &log_errors).ok_or(VerifyError::InvalidParameter {
+        parameter: "spacings",
+        value: spacings[0],
+        expected: "at least two different spacings",
+    })
+}
+
+/// The least-squares slope of `ys` against `xs` (paired); `None` for fewer than two points or
+/// `xs` all equal.
+pub fn least_squares_slope(xs: &[f64], ys: &[f64]) -> Option<f64> {
+    if xs.len() < 2 || xs.len() != ys.len() {
+        return None;
+    }
+    let count = xs.len() as f64;
+    let (mean_x, mean_y) = (
+        xs.iter().sum::<f64>() / count,
+        ys.iter().sum::<f64>() / count,
+    );
     let (mut covariance, mut variance) = (0.0, 0.0);
-    for (x, y) in log_spacings.iter().zip(&log_errors) {
-        covariance += (x - mean_spacing) * (y - mean_error);
-        variance += (x - mean_spacing) * (x - mean_spacing);
+    for (x, y) in xs.iter().zip(ys) {
+        covariance += (x - mean_x) * (y - mean_y);
+        variance += (x - mean_x) * (x - mean_x);
     }
-    if variance == 0.0 {
-        return Err(VerifyError::InvalidParameter {
-            parameter: "spacings",
-            value: spacings[0],
-            expected: "at least two different spacings",
-        });
-    }
-    Ok(covariance / variance)
+    (variance > 0.0).then(|| covariance / variance)
 }
 
 #[cfg(test)]
