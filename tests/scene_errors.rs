@@ -204,3 +204,41 @@ fn series_diagnostics_and_density_reinitialisation_are_refused_where_they_cannot
         &["scheme.density_reinitialisation", "continuity"],
     );
 }
+
+#[test]
+fn the_transport_velocity_is_refused_without_a_positive_background_pressure_kick_drift_kick_or_for_a_gas()
+ {
+    let couette = couette_scene();
+    for pressure in ["0.0", "-1.0"] {
+        assert_refused(
+            &couette,
+            &[
+                "--set",
+                &format!("scheme.transport_velocity={{ background_pressure = {pressure} }}"),
+            ],
+            &["scheme.transport_velocity.background_pressure", "ρ0 c0²"],
+        );
+    }
+    assert_refused(
+        &couette,
+        &[
+            "--set",
+            "scheme.transport_velocity={ background_pressure = 1000.0 }",
+            "--set",
+            "scheme.integrator=predictor-corrector",
+        ],
+        &[
+            "scheme.transport_velocity",
+            "predictor-corrector",
+            "kick-drift-kick",
+        ],
+    );
+    assert_refused(
+        &sod_scene(),
+        &[
+            "--set",
+            "scheme.transport_velocity={ background_pressure = 1000.0 }",
+        ],
+        &["scheme.transport_velocity", "thermal term set"],
+    );
+}

@@ -6,7 +6,8 @@
 //! contributions are added, the same for every case.
 //!
 //! - [`FlowTerms`]: isothermal flow (continuity, pressure gradient, Morris viscosity, Monaghan
-//!   artificial viscosity, δ-SPH in its plain and hydrostatic forms, a background pressure);
+//!   artificial viscosity, δ-SPH in its plain and hydrostatic forms, a background pressure,
+//!   the transport velocity's background-pressure acceleration);
 //! - [`ThermalTerms`]: flows that carry internal energy (the energy equation with its
 //!   artificial-viscosity heating, heat conduction). The energy rate's scatter is only paid
 //!   by runs of this set.
@@ -14,6 +15,7 @@
 use sph_core::terms::{
     ArtificialViscosity, BackgroundPressure, Continuity, DensityDiffusion, EnergyEquation,
     HydrostaticDensityDiffusion, MorrisViscosity, PressureGradient, RegularisedHeatConduction,
+    TransportVelocity,
 };
 
 /// The pair terms of an isothermal flow, in the order their contributions are added.
@@ -25,6 +27,7 @@ pub type FlowTerms<const D: usize> = (
     Option<DensityDiffusion>,
     Option<HydrostaticDensityDiffusion<D>>,
     Option<BackgroundPressure>,
+    Option<TransportVelocity>,
 );
 
 /// The pair terms of a flow that carries internal energy.
@@ -51,6 +54,9 @@ pub struct FlowTermChoice<const D: usize> {
     pub hydrostatic_density_diffusion: Option<HydrostaticDensityDiffusion<D>>,
     /// A uniform background pressure.
     pub background_pressure: Option<BackgroundPressure>,
+    /// The transport-velocity formulation (Adami, Hu & Adams 2013): a background pressure
+    /// that moves the particles, not their momentum (kick-drift-kick only).
+    pub transport_velocity: Option<TransportVelocity>,
 }
 
 impl<const D: usize> FlowTermChoice<D> {
@@ -64,6 +70,7 @@ impl<const D: usize> FlowTermChoice<D> {
             self.density_diffusion,
             self.hydrostatic_density_diffusion,
             self.background_pressure,
+            self.transport_velocity,
         )
     }
 }

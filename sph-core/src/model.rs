@@ -89,6 +89,9 @@ pub struct Model<const D: usize, K: Kernel<D>, T: PairTerm<D>> {
     /// The force the fluid exerts on each wall particle at the last evaluation, N (zero for
     /// fluid), while recorded ([`Model::record_wall_forces`]); empty otherwise.
     wall_forces: Option<Vec<Vector<D>>>,
+    /// Whether the rates' extra vector is the transport acceleration (a switched-on
+    /// [`crate::terms::TransportVelocity`]).
+    transport_velocity: bool,
     /// Force passes that replayed the density pass's pairs (for the tests).
     #[cfg(test)]
     replays: u64,
@@ -144,7 +147,8 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
                 ));
             }
         }
-        crate::terms::auxiliary_name(&terms)?;
+        let transport_velocity =
+            crate::terms::auxiliary_name(&terms)? == Some(crate::terms::TRANSPORT_ACCELERATION);
         let grid = NeighborGrid::new(domain, kernel.support_radius())?;
         let list = NeighborList::new(domain, kernel.support_radius())?;
         Ok(Self {
@@ -161,6 +165,7 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
             hit_buffers: PerThread::default(),
             searched: false,
             wall_forces: None,
+            transport_velocity,
             #[cfg(test)]
             replays: 0,
         })
@@ -656,6 +661,10 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> RateModel<D> for Model<D, K, 
     fn rates(&mut self, state: StateView<'_, D>, rates: &mut Vec<ParticleRate<D>>) {
         self.searched = false;
         self.evaluate::<ParticleRate<D>>(state, rates);
+    }
+
+    fn drifts_with_transport_velocity(&self) -> bool {
+        self.transport_velocity
     }
 
     fn constrain_density(&self, density: &mut [f64], kind: &[ParticleKind]) {

@@ -17,6 +17,7 @@ use sph_core::simulation::Stepper;
 use sph_core::terms::{
     ArtificialViscosity, BackgroundPressure, DensityDiffusion, EnergyEquation,
     HydrostaticDensityDiffusion, MorrisViscosity, PairTerm, RegularisedHeatConduction,
+    TransportVelocity,
 };
 use sph_core::time_step::{
     TimeStepControl, TimeStepFactors, TimeStepInputs, TimeStepLimit, adaptive_step,
@@ -154,6 +155,9 @@ pub fn scene_terms<const D: usize>(scene: &SceneFile) -> FlowTerms<D> {
         background_pressure: scheme
             .background_pressure
             .map(|pressure| BackgroundPressure { pressure }),
+        transport_velocity: scheme.transport_velocity.map(|spec| TransportVelocity {
+            background_pressure: spec.background_pressure,
+        }),
     }
     .terms()
 }

@@ -1,6 +1,7 @@
 //! Checks of a scene file before it runs; each error names the key (as a dotted path with
 //! indices, e.g. `fluid[0].upper`), its value, what is accepted and the fix.
 
+use sph_core::integrator::IntegratorChoice;
 use sph_core::model::DensityMethod;
 
 use super::analytic_flow::AnalyticField;
@@ -351,6 +352,26 @@ pub fn check_file(scene: &SceneFile, resolution: usize) -> Result<(), UsageError
             pressure,
             "p_b in Pa, of the order of the flow's pressure swings (e.g. ρU²)",
         )?;
+    }
+    if let Some(transport) = scheme.transport_velocity {
+        positive(
+            "scheme.transport_velocity.background_pressure",
+            transport.background_pressure,
+            "p_b in Pa: ρ0 c0² as Adami, Hu & Adams (2013)",
+        )?;
+        if scheme.integrator != IntegratorChoice::KickDriftKick {
+            return Err(UsageError::new(
+                "scheme.transport_velocity",
+                format!(
+                    "{{ background_pressure = {} }} with integrator \"{}\"",
+                    transport.background_pressure,
+                    scheme.integrator.name()
+                ),
+                "the transport velocity with integrator = \"kick-drift-kick\" (the only one \
+                 that drifts with it)",
+                "set scheme.integrator = \"kick-drift-kick\", or drop the transport velocity",
+            ));
+        }
     }
     match scheme.time_step {
         TimeStepSpec::Adaptive {
@@ -903,6 +924,10 @@ fn thermal_set_only(scene: &SceneFile, why: &str, cause: &str) -> Result<(), Usa
         (
             "scheme.background_pressure",
             scheme.background_pressure.is_some(),
+        ),
+        (
+            "scheme.transport_velocity",
+            scheme.transport_velocity.is_some(),
         ),
     ] {
         if named {

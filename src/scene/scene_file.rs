@@ -318,6 +318,12 @@ pub struct SchemeSpec {
     /// 1997): keeps pressures positive against the tensile instability where the flow's own
     /// pressure is negative (a vortex core). Only without free surfaces; omit for none.
     pub background_pressure: Option<f64>,
+    /// The transport-velocity formulation (Adami, Hu & Adams 2013): the particles are
+    /// advected with ṽ = v + ½dt·â, where â is the acceleration a background pressure p_b
+    /// would give; their momentum is not changed. Keeps the arrangement uniform under shear.
+    /// Kick-drift-kick only, and only without free surfaces; omit for none.
+    #[serde(default)]
+    pub transport_velocity: Option<TransportVelocitySpec>,
     /// A floor on the fluid's density, kg/m^D, applied after every density update: ρ0 for a
     /// free surface with the clipped Tait equation (the free-surface density of SPHinXsys,
     /// ρ = max(Σ mⱼ Wᵢⱼ, ρ0)), so that a particle thrown into a thin sheet does not keep its
@@ -368,6 +374,14 @@ impl SchemeSpec {
 pub struct ShiftingSpec {
     /// A, dimensionless (Skillen et al.: 1–6).
     pub coefficient: f64,
+}
+
+/// The transport-velocity formulation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TransportVelocitySpec {
+    /// p_b, Pa (Adami et al.: ρ0 c0²).
+    pub background_pressure: f64,
 }
 
 /// Shepard density re-initialisation.

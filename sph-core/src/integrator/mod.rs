@@ -72,6 +72,12 @@ pub trait RateModel<const D: usize> {
     fn periodic_domain(&self) -> Option<Domain<D>> {
         None
     }
+    /// Whether the rates' extra vector ([`ParticleRate::auxiliary`]) is the transport
+    /// acceleration â of [`crate::terms::TransportVelocity`], so that an integrator that can
+    /// drifts the particles with ṽ = v + ½dt·â (default: no).
+    fn drifts_with_transport_velocity(&self) -> bool {
+        false
+    }
     /// Applies the model's bound on the density after an integrator changed it (the
     /// [`crate::model::ModelSettings::density_floor`]; default: no bound).
     fn constrain_density(&self, _density: &mut [f64], _kind: &[ParticleKind]) {}

@@ -230,3 +230,75 @@ fn an_anchored_wall_keeps_its_place_and_its_velocity_under_every_integrator() {
         }
     }
 }
+
+/// Constant rates of the fluid: an acceleration and a transport acceleration (the rates'
+/// extra vector); none for walls, as the SPH model gives them.
+struct ConstantRates {
+    acceleration: Vector<2>,
+    transport: Vector<2>,
+    /// Whether the extra vector is the transport acceleration.
+    drifts: bool,
+    /// The velocities the last density pass saw.
+    seen_by_density: Vec<Vector<2>>,
+}
+
+impl RateModel<2> for ConstantRates {
+    fn rates(&mut self, state: StateView<'_, 2>, rates: &mut Vec<ParticleRate<2>>) {
+        rates.clear();
+        rates.extend(state.kind.iter().map(|kind| match kind {
+            ParticleKind::Fluid => ParticleRate {
+                acceleration: self.acceleration,
+                auxiliary: self.transport,
+                ..ParticleRate::default()
+            },
+            _ => ParticleRate::default(),
+        }));
+    }
+    fn density_rates(&mut self, state: StateView<'_, 2>, density_rates: &mut Vec<f64>) {
+        self.seen_by_density = state.velocity.to_vec();
+        density_rates.clear();
+        density_rates.resize(state.position.len(), 0.0);
+    }
+    fn drifts_with_transport_velocity(&self) -> bool {
+        self.drifts
+    }
+}
+
+#[test]
+fn kick_drift_kick_drifts_fluid_and_its_continuity_density_with_the_transport_velocity_and_kicks_with_the_acceleration_alone()
+ {
+    for drifts in [true, false] {
+        let mut particles = Particles::<2>::new();
+        let velocity = Vector::<2>::new(0.3, -0.1);
+        for kind in [ParticleKind::Fluid, ParticleKind::Wall] {
+            particles.push(Vector::<2>::new(1.0, 2.0), velocity, 1.0, 1.0, kind);
+        }
+        let mut model = ConstantRates {
+            acceleration: Vector::<2>::new(2.0, 0.5),
+            transport: Vector::<2>::new(-4.0, 8.0),
+            drifts,
+            seen_by_density: Vec::new(),
+        };
+        let dt = 0.01;
+        let mut integrator = KickDriftKick::<2>::default();
+        integrator.advance(&mut particles, &mut model, dt);
+        // x' = x + dt (v + ½dt a + ½dt â), v' = v + dt a; without the transport velocity the
+        // extra vector is some other term's and the drift ignores it.
+        let half = 0.5 * dt;
+        let transport = if drifts {
+            model.transport
+        } else {
+            Vector::<2>::zeros()
+        };
+        let expected =
+            Vector::<2>::new(1.0, 2.0) + (velocity + (model.acceleration + transport) * half) * dt;
+        assert!(
+            (particles.position[0] - expected).norm() < 1e-15,
+            "{drifts}"
+        );
+        assert!((particles.velocity[0] - (velocity + model.acceleration * dt)).norm() < 1e-15);
+        // A wall drifts with its own velocity.
+        let wall = Vector::<2>::new(1.0, 2.0) + velocity * dt;
+        assert!((particles.position[1] - wall).norm() < 1e-15);
+    }
+}

@@ -77,12 +77,22 @@ pub(crate) struct Writes {
 }
 
 impl Writes {
-    /// What the terms `T` write.
+    /// What the terms `T` can write (the accumulators a pass keeps and clears).
     #[inline(always)]
     pub(crate) const fn of<const D: usize, T: PairTerm<D>>() -> Self {
         Self {
             energy: T::CHANGES_ENERGY,
             auxiliary: T::WRITES_AUXILIARY,
+        }
+    }
+
+    /// What `terms` write as switched on ([`PairTerm::writes_auxiliary`]): the scatter of
+    /// each pair's j half, which skips the extra vector of a term set whose writer is off.
+    #[inline(always)]
+    pub(crate) fn switched_on<const D: usize, T: PairTerm<D>>(terms: &T) -> Self {
+        Self {
+            energy: T::CHANGES_ENERGY,
+            auxiliary: T::WRITES_AUXILIARY && terms.writes_auxiliary(),
         }
     }
 }
@@ -502,6 +512,7 @@ where
     let kind = &state.kind[..n];
     let items = HalfPairItems {
         terms: inputs.terms,
+        writes: Writes::switched_on(inputs.terms),
         shared,
         i,
         indices,
@@ -575,6 +586,8 @@ impl<const D: usize, const FOLD: bool> Separations<D> for Recomputed<'_, D, FOLD
 /// The pairs of row i as a lane sum's items; each item also adds the j half to `shared`.
 struct HalfPairItems<'a, const D: usize, T, S> {
     terms: &'a T,
+    /// What the j halves add to `shared`.
+    writes: Writes,
     shared: &'a SharedRates<D>,
     i: usize,
     indices: &'a [u32],
@@ -613,6 +626,6 @@ impl<const D: usize, T: PairTerm<D>, R: PairSum<D, T> + Shared<D>, S: Separation
         };
         let mut other = R::plus_identity();
         R::accumulate_pair(self.terms, &pair, sum, &mut other);
-        other.add_to(self.shared, j, Writes::of::<D, T>());
+        other.add_to(self.shared, j, self.writes);
     }
 }

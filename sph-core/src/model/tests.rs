@@ -11,7 +11,7 @@ use crate::equation_of_state::Tait;
 use crate::integrator::view;
 use crate::kernel::WendlandC2;
 use crate::particles::{GatherScratch, Particles};
-use crate::terms::{Continuity, MorrisViscosity, PressureGradient};
+use crate::terms::{Continuity, MorrisViscosity, PressureGradient, TransportVelocity};
 
 type Terms = (Continuity, PressureGradient, MorrisViscosity);
 
@@ -655,4 +655,54 @@ fn two_terms_writing_different_extra_vectors_are_refused_and_the_same_one_twice_
         ExtraVectorProbe("first"),
     );
     assert!(Model::new(kernel, same, settings(DensityMethod::Summation), domain).is_ok());
+}
+
+#[test]
+fn the_transport_velocity_switched_off_leaves_the_rates_bitwise_alone_and_on_writes_the_background_pressure_acceleration()
+ {
+    let (particles, domain) = channel(5);
+    let (continuity, pressure, viscosity) = terms();
+    let background_pressure = 250.0;
+    let with = |term: Option<TransportVelocity>| {
+        Model::new(
+            WendlandC2::<2>::new(0.013),
+            (continuity, pressure, viscosity, term),
+            settings(DensityMethod::Continuity),
+            domain,
+        )
+        .unwrap()
+    };
+    let mut off = with(None);
+    let mut on = with(Some(TransportVelocity {
+        background_pressure,
+    }));
+    let mut without = model(domain, DensityMethod::Continuity);
+    assert_eq!(off.auxiliary_name(), None);
+    assert_eq!(on.auxiliary_name(), Some("transport-acceleration"));
+    let (mut plain, mut switched_off, mut switched_on) = (Vec::new(), Vec::new(), Vec::new());
+    without.rates(view(&particles), &mut plain);
+    off.rates(view(&particles), &mut switched_off);
+    on.rates(view(&particles), &mut switched_on);
+    assert_eq!(bits(&switched_off), bits(&plain), "switched off");
+    assert_eq!(
+        bits(&switched_on),
+        bits(&plain),
+        "the momentum is not changed"
+    );
+    // â = −(p_b/mᵢ) Σⱼ (Vᵢ² + Vⱼ²) ∇ᵢWᵢⱼ by brute force; the channel's particles all have one
+    // mass, so (Vᵢ² + Vⱼ²)/mᵢ = mⱼ (1/ρᵢ² + 1/ρⱼ²): the probe's sum times −p_b.
+    assert!(particles.mass.iter().all(|&mass| mass == particles.mass[0]));
+    let density = on.fields().density.clone();
+    let expected = brute_force_probe(&particles, &domain, &density);
+    let scale = expected.iter().map(|v| v.norm()).fold(0.0, f64::max) * background_pressure;
+    assert!(scale > 0.0, "nothing to compare");
+    for (k, want) in expected.iter().enumerate() {
+        let got = switched_on[k].auxiliary;
+        assert!(
+            (got + want * background_pressure).norm() <= 1e-12 * scale,
+            "particle {k}: {got:?} against {:?}",
+            -want * background_pressure
+        );
+        assert_eq!(switched_off[k].auxiliary, Vector::<2>::zeros());
+    }
 }

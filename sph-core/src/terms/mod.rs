@@ -16,6 +16,7 @@ mod hydrostatic_density_diffusion;
 mod morris_viscosity;
 mod pressure_gradient;
 mod regularised_heat_conduction;
+mod transport_velocity;
 
 pub use artificial_viscosity::ArtificialViscosity;
 pub use background_pressure::BackgroundPressure;
@@ -27,6 +28,7 @@ pub use hydrostatic_density_diffusion::HydrostaticDensityDiffusion;
 pub use morris_viscosity::MorrisViscosity;
 pub use pressure_gradient::PressureGradient;
 pub use regularised_heat_conduction::RegularisedHeatConduction;
+pub use transport_velocity::{TRANSPORT_ACCELERATION, TransportVelocity};
 
 use crate::dimension::Vector;
 
@@ -248,6 +250,14 @@ pub trait PairTerm<const D: usize>: Send + Sync + std::fmt::Debug + Clone {
     /// outputs: a snapshot's field name); nothing otherwise. A term set in which two terms
     /// name different vectors is refused by [`auxiliary_name`].
     fn auxiliary_name(&self, _out: &mut Vec<&'static str>) {}
+    /// Whether the terms as switched on write [`ParticleRate::auxiliary`]: never when
+    /// [`PairTerm::WRITES_AUXILIARY`] is `false`, and for a term set holding such a term only
+    /// while it is on, so that a pass pays for the extra vector's scatter only when it is
+    /// written.
+    #[inline(always)]
+    fn writes_auxiliary(&self) -> bool {
+        Self::WRITES_AUXILIARY
+    }
     /// Names of the terms, for summaries.
     fn names(&self, out: &mut Vec<&'static str>);
 }
@@ -360,6 +370,10 @@ impl<const D: usize, T: PairTerm<D>> PairTerm<D> for Option<T> {
             term.auxiliary_name(out);
         }
     }
+    #[inline(always)]
+    fn writes_auxiliary(&self) -> bool {
+        T::WRITES_AUXILIARY && self.as_ref().is_some_and(|term| term.writes_auxiliary())
+    }
     fn names(&self, out: &mut Vec<&'static str>) {
         if let Some(term) = self {
             term.names(out);
@@ -417,6 +431,10 @@ macro_rules! tuple_pair_term {
             fn auxiliary_name(&self, out: &mut Vec<&'static str>) {
                 $(self.$index.auxiliary_name(out);)+
             }
+            #[inline(always)]
+            fn writes_auxiliary(&self) -> bool {
+                false $(|| self.$index.writes_auxiliary())+
+            }
             fn names(&self, out: &mut Vec<&'static str>) {
                 $(self.$index.names(out);)+
             }
@@ -431,6 +449,7 @@ tuple_pair_term!(A 0, B 1, C 2, E 3);
 tuple_pair_term!(A 0, B 1, C 2, E 3, F 4);
 tuple_pair_term!(A 0, B 1, C 2, E 3, F 4, G 5);
 tuple_pair_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6);
+tuple_pair_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6, I 7);
 
 #[cfg(test)]
 mod tests;

@@ -152,6 +152,14 @@ fn assert_rates_close(a: &ParticleRate<2>, b: &ParticleRate<2>, what: &str) {
         a.density_rate,
         b.density_rate
     );
+    let scale = a.auxiliary.norm() + b.auxiliary.norm();
+    assert!(
+        close(a.auxiliary[0], b.auxiliary[0], scale)
+            && close(a.auxiliary[1], b.auxiliary[1], scale),
+        "{what}: extra vector {:?} vs {:?}",
+        a.auxiliary,
+        b.auxiliary
+    );
     let scale = a.energy_rate.abs() + b.energy_rate.abs();
     assert!(
         close(a.energy_rate, b.energy_rate, scale),
@@ -263,6 +271,9 @@ fn the_pair_halves_of_every_term_match_the_term_evaluated_from_each_side() {
         gravity: Vector::<2>::new(0.0, -9.81),
     });
     assert_pair_halves_match(BackgroundPressure { pressure: 10.0 });
+    assert_pair_halves_match(TransportVelocity {
+        background_pressure: 1000.0,
+    });
     assert_pair_halves_match((
         Continuity,
         PressureGradient,
@@ -271,5 +282,51 @@ fn the_pair_halves_of_every_term_match_the_term_evaluated_from_each_side() {
             regularisation: 1e-4,
         },
         Some(BackgroundPressure { pressure: 10.0 }),
+        Some(TransportVelocity {
+            background_pressure: 1000.0,
+        }),
     ));
+}
+
+#[test]
+fn the_transport_acceleration_pushes_a_particle_away_from_its_neighbour_and_leaves_its_momentum_alone()
+ {
+    let kernel = WendlandC2::<2>::new(0.013);
+    let (fields, _, velocity_difference, masses) = random_pair_fields(3);
+    let view = fields.view(2);
+    // j sits at +x of i, closer than the support.
+    let offset = Vector::<2>::new(-0.01, 0.0);
+    let distance_squared = offset.norm_squared();
+    let pair = Pair {
+        i: 0,
+        j: 1,
+        offset,
+        distance_squared,
+        gradient_factor: kernel.gradient_factor(distance_squared.sqrt()),
+        velocity_difference,
+        mass_j: masses[1],
+        mass_i: masses[0],
+        j_is_fluid: true,
+        i_is_fluid: true,
+        smoothing_length: kernel.smoothing_length(),
+        fields: view,
+    };
+    let term = TransportVelocity {
+        background_pressure: 1000.0,
+    };
+    let (mut rate_i, mut rate_j) = (ParticleRate::default(), ParticleRate::default());
+    term.accumulate_pair(&pair, &mut rate_i, &mut rate_j);
+    assert!(rate_i.auxiliary[0] < 0.0, "{:?}", rate_i.auxiliary);
+    assert!(rate_j.auxiliary[0] > 0.0, "{:?}", rate_j.auxiliary);
+    assert_eq!(rate_i.auxiliary[1], 0.0);
+    // The pair's "forces" mᵢâᵢ + mⱼâⱼ cancel, and the momentum equation gets nothing.
+    let total = rate_i.auxiliary * masses[0] + rate_j.auxiliary * masses[1];
+    assert!(total.norm() <= 1e-13 * (rate_i.auxiliary * masses[0]).norm());
+    assert_eq!(rate_i.acceleration, Vector::<2>::zeros());
+    assert_eq!(rate_j.acceleration, Vector::<2>::zeros());
+    // â = −(p_b/mᵢ)(Vᵢ² + Vⱼ²)∇ᵢWᵢⱼ, Vₖ = mₖ/ρₖ.
+    let volumes = [0, 1].map(|k| masses[k] / fields.density[k]);
+    let expected =
+        -pair.kernel_gradient() * (1000.0 * (volumes[0].powi(2) + volumes[1].powi(2)) / masses[0]);
+    assert!((rate_i.auxiliary - expected).norm() <= 1e-13 * expected.norm());
 }
