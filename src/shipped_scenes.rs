@@ -32,6 +32,7 @@ pub const SCENES: &[ShippedFile] = shipped![
     "poiseuille-3d.toml",
     "sod-shock-tube.toml",
     "long-poiseuille.toml",
+    "long-poiseuille-transport-velocity.toml",
 ];
 
 /// The data files the scenes' references read.

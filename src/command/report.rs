@@ -155,6 +155,7 @@ pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
             scene("sod-shock-tube", &[100, 200, 400]),
             scene("lid-driven-cavity", &[20, 40]),
             scene("long-poiseuille", &[10, 20]),
+            scene("long-poiseuille-transport-velocity", &[10, 20]),
         ]),
         ReportSize::Full => studies.extend([
             scene("still-water", &[15, 30, 60]),
@@ -165,6 +166,7 @@ pub fn report_configuration(size: ReportSize) -> Vec<CaseStudyConfig> {
             scene("sod-shock-tube", &[100, 200, 400, 800]),
             scene("lid-driven-cavity", &[20, 40, 80]),
             scene("long-poiseuille", &[10, 20, 40]),
+            scene("long-poiseuille-transport-velocity", &[10, 20, 40]),
         ]),
     }
     studies
