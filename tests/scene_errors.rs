@@ -206,7 +206,7 @@ fn series_diagnostics_and_density_reinitialisation_are_refused_where_they_cannot
 }
 
 #[test]
-fn the_transport_velocity_is_refused_without_a_positive_background_pressure_kick_drift_kick_or_for_a_gas()
+fn the_transport_velocity_is_refused_without_a_positive_background_pressure_or_kick_drift_kick_and_it_and_the_kernel_gradient_correction_for_a_gas()
  {
     let couette = couette_scene();
     for pressure in ["0.0", "-1.0"] {
@@ -240,5 +240,10 @@ fn the_transport_velocity_is_refused_without_a_positive_background_pressure_kick
             "scheme.transport_velocity={ background_pressure = 1000.0 }",
         ],
         &["scheme.transport_velocity", "thermal term set"],
+    );
+    assert_refused(
+        &sod_scene(),
+        &["--set", "scheme.kernel_gradient_correction=true"],
+        &["scheme.kernel_gradient_correction", "thermal term set"],
     );
 }

@@ -7,15 +7,16 @@
 //!
 //! - [`FlowTerms`]: isothermal flow (continuity, pressure gradient, Morris viscosity, Monaghan
 //!   artificial viscosity, δ-SPH in its plain and hydrostatic forms, a background pressure,
-//!   the transport velocity's background-pressure acceleration);
+//!   the transport velocity's background-pressure acceleration, the kernel gradient
+//!   correction of the pressure gradient);
 //! - [`ThermalTerms`]: flows that carry internal energy (the energy equation with its
 //!   artificial-viscosity heating, heat conduction). The energy rate's scatter is only paid
 //!   by runs of this set.
 
 use sph_core::terms::{
     ArtificialViscosity, BackgroundPressure, Continuity, DensityDiffusion, EnergyEquation,
-    HydrostaticDensityDiffusion, MorrisViscosity, PressureGradient, RegularisedHeatConduction,
-    TransportVelocity,
+    HydrostaticDensityDiffusion, KernelGradientCorrection, MorrisViscosity, PressureGradient,
+    RegularisedHeatConduction, TransportVelocity,
 };
 
 /// The pair terms of an isothermal flow, in the order their contributions are added.
@@ -28,6 +29,7 @@ pub type FlowTerms<const D: usize> = (
     Option<HydrostaticDensityDiffusion<D>>,
     Option<BackgroundPressure>,
     Option<TransportVelocity>,
+    Option<KernelGradientCorrection>,
 );
 
 /// The pair terms of a flow that carries internal energy.
@@ -57,6 +59,8 @@ pub struct FlowTermChoice<const D: usize> {
     /// The transport-velocity formulation (Adami, Hu & Adams 2013): a background pressure
     /// that moves the particles, not their momentum (kick-drift-kick only).
     pub transport_velocity: Option<TransportVelocity>,
+    /// The pressure gradient with the kernel gradient corrected (Bonet & Lok 1999).
+    pub kernel_gradient_correction: bool,
 }
 
 impl<const D: usize> FlowTermChoice<D> {
@@ -71,6 +75,8 @@ impl<const D: usize> FlowTermChoice<D> {
             self.hydrostatic_density_diffusion,
             self.background_pressure,
             self.transport_velocity,
+            self.kernel_gradient_correction
+                .then_some(KernelGradientCorrection),
         )
     }
 }

@@ -5,6 +5,9 @@ use nalgebra::SVector;
 /// A point or vector in `D` dimensions, f64.
 pub type Vector<const D: usize> = SVector<f64, D>;
 
+/// A D × D matrix, f64.
+pub type Matrix<const D: usize> = nalgebra::SMatrix<f64, D, D>;
+
 /// Compile-time guard: evaluating `Dimension::<D>::CHECK` fails to build unless `D` is 2 or 3.
 pub struct Dimension<const D: usize>;
 

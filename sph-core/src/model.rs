@@ -392,6 +392,33 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
                 }
             }
         }
+
+        // Kernel gradient correction matrices of the fluid, from the densities above (walls'
+        // included): each particle's own neighbour sum, the same bits on any thread count.
+        if self.terms.needs_correction() {
+            fields.resize_correction(n);
+            let (list, kernel) = (&self.list, &self.kernel);
+            let (density, mass, positions) = (&fields.density, state.mass, state.position);
+            fields.correction[..n]
+                .par_iter_mut()
+                .enumerate()
+                .with_min_len(crate::PARTICLES_PER_TASK)
+                .for_each(|(i, correction)| {
+                    *correction = if state.kind[i] == ParticleKind::Fluid {
+                        crate::terms::correction_matrix(|add| {
+                            list.for_each_neighbor(i, positions, |j, offset, squared| {
+                                add(
+                                    offset,
+                                    kernel.gradient_factor(squared.sqrt()),
+                                    mass[j] / density[j],
+                                );
+                            });
+                        })
+                    } else {
+                        crate::dimension::Matrix::<D>::identity()
+                    };
+                });
+        }
     }
 }
 

@@ -158,6 +158,7 @@ pub fn scene_terms<const D: usize>(scene: &SceneFile) -> FlowTerms<D> {
         transport_velocity: scheme.transport_velocity.map(|spec| TransportVelocity {
             background_pressure: spec.background_pressure,
         }),
+        kernel_gradient_correction: scheme.kernel_gradient_correction,
     }
     .terms()
 }

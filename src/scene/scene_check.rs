@@ -929,6 +929,10 @@ fn thermal_set_only(scene: &SceneFile, why: &str, cause: &str) -> Result<(), Usa
             "scheme.transport_velocity",
             scheme.transport_velocity.is_some(),
         ),
+        (
+            "scheme.kernel_gradient_correction",
+            scheme.kernel_gradient_correction,
+        ),
     ] {
         if named {
             return Err(UsageError::new(

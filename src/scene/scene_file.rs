@@ -324,6 +324,11 @@ pub struct SchemeSpec {
     /// Kick-drift-kick only, and only without free surfaces; omit for none.
     #[serde(default)]
     pub transport_velocity: Option<TransportVelocitySpec>,
+    /// The pressure gradient with the kernel gradient corrected (Bonet & Lok 1999; SPHinXsys's
+    /// channel flows): −Σⱼ mⱼ (pᵢ/ρᵢ² Bᵢ + pⱼ/ρⱼ² Bⱼ) ∇ᵢWᵢⱼ, Bᵢ the inverse of the kernel
+    /// gradient's moment over i's neighbours. Default off.
+    #[serde(default)]
+    pub kernel_gradient_correction: bool,
     /// A floor on the fluid's density, kg/m^D, applied after every density update: ρ0 for a
     /// free surface with the clipped Tait equation (the free-surface density of SPHinXsys,
     /// ρ = max(Σ mⱼ Wᵢⱼ, ρ0)), so that a particle thrown into a thin sheet does not keep its

@@ -13,6 +13,7 @@ mod density_diffusion;
 mod energy_equation;
 mod heat_conduction;
 mod hydrostatic_density_diffusion;
+mod kernel_gradient_correction;
 mod morris_viscosity;
 mod pressure_gradient;
 mod regularised_heat_conduction;
@@ -25,12 +26,13 @@ pub use density_diffusion::DensityDiffusion;
 pub use energy_equation::EnergyEquation;
 pub use heat_conduction::HeatConduction;
 pub use hydrostatic_density_diffusion::HydrostaticDensityDiffusion;
+pub use kernel_gradient_correction::{KernelGradientCorrection, correction_matrix};
 pub use morris_viscosity::MorrisViscosity;
 pub use pressure_gradient::PressureGradient;
 pub use regularised_heat_conduction::RegularisedHeatConduction;
 pub use transport_velocity::{TRANSPORT_ACCELERATION, TransportVelocity};
 
-use crate::dimension::Vector;
+use crate::dimension::{Matrix, Vector};
 
 /// Per-particle values derived once per rate evaluation and read by the pair terms.
 #[derive(Debug, Clone, Default)]
@@ -50,6 +52,9 @@ pub struct ParticleFields<const D: usize> {
     pub viscous_velocity: Vec<Vector<D>>,
     /// Temperature T = e / c_v, K (only filled when a term needs it).
     pub temperature: Vec<f64>,
+    /// The kernel gradient correction matrix Bᵢ of each fluid particle
+    /// ([`correction_matrix`]; only filled when a term needs it, the identity on walls).
+    pub correction: Vec<Matrix<D>>,
 }
 
 impl<const D: usize> ParticleFields<D> {
@@ -64,6 +69,11 @@ impl<const D: usize> ParticleFields<D> {
         self.temperature.resize(n, 0.0);
     }
 
+    /// Sizes the correction matrices for `n` particles (only when a term reads them).
+    pub fn resize_correction(&mut self, n: usize) {
+        self.correction.resize(n, Matrix::<D>::identity());
+    }
+
     /// The fields of the first `n` particles as slices of exactly `n` entries (every field
     /// must hold at least `n`; see [`ParticleFields::resize`]). Indexing all of them with one
     /// `j < n` check lets the compiler drop the other bounds checks of a pair loop.
@@ -76,6 +86,7 @@ impl<const D: usize> ParticleFields<D> {
             sound_speed: &self.sound_speed[..n],
             viscous_velocity: &self.viscous_velocity[..n],
             temperature: &self.temperature[..n],
+            correction: &self.correction[..self.correction.len().min(n)],
         }
     }
 }
@@ -97,6 +108,8 @@ pub struct FieldsView<'a, const D: usize> {
     pub viscous_velocity: &'a [Vector<D>],
     /// Temperature, K (zero unless a term needs it).
     pub temperature: &'a [f64],
+    /// Kernel gradient correction matrices (empty unless a term needs them).
+    pub correction: &'a [Matrix<D>],
 }
 
 /// One interacting pair (i, j) as a term sees it. `offset = xᵢ − xⱼ` (minimum image) and
@@ -246,6 +259,11 @@ pub trait PairTerm<const D: usize>: Send + Sync + std::fmt::Debug + Clone {
     fn needs_temperature(&self) -> bool {
         false
     }
+    /// Whether the term reads the kernel gradient correction matrices (so the fields fill
+    /// them, a neighbour sum per fluid particle).
+    fn needs_correction(&self) -> bool {
+        false
+    }
     /// Pushes what [`ParticleRate::auxiliary`] holds if this term is on and writes it (for
     /// outputs: a snapshot's field name); nothing otherwise. A term set in which two terms
     /// name different vectors is refused by [`auxiliary_name`].
@@ -365,6 +383,9 @@ impl<const D: usize, T: PairTerm<D>> PairTerm<D> for Option<T> {
     fn needs_temperature(&self) -> bool {
         self.as_ref().is_some_and(|term| term.needs_temperature())
     }
+    fn needs_correction(&self) -> bool {
+        self.as_ref().is_some_and(|term| term.needs_correction())
+    }
     fn auxiliary_name(&self, out: &mut Vec<&'static str>) {
         if let Some(term) = self {
             term.auxiliary_name(out);
@@ -428,6 +449,9 @@ macro_rules! tuple_pair_term {
             fn needs_temperature(&self) -> bool {
                 false $(|| self.$index.needs_temperature())+
             }
+            fn needs_correction(&self) -> bool {
+                false $(|| self.$index.needs_correction())+
+            }
             fn auxiliary_name(&self, out: &mut Vec<&'static str>) {
                 $(self.$index.auxiliary_name(out);)+
             }
@@ -450,6 +474,7 @@ tuple_pair_term!(A 0, B 1, C 2, E 3, F 4);
 tuple_pair_term!(A 0, B 1, C 2, E 3, F 4, G 5);
 tuple_pair_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6);
 tuple_pair_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6, I 7);
+tuple_pair_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6, I 7, J 8);
 
 #[cfg(test)]
 mod tests;

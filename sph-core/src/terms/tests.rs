@@ -125,11 +125,45 @@ fn random_pair_fields(seed: u64) -> (ParticleFields<2>, Vector<2>, Vector<2>, [f
             Vector::<2>::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
         fields.temperature[k] = rng.random_range(280.0..320.0);
     }
+    fields.resize_correction(2);
+    for k in 0..2 {
+        let shear = rng.random_range(-0.2..0.2);
+        fields.correction[k] = crate::dimension::Matrix::<2>::new(
+            rng.random_range(0.8..1.2),
+            shear,
+            shear,
+            rng.random_range(0.8..1.2),
+        );
+    }
     let offset = Vector::<2>::new(rng.random_range(-0.02..0.02), rng.random_range(-0.02..0.02));
     let velocity_difference =
         Vector::<2>::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
     let masses = [rng.random_range(0.05..0.15), rng.random_range(0.05..0.15)];
     (fields, offset, velocity_difference, masses)
+}
+
+/// The pair (0, 1) of `fields` at `offset` with kernel `kernel`.
+fn pair_of<'a>(
+    kernel: &WendlandC2<2>,
+    fields: FieldsView<'a, 2>,
+    (offset, velocity_difference, masses): (Vector<2>, Vector<2>, [f64; 2]),
+    (i_is_fluid, j_is_fluid): (bool, bool),
+) -> Pair<'a, 2> {
+    let distance_squared = offset.norm_squared();
+    Pair {
+        i: 0,
+        j: 1,
+        offset,
+        distance_squared,
+        gradient_factor: kernel.gradient_factor(distance_squared.sqrt()),
+        velocity_difference,
+        mass_j: masses[1],
+        mass_i: masses[0],
+        j_is_fluid,
+        i_is_fluid,
+        smoothing_length: kernel.smoothing_length(),
+        fields,
+    }
 }
 
 fn close(a: f64, b: f64, scale: f64) -> bool {
@@ -177,21 +211,12 @@ fn assert_pair_halves_match<T: PairTerm<2>>(terms: T) {
         let (fields, offset, velocity_difference, masses) = random_pair_fields(seed);
         let view = fields.view(2);
         for (i_is_fluid, j_is_fluid) in [(true, true), (true, false), (false, true)] {
-            let distance_squared = offset.norm_squared();
-            let pair = Pair {
-                i: 0,
-                j: 1,
-                offset,
-                distance_squared,
-                gradient_factor: kernel.gradient_factor(distance_squared.sqrt()),
-                velocity_difference,
-                mass_j: masses[1],
-                mass_i: masses[0],
-                j_is_fluid,
-                i_is_fluid,
-                smoothing_length: kernel.smoothing_length(),
-                fields: view,
-            };
+            let pair = pair_of(
+                &kernel,
+                view,
+                (offset, velocity_difference, masses),
+                (i_is_fluid, j_is_fluid),
+            );
             let swapped = pair.swapped();
             let (mut expected_i, mut expected_j) =
                 (ParticleRate::default(), ParticleRate::default());
@@ -274,6 +299,7 @@ fn the_pair_halves_of_every_term_match_the_term_evaluated_from_each_side() {
     assert_pair_halves_match(TransportVelocity {
         background_pressure: 1000.0,
     });
+    assert_pair_halves_match(KernelGradientCorrection);
     assert_pair_halves_match((
         Continuity,
         PressureGradient,
@@ -285,7 +311,52 @@ fn the_pair_halves_of_every_term_match_the_term_evaluated_from_each_side() {
         Some(TransportVelocity {
             background_pressure: 1000.0,
         }),
+        Some(KernelGradientCorrection),
     ));
+}
+
+#[test]
+fn the_kernel_gradient_correction_added_to_the_pressure_gradient_is_the_corrected_gradient_and_conserves_momentum()
+ {
+    let kernel = WendlandC2::<2>::new(0.013);
+    for seed in 0..10 {
+        let (fields, offset, velocity_difference, masses) = random_pair_fields(seed);
+        let view = fields.view(2);
+        for j_is_fluid in [true, false] {
+            let pair = pair_of(
+                &kernel,
+                view,
+                (offset, velocity_difference, masses),
+                (true, j_is_fluid),
+            );
+            let (mut rate_i, mut rate_j) = (ParticleRate::default(), ParticleRate::default());
+            (PressureGradient, KernelGradientCorrection).accumulate_pair(
+                &pair,
+                &mut rate_i,
+                &mut rate_j,
+            );
+            // −mⱼ (pᵢ/ρᵢ² Bᵢ + pⱼ/ρⱼ² Bⱼ) ∇ᵢWᵢⱼ, a wall neighbour with the fluid particle's B.
+            let b_j = if j_is_fluid {
+                fields.correction[1]
+            } else {
+                fields.correction[0]
+            };
+            let expected = -(fields.correction[0] * fields.pressure_over_density_squared[0]
+                + b_j * fields.pressure_over_density_squared[1])
+                * pair.kernel_gradient()
+                * masses[1];
+            let scale = expected.norm();
+            assert!(
+                (rate_i.acceleration - expected).norm() <= 1e-12 * scale,
+                "{seed}"
+            );
+            let total = rate_i.acceleration * masses[0] + rate_j.acceleration * masses[1];
+            assert!(
+                total.norm() <= 1e-12 * scale * masses[0],
+                "{seed}: {total:?}"
+            );
+        }
+    }
 }
 
 #[test]
@@ -296,21 +367,12 @@ fn the_transport_acceleration_pushes_a_particle_away_from_its_neighbour_and_leav
     let view = fields.view(2);
     // j sits at +x of i, closer than the support.
     let offset = Vector::<2>::new(-0.01, 0.0);
-    let distance_squared = offset.norm_squared();
-    let pair = Pair {
-        i: 0,
-        j: 1,
-        offset,
-        distance_squared,
-        gradient_factor: kernel.gradient_factor(distance_squared.sqrt()),
-        velocity_difference,
-        mass_j: masses[1],
-        mass_i: masses[0],
-        j_is_fluid: true,
-        i_is_fluid: true,
-        smoothing_length: kernel.smoothing_length(),
-        fields: view,
-    };
+    let pair = pair_of(
+        &kernel,
+        view,
+        (offset, velocity_difference, masses),
+        (true, true),
+    );
     let term = TransportVelocity {
         background_pressure: 1000.0,
     };
