@@ -17,4 +17,4 @@ pub use profile_row::ProfileRow;
 pub use scheme::Scheme;
 pub use stepper::{FlowSetup, SimulationSetup, ThermalSetup};
 pub use summary::PreRunSummary;
-pub use term_sets::{FlowTermChoice, FlowTerms, ThermalTermChoice, ThermalTerms};
+pub use term_sets::{FlowTermChoice, FlowTerms, PressureVariants, ThermalTermChoice, ThermalTerms};

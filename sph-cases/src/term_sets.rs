@@ -27,6 +27,12 @@ pub type FlowTerms<const D: usize> = (
     Option<ArtificialViscosity>,
     Option<DensityDiffusion>,
     Option<HydrostaticDensityDiffusion<D>>,
+    Option<PressureVariants>,
+);
+
+/// The rarely used pressure-side terms of [`FlowTerms`] behind one switch: a run that uses
+/// none of them pays one predictable branch per pair for the three, not three.
+pub type PressureVariants = (
     Option<BackgroundPressure>,
     Option<TransportVelocity>,
     Option<KernelGradientCorrection>,
@@ -73,10 +79,15 @@ impl<const D: usize> FlowTermChoice<D> {
             self.artificial_viscosity,
             self.density_diffusion,
             self.hydrostatic_density_diffusion,
-            self.background_pressure,
-            self.transport_velocity,
-            self.kernel_gradient_correction
-                .then_some(KernelGradientCorrection),
+            (self.background_pressure.is_some()
+                || self.transport_velocity.is_some()
+                || self.kernel_gradient_correction)
+                .then_some((
+                    self.background_pressure,
+                    self.transport_velocity,
+                    self.kernel_gradient_correction
+                        .then_some(KernelGradientCorrection),
+                )),
         )
     }
 }

@@ -46,7 +46,7 @@ pub struct ReportArgs {
 pub enum ReportSize {
     /// Seconds, for tests.
     Quick,
-    /// The default: ≤ 10 minutes on 2 cores.
+    /// The default: about 15 minutes on 2 cores.
     Default,
     /// Finer resolutions.
     Full,

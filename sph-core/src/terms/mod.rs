@@ -473,8 +473,6 @@ tuple_pair_term!(A 0, B 1, C 2, E 3);
 tuple_pair_term!(A 0, B 1, C 2, E 3, F 4);
 tuple_pair_term!(A 0, B 1, C 2, E 3, F 4, G 5);
 tuple_pair_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6);
-tuple_pair_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6, I 7);
-tuple_pair_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6, I 7, J 8);
 
 #[cfg(test)]
 mod tests;
