@@ -101,6 +101,17 @@ fn boxed<const D: usize, K: Kernel<D> + 'static, T: PairTerm<D> + 'static>(
     kernel: K,
 ) -> Result<Box<dyn Stepper<D>>, ConfigError> {
     let model = Model::new(kernel, setup.terms, setup.settings, setup.domain)?;
+    if sph_core::integrator::RateModel::drifts_with_transport_velocity(&model)
+        && setup.integrator != IntegratorChoice::KickDriftKick
+    {
+        return Err(ConfigError::new(
+            "integrator",
+            setup.integrator.name(),
+            "kick-drift-kick with the transport velocity (the only integrator that drifts \
+             with it)",
+            "use kick-drift-kick, or switch the transport velocity off",
+        ));
+    }
     Ok(Box::new(Simulation::new(
         setup.particles,
         model,

@@ -178,10 +178,12 @@ pub struct ParticleRate<const D: usize> {
     pub energy_rate: f64,
     /// The extra per-particle vector of a term that declares one
     /// ([`PairTerm::WRITES_AUXILIARY`], named by [`PairTerm::auxiliary_name`]): e.g. the
-    /// background-pressure acceleration of a transport-velocity scheme, which moves the
-    /// particles but not their momentum. Summed over pairs like the acceleration, zero on walls
-    /// and when no term writes it; the integrators carry it with the rates and leave its use to
-    /// whoever reads [`crate::integrator::TimeIntegrator::last_rates`].
+    /// background-pressure acceleration of the transport velocity ([`TransportVelocity`]),
+    /// which moves the particles but not their momentum. Summed over pairs like the
+    /// acceleration, zero on walls and when no term writes it; the integrators carry it with the
+    /// rates, kick-drift-kick drifts with it when it is the transport acceleration
+    /// ([`crate::integrator::RateModel::drifts_with_transport_velocity`]), and any other use is
+    /// left to whoever reads [`crate::integrator::TimeIntegrator::last_rates`].
     pub auxiliary: Vector<D>,
 }
 
