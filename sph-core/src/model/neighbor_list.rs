@@ -551,6 +551,33 @@ fn longest_row(start: &[u32]) -> usize {
         .unwrap_or(0)
 }
 
+/// Sorts one row's distinct candidates ascending. Rows come nearly sorted: a build from the
+/// grid visits the neighbour cells in ascending order when the particles are sorted by cell
+/// (only a row across a periodic face wraps), and a remap after a reordering by cell keeps
+/// the order of all but the particles that changed cells. So a row that is sorted is left as
+/// it is, a short one is sorted by insertion (linear in the length plus the displacements),
+/// a long one by the standard sort (every sort gives the one ascending order of distinct
+/// values: the row is the same whichever runs).
+fn sort_row(row: &mut [u32]) {
+    const INSERTION_UP_TO: usize = 64;
+    if row.is_sorted() {
+        return;
+    }
+    if row.len() > INSERTION_UP_TO {
+        row.sort_unstable();
+        return;
+    }
+    for k in 1..row.len() {
+        let value = row[k];
+        let mut slot = k;
+        while slot > 0 && row[slot - 1] > value {
+            row[slot] = row[slot - 1];
+            slot -= 1;
+        }
+        row[slot] = value;
+    }
+}
+
 /// Builds CSR arrays (`start`, `candidates`) for `count` particles in parallel: `fill(scratch,
 /// i, out)` appends particle i's entries, which are then sorted ascending. Tasks of [`CHUNK`]
 /// particles write their own buffers, concatenated in order, so the result does not depend on
@@ -581,7 +608,7 @@ fn assemble<S, I, F>(
             for i in chunk * CHUNK..((chunk + 1) * CHUNK).min(count) {
                 let begin = out.len();
                 fill(scratch, i, out);
-                out[begin..].sort_unstable();
+                sort_row(&mut out[begin..]);
                 counts.push((out.len() - begin) as u32);
             }
         });
@@ -749,6 +776,31 @@ mod tests {
         assert_eq!(list.start, fresh.start);
         assert_eq!(list.candidates, fresh.candidates);
         assert_eq!(list.builds(), 1);
+    }
+
+    #[test]
+    fn a_row_is_sorted_ascending_whatever_its_order_and_length() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        for length in [0, 1, 2, 5, 63, 64, 65, 200] {
+            let mut values: Vec<u32> = (0..length as u32).map(|k| 3 * k + 1).collect();
+            let expected = values.clone();
+            sort_row(&mut values);
+            assert_eq!(values, expected, "sorted, length {length}");
+            for _ in 0..20 {
+                // Nearly sorted (a few swaps) and shuffled.
+                for _ in 0..3.min(length) {
+                    let (a, b) = (rng.random_range(0..length), rng.random_range(0..length));
+                    values.swap(a, b);
+                }
+                sort_row(&mut values);
+                assert_eq!(values, expected, "nearly sorted, length {length}");
+                for k in (1..length).rev() {
+                    values.swap(k, rng.random_range(0..=k));
+                }
+                sort_row(&mut values);
+                assert_eq!(values, expected, "shuffled, length {length}");
+            }
+        }
     }
 
     #[test]
