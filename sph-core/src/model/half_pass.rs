@@ -147,18 +147,6 @@ impl<const D: usize> SharedRates<D> {
             }
         }
     }
-
-    /// Adds the force components of `rate` (acceleration, and what `writes` says) to p.
-    #[inline(always)]
-    fn add_forces(&self, p: usize, rate: &ParticleRate<D>, writes: Writes) {
-        add_vector(&self.acceleration[p], &rate.acceleration);
-        if writes.energy {
-            self.energy_rate[p].add(rate.energy_rate);
-        }
-        if writes.auxiliary {
-            add_vector(&self.auxiliary[p], &rate.auxiliary);
-        }
-    }
 }
 
 #[inline(always)]
@@ -171,6 +159,60 @@ fn add_vector<const D: usize>(accumulators: &[Accumulator; D], value: &Vector<D>
 #[inline(always)]
 fn vector<const D: usize>(accumulators: &[Accumulator; D]) -> Vector<D> {
     Vector::<D>::from_fn(|axis, _| accumulators[axis].get())
+}
+
+/// The per-particle sums as slices (the extra vector's empty unless the terms write it), for
+/// the pair loops: held as slices in the loop instead of reached through [`SharedRates`], the
+/// compiler keeps their addresses and lengths in registers (the accumulators' stores would
+/// otherwise make it reload them from the struct at every pair).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Accumulators<'a, const D: usize> {
+    acceleration: &'a [[Accumulator; D]],
+    density_rate: &'a [Accumulator],
+    energy_rate: &'a [Accumulator],
+    auxiliary: &'a [[Accumulator; D]],
+}
+
+impl<const D: usize> SharedRates<D> {
+    /// The sums of every particle as slices.
+    fn accumulators(&self) -> Accumulators<'_, D> {
+        Accumulators {
+            acceleration: &self.acceleration,
+            density_rate: &self.density_rate,
+            energy_rate: &self.energy_rate,
+            auxiliary: &self.auxiliary,
+        }
+    }
+}
+
+impl<'a, const D: usize> Accumulators<'a, D> {
+    /// The sums of the first `n` particles, every slice exactly `n` long (the extra vector's
+    /// left empty when it is).
+    #[inline(always)]
+    fn first(self, n: usize) -> Self {
+        Self {
+            acceleration: &self.acceleration[..n],
+            density_rate: &self.density_rate[..n],
+            energy_rate: &self.energy_rate[..n],
+            auxiliary: if self.auxiliary.is_empty() {
+                self.auxiliary
+            } else {
+                &self.auxiliary[..n]
+            },
+        }
+    }
+
+    /// Adds the force components of `rate` (acceleration, and what `writes` says) to p.
+    #[inline(always)]
+    fn add_forces(&self, p: usize, rate: &ParticleRate<D>, writes: Writes) {
+        add_vector(&self.acceleration[p], &rate.acceleration);
+        if writes.energy {
+            self.energy_rate[p].add(rate.energy_rate);
+        }
+        if writes.auxiliary {
+            add_vector(&self.auxiliary[p], &rate.auxiliary);
+        }
+    }
 }
 
 impl<const D: usize> Clone for SharedRates<D> {
@@ -186,7 +228,7 @@ pub(crate) trait Shared<const D: usize>: Sized {
     fn clear(shared: &SharedRates<D>, p: usize, writes: Writes);
     /// Adds `self` to particle p; the optional components only if the pass's terms write
     /// them.
-    fn add_to(&self, shared: &SharedRates<D>, p: usize, writes: Writes);
+    fn add_to(&self, shared: &Accumulators<'_, D>, p: usize, writes: Writes);
     /// Particle p's sum.
     fn load(shared: &SharedRates<D>, p: usize, writes: Writes) -> Self;
 }
@@ -197,7 +239,7 @@ impl<const D: usize> Shared<D> for f64 {
         shared.density_rate[p].set(0.0);
     }
     #[inline(always)]
-    fn add_to(&self, shared: &SharedRates<D>, p: usize, _writes: Writes) {
+    fn add_to(&self, shared: &Accumulators<'_, D>, p: usize, _writes: Writes) {
         shared.density_rate[p].add(*self);
     }
     #[inline(always)]
@@ -213,7 +255,7 @@ impl<const D: usize> Shared<D> for ForceRate<D> {
         shared.energy_rate[p].set(0.0);
     }
     #[inline(always)]
-    fn add_to(&self, shared: &SharedRates<D>, p: usize, writes: Writes) {
+    fn add_to(&self, shared: &Accumulators<'_, D>, p: usize, writes: Writes) {
         shared.add_forces(p, &self.0, writes);
     }
     #[inline(always)]
@@ -234,7 +276,7 @@ impl<const D: usize> Shared<D> for ParticleRate<D> {
         <f64 as Shared<D>>::clear(shared, p, writes);
     }
     #[inline(always)]
-    fn add_to(&self, shared: &SharedRates<D>, p: usize, writes: Writes) {
+    fn add_to(&self, shared: &Accumulators<'_, D>, p: usize, writes: Writes) {
         shared.add_forces(p, self, writes);
         shared.density_rate[p].add(self.density_rate);
     }
@@ -313,6 +355,49 @@ pub(crate) enum Hits {
     Replay,
 }
 
+/// What the pair loop reads and writes per particle, every slice exactly `n` long (the extra
+/// vector's sums empty when the terms write none): one check of j < n then serves every
+/// array at a pair, where slices of unrelated lengths cost a compare and a branch each.
+#[derive(Debug, Clone, Copy)]
+struct Operands<'a, const D: usize> {
+    positions: &'a [Vector<D>],
+    velocity: &'a [Vector<D>],
+    mass: &'a [f64],
+    kind: &'a [ParticleKind],
+    fields: FieldsView<'a, D>,
+    sums: Accumulators<'a, D>,
+}
+
+impl<'a, const D: usize> Operands<'a, D> {
+    /// The operands of the first `n` particles, every slice cut to exactly `n` here, where the
+    /// pair loop sees it (a length read back from memory is, to the compiler, unrelated to
+    /// the others: the accumulators' stores may have changed it).
+    #[inline(always)]
+    fn first(
+        n: usize,
+        state: &StateView<'a, D>,
+        fields: &'a ParticleFields<D>,
+        sums: Accumulators<'a, D>,
+    ) -> Self {
+        Self {
+            positions: &state.position[..n],
+            velocity: &state.velocity[..n],
+            mass: &state.mass[..n],
+            kind: &state.kind[..n],
+            fields: fields.view(n),
+            sums: sums.first(n),
+        }
+    }
+}
+
+/// What a row's pair loop takes besides the per-particle operands: the block's copy of the
+/// terms, the kernel's smoothing length, the neighbour list (for the separations).
+struct PairInputs<'a, const D: usize, T> {
+    terms: &'a T,
+    smoothing_length: f64,
+    list: &'a NeighborList<D>,
+}
+
 /// Runs the pass: afterwards `R::load(shared, p)` is particle p's sum over all its pairs (to
 /// be read with [`SharedRates::take_into`]).
 pub(crate) fn half_pass<const D: usize, K, T, R>(
@@ -338,7 +423,7 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
     }
     // Dirty until the caller takes the sums.
     shared.clean = false;
-    let shared = &*shared;
+    let sums = shared.accumulators();
     if source == Hits::Record {
         recorded.prepare(inputs.pairs.block_count(n));
     }
@@ -346,13 +431,23 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
     let longest = inputs.list.longest_row();
     hit_buffers.prepare(|hits| hits.reserve(longest));
     let hit_buffers = &*hit_buffers;
-    let fields = inputs.fields.view(n);
-    let positions = inputs.state.position;
-    let kernel = inputs.kernel;
-    // The pair terms take the kernel gradient factor of each pair.
-    let map = |squared: f64| kernel.gradient_factor(squared.sqrt());
+    let writes = Writes::of::<D, T>();
     for colour in inputs.pairs.colours() {
         colour.par_iter().for_each(|&block| {
+            let operands = Operands::first(n, inputs.state, inputs.fields, sums);
+            // The block's own copies of the kernel and the terms: their parameters then stay
+            // in registers (reached through the shared references, the compiler reloads them
+            // at every pair, as the accumulators' stores might have changed them).
+            let kernel = *inputs.kernel;
+            let terms = inputs.terms.clone();
+            let pair_inputs = PairInputs {
+                terms: &terms,
+                smoothing_length: kernel.smoothing_length(),
+                list: inputs.list,
+            };
+            // The pair terms take the kernel gradient factor of each pair.
+            let map = |squared: f64| kernel.gradient_factor(squared.sqrt());
+            let positions = operands.positions;
             let block_rows = inputs.pairs.block_rows(block, n);
             if source == Hits::Search {
                 let mut hits = hit_buffers.lock();
@@ -362,10 +457,10 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                     let row = inputs
                         .list
                         .candidates_within(i, candidates, positions, slices, map);
-                    pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(
-                        shared,
+                    pair_sum::<D, T, R>(&pair_inputs, operands, i, row).add_to(
+                        &operands.sums,
                         i,
-                        Writes::of::<D, T>(),
+                        writes,
                     );
                 }
                 return;
@@ -397,10 +492,10 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                         .list
                         .candidates_within(i, candidates, positions, slices, map);
                     let count = row.0.len();
-                    pair_sum::<D, K, T, R>(inputs, fields, shared, i, row).add_to(
-                        shared,
+                    pair_sum::<D, T, R>(&pair_inputs, operands, i, row).add_to(
+                        &operands.sums,
                         i,
-                        Writes::of::<D, T>(),
+                        writes,
                     );
                     counts.push(count as u32);
                     first += count;
@@ -417,15 +512,15 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                     let last = first + count as usize;
                     let (indices, mapped) = (&index[first..last], &mapped[first..last]);
                     let sum: R = if D == 2 {
-                        recomputed_pair_sum(inputs, fields, shared, i, indices, mapped)
+                        recomputed_pair_sum(&pair_inputs, operands, i, indices, mapped)
                     } else {
                         let row =
                             inputs
                                 .list
                                 .recorded_hits(i, (indices, mapped), positions, &mut hits);
-                        pair_sum(inputs, fields, shared, i, row)
+                        pair_sum(&pair_inputs, operands, i, row)
                     };
-                    sum.add_to(shared, i, Writes::of::<D, T>());
+                    sum.add_to(&operands.sums, i, writes);
                     first = last;
                 }
             }
@@ -433,88 +528,73 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
     }
 }
 
-/// Σ over row i's hits of the i halves (returned) while the j halves go to `shared`.
+/// Σ over row i's hits of the i halves (returned) while the j halves go to the sums.
 #[inline(always)]
-fn pair_sum<const D: usize, K, T, R>(
-    inputs: &PassInputs<'_, D, K, T>,
-    fields: FieldsView<'_, D>,
-    shared: &SharedRates<D>,
+fn pair_sum<const D: usize, T, R>(
+    inputs: &PairInputs<'_, D, T>,
+    operands: Operands<'_, D>,
     i: usize,
     (indices, offsets, squared, factors): RowHits<'_, D>,
 ) -> R
 where
-    K: Kernel<D>,
     T: PairTerm<D>,
     R: PairSum<D, T> + Shared<D>,
 {
     let separations = Stored { offsets, squared };
-    pair_sum_with(inputs, fields, shared, i, indices, factors, separations)
+    pair_sum_with(inputs, operands, i, indices, factors, separations)
 }
 
 /// [`pair_sum_with`] over hits `indices` (with their kernel gradient factors `factors`), the
 /// separations recomputed from the positions at each pair.
 #[inline(always)]
-fn recomputed_pair_sum<const D: usize, K, T, R>(
-    inputs: &PassInputs<'_, D, K, T>,
-    fields: FieldsView<'_, D>,
-    shared: &SharedRates<D>,
+fn recomputed_pair_sum<const D: usize, T, R>(
+    inputs: &PairInputs<'_, D, T>,
+    operands: Operands<'_, D>,
     i: usize,
     indices: &[u32],
     factors: &[f64],
 ) -> R
 where
-    K: Kernel<D>,
     T: PairTerm<D>,
     R: PairSum<D, T> + Shared<D>,
 {
-    let (list, positions) = (inputs.list, inputs.state.position);
+    let (list, positions) = (inputs.list, operands.positions);
     if list.needs_fold(&positions[i]) {
         let separations = Recomputed::<D, true>::new(list, positions, i);
-        pair_sum_with(inputs, fields, shared, i, indices, factors, separations)
+        pair_sum_with(inputs, operands, i, indices, factors, separations)
     } else {
         let separations = Recomputed::<D, false>::new(list, positions, i);
-        pair_sum_with(inputs, fields, shared, i, indices, factors, separations)
+        pair_sum_with(inputs, operands, i, indices, factors, separations)
     }
 }
 
-/// Σ over row i's hits `indices` of the i halves (returned) while the j halves go to
-/// `shared`; each hit's separation and squared distance from `separations`.
+/// Σ over row i's hits `indices` of the i halves (returned) while the j halves go to the
+/// sums; each hit's separation and squared distance from `separations`.
 #[inline(always)]
-fn pair_sum_with<const D: usize, K, T, R, S>(
-    inputs: &PassInputs<'_, D, K, T>,
-    fields: FieldsView<'_, D>,
-    shared: &SharedRates<D>,
+fn pair_sum_with<const D: usize, T, R, S>(
+    inputs: &PairInputs<'_, D, T>,
+    operands: Operands<'_, D>,
     i: usize,
     indices: &[u32],
     gradient_factors: &[f64],
     separations: S,
 ) -> R
 where
-    K: Kernel<D>,
     T: PairTerm<D>,
     R: PairSum<D, T> + Shared<D>,
     S: Separations<D>,
 {
-    let state = inputs.state;
-    let n = state.position.len();
-    let velocity = &state.velocity[..n];
-    let mass = &state.mass[..n];
-    let kind = &state.kind[..n];
     let items = HalfPairItems {
         terms: inputs.terms,
-        shared,
         i,
         indices,
         separations,
-        gradient_factors,
-        velocity_i: velocity[i],
-        mass_i: mass[i],
-        i_is_fluid: kind[i] == ParticleKind::Fluid,
-        velocity,
-        mass,
-        kind,
-        smoothing_length: inputs.kernel.smoothing_length(),
-        fields,
+        gradient_factors: &gradient_factors[..indices.len()],
+        velocity_i: operands.velocity[i],
+        mass_i: operands.mass[i],
+        i_is_fluid: operands.kind[i] == ParticleKind::Fluid,
+        operands,
+        smoothing_length: inputs.smoothing_length,
     };
     lane_sum(indices.len(), R::plus_identity(), &items)
 }
@@ -572,10 +652,9 @@ impl<const D: usize, const FOLD: bool> Separations<D> for Recomputed<'_, D, FOLD
     }
 }
 
-/// The pairs of row i as a lane sum's items; each item also adds the j half to `shared`.
+/// The pairs of row i as a lane sum's items; each item also adds the j half to the sums.
 struct HalfPairItems<'a, const D: usize, T, S> {
     terms: &'a T,
-    shared: &'a SharedRates<D>,
     i: usize,
     indices: &'a [u32],
     separations: S,
@@ -583,11 +662,8 @@ struct HalfPairItems<'a, const D: usize, T, S> {
     velocity_i: Vector<D>,
     mass_i: f64,
     i_is_fluid: bool,
-    velocity: &'a [Vector<D>],
-    mass: &'a [f64],
-    kind: &'a [ParticleKind],
+    operands: Operands<'a, D>,
     smoothing_length: f64,
-    fields: FieldsView<'a, D>,
 }
 
 impl<const D: usize, T: PairTerm<D>, R: PairSum<D, T> + Shared<D>, S: Separations<D>> LaneItem<R>
@@ -596,6 +672,7 @@ impl<const D: usize, T: PairTerm<D>, R: PairSum<D, T> + Shared<D>, S: Separation
     #[inline(always)]
     fn add(&self, k: usize, sum: &mut R) {
         let j = self.indices[k] as usize;
+        let operands = &self.operands;
         let (offset, distance_squared) = self.separations.at(k, j);
         let pair = Pair {
             i: self.i,
@@ -603,16 +680,16 @@ impl<const D: usize, T: PairTerm<D>, R: PairSum<D, T> + Shared<D>, S: Separation
             offset,
             distance_squared,
             gradient_factor: self.gradient_factors[k],
-            velocity_difference: self.velocity_i - self.velocity[j],
-            mass_j: self.mass[j],
+            velocity_difference: self.velocity_i - operands.velocity[j],
+            mass_j: operands.mass[j],
             mass_i: self.mass_i,
-            j_is_fluid: self.kind[j] == ParticleKind::Fluid,
+            j_is_fluid: operands.kind[j] == ParticleKind::Fluid,
             i_is_fluid: self.i_is_fluid,
             smoothing_length: self.smoothing_length,
-            fields: self.fields,
+            fields: operands.fields,
         };
         let mut other = R::plus_identity();
         R::accumulate_pair(self.terms, &pair, sum, &mut other);
-        other.add_to(self.shared, j, Writes::of::<D, T>());
+        other.add_to(&operands.sums, j, Writes::of::<D, T>());
     }
 }
