@@ -1,11 +1,12 @@
 //! Neighbour search: grid rebuild, a full query sweep of the grid (every particle's neighbours
-//! visited through the public `for_each_neighbor`), and a rebuild of the model's neighbour
-//! list (support + skin), which the pair passes reuse until a particle moved skin/2.
+//! visited through the public `for_each_neighbor`), a rebuild of the model's neighbour list
+//! (support + skin), which the pair passes reuse until a particle moved skin/2, and the remap of
+//! that list which follows a sort of the particles by cell (every 25 steps).
 
 mod common;
 
 use common::{per_axis, periodic_box, standard_terms};
-use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use sph_core::Vector;
 use sph_core::model::DensityMethod;
 use std::hint::black_box;
@@ -23,6 +24,30 @@ fn bench_grid<const D: usize>(c: &mut Criterion, label: &str, target: usize) {
     group.throughput(Throughput::Elements(n as u64));
     group.bench_function("list_rebuild", |b| {
         b.iter(|| scene.model.rebuild_neighbour_list(black_box(&positions)))
+    });
+    // The remap of the list that follows the sort by cell every 25 steps: 24 steps taken
+    // without sorting, then the order the 25th step sorts by; each iteration remaps a copy of
+    // the model's list built before the steps (the copy is made outside the timing).
+    scene.reorder_interval = 0;
+    for _ in 0..24 {
+        scene
+            .step_until(f64::INFINITY)
+            .expect("periodic box stays sane");
+    }
+    let moved: Vec<Vector<D>> = scene.particles.position.clone();
+    let grid = scene.model.grid_mut();
+    grid.rebuild(&moved);
+    let order = grid.sorted_order().to_vec();
+    group.throughput(Throughput::Elements(n as u64));
+    group.bench_function("list_remap", |b| {
+        b.iter_batched(
+            || scene.model.clone(),
+            |mut model| {
+                model.gather(black_box(&order));
+                model
+            },
+            BatchSize::LargeInput,
+        )
     });
     let grid = scene.model.grid_mut();
     grid.rebuild(&positions);

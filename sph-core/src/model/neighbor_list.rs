@@ -551,13 +551,14 @@ fn longest_row(start: &[u32]) -> usize {
         .unwrap_or(0)
 }
 
-/// Sorts one row's distinct candidates ascending. Rows come nearly sorted: a build from the
-/// grid visits the neighbour cells in ascending order when the particles are sorted by cell
-/// (only a row across a periodic face wraps), and a remap after a reordering by cell keeps
-/// the order of all but the particles that changed cells. So a row that is sorted is left as
-/// it is, a short one is sorted by insertion (linear in the length plus the displacements),
-/// a long one by the standard sort (every sort gives the one ascending order of distinct
-/// values: the row is the same whichever runs).
+/// Sorts one row's distinct candidates ascending. A remap after a reordering by cell keeps a
+/// row in order but for the particles that changed cells since the last sort (the sort by cell
+/// is stable), so a row that is sorted is left as it is and a short one is sorted by insertion
+/// (linear in the length plus the displacements); a long one goes to the standard sort. Rows
+/// from the grid come as runs of a few ascending indices (the list's cells are support + skin,
+/// not the cells the particles are sorted by), which insertion sorts as fast as the standard
+/// sort does (`neighbours` bench, `list_rebuild` and `list_remap`). Every sort gives the one
+/// ascending order of distinct values: the row is the same whichever runs.
 fn sort_row(row: &mut [u32]) {
     const INSERTION_UP_TO: usize = 64;
     if row.is_sorted() {
