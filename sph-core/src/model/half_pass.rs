@@ -27,7 +27,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use rayon::prelude::*;
 
 use super::half_pairs::HalfPairs;
-use super::neighbor_list::{HitBuffer, NeighborList, RowHits};
+use super::neighbor_list::{HitBuffer, NeighborList, Periodic, RowHits};
 use super::per_thread::PerThread;
 use super::{ForceRate, LaneItem, PairSum, lane_sum};
 use crate::dimension::Vector;
@@ -619,9 +619,11 @@ impl<const D: usize> Separations<D> for Stored<'_, D> {
 }
 
 /// Recomputed from the positions at each pair (a replay of an earlier pass's hits), by the
-/// compaction's own [`NeighborList::separation`], so they are its bits.
+/// compaction's own [`Periodic::separation`], so they are its bits.
 struct Recomputed<'a, const D: usize, const FOLD: bool> {
-    list: &'a NeighborList<D>,
+    /// The list's periods, copied (kept in registers across the row).
+    periodic: Periodic<D>,
+    support_radius: f64,
     position: Vector<D>,
     positions: &'a [Vector<D>],
 }
@@ -631,7 +633,8 @@ impl<'a, const D: usize, const FOLD: bool> Recomputed<'a, D, FOLD> {
     #[inline(always)]
     fn new(list: &'a NeighborList<D>, positions: &'a [Vector<D>], i: usize) -> Self {
         Self {
-            list,
+            periodic: list.periodic(),
+            support_radius: list.support_radius,
             position: positions[i],
             positions,
         }
@@ -642,10 +645,10 @@ impl<const D: usize, const FOLD: bool> Separations<D> for Recomputed<'_, D, FOLD
     #[inline(always)]
     fn at(&self, _k: usize, j: usize) -> (Vector<D>, f64) {
         let separation = self
-            .list
+            .periodic
             .separation::<FOLD>(self.position, self.positions[j]);
         debug_assert!(
-            separation.1 < self.list.support_radius * self.list.support_radius,
+            separation.1 < self.support_radius * self.support_radius,
             "replayed hits of other positions"
         );
         separation

@@ -36,10 +36,8 @@ pub(crate) struct NeighborList<const D: usize> {
     grid: NeighborGrid<D>,
     pub(crate) support_radius: f64,
     skin: f64,
-    /// Period along each axis (0 when not periodic).
-    period: [f64; D],
-    /// Half the period (+∞ when not periodic): a separation beyond it folds by one period.
-    half_period: [f64; D],
+    /// The periods, for the minimum-image fold.
+    periodic: Periodic<D>,
     /// Per axis: a particle closer than this to a periodic face may have neighbours across
     /// it (the support radius; −∞ on a closed axis).
     fold_reach: [f64; D],
@@ -92,8 +90,10 @@ impl<const D: usize> NeighborList<D> {
             grid,
             support_radius,
             skin,
-            period,
-            half_period,
+            periodic: Periodic {
+                period,
+                half_period,
+            },
             fold_reach,
             lower: domain.lower,
             upper: domain.upper,
@@ -144,15 +144,15 @@ impl<const D: usize> NeighborList<D> {
     /// without a branch: d − L when d > L/2, d + L when d < −L/2 (never on a closed axis,
     /// whose half period is +∞).
     #[inline(always)]
-    pub(crate) fn fold(&self, mut separation: Vector<D>) -> Vector<D> {
-        for axis in 0..D {
-            let d = separation[axis];
-            let half = self.half_period[axis];
-            let period = self.period[axis];
-            let wrap = f64::from(u8::from(d > half)) - f64::from(u8::from(d < -half));
-            separation[axis] = d - wrap * period;
-        }
-        separation
+    pub(crate) fn fold(&self, separation: Vector<D>) -> Vector<D> {
+        self.periodic.fold(separation)
+    }
+
+    /// The periods as a value, for a loop to keep in registers (read through the list, the
+    /// compiler reloads them after every store it cannot tell apart from them).
+    #[inline(always)]
+    pub(crate) fn periodic(&self) -> Periodic<D> {
+        self.periodic
     }
 
     /// Whether particle i at `position` may have a neighbour across a periodic face, so its
@@ -380,7 +380,7 @@ impl<const D: usize> NeighborList<D> {
     /// Hits an earlier pass at the same positions found (`indices`, each within the support,
     /// ascending) and mapped (`mapped`) as a row's hits: only the separations and squared
     /// distances are recomputed (into `hits`, ahead of the pair loop), by the compaction's own
-    /// [`NeighborList::separation`], so they are the same bit for bit.
+    /// [`Periodic::separation`], so they are the same bit for bit.
     #[inline(always)]
     pub(crate) fn recorded_hits<'a>(
         &self,
@@ -395,6 +395,7 @@ impl<const D: usize> NeighborList<D> {
         let offsets = &mut hits.offset[..count];
         let squared = &mut hits.distance_squared[..count];
         let fold = self.needs_fold(&position);
+        let periodic = self.periodic;
         for ((&j, offset), squared) in indices
             .iter()
             .zip(offsets.iter_mut())
@@ -402,9 +403,9 @@ impl<const D: usize> NeighborList<D> {
         {
             let other = positions[j as usize];
             (*offset, *squared) = if fold {
-                self.separation::<true>(position, other)
+                periodic.separation::<true>(position, other)
             } else {
-                self.separation::<false>(position, other)
+                periodic.separation::<false>(position, other)
             };
             debug_assert!(
                 *squared < self.support_radius * self.support_radius,
@@ -412,6 +413,62 @@ impl<const D: usize> NeighborList<D> {
             );
         }
         (indices, offsets, squared, mapped)
+    }
+
+    /// Writes the candidates within the support to the front of `index`, `offsets` and
+    /// `squared` (each as long as `candidates`) without a branch per candidate (a hit
+    /// advances the cursor); returns how many. `FOLD`: fold to the minimum image (see
+    /// [`NeighborList::needs_fold`]).
+    #[inline(always)]
+    fn compact<const FOLD: bool>(
+        &self,
+        position: Vector<D>,
+        candidates: &[u32],
+        positions: &[Vector<D>],
+        index: &mut [u32],
+        offsets: &mut [Vector<D>],
+        squared: &mut [f64],
+    ) -> usize {
+        let support_squared = self.support_radius * self.support_radius;
+        let periodic = self.periodic;
+        let index = &mut index[..candidates.len()];
+        let offsets = &mut offsets[..candidates.len()];
+        let squared = &mut squared[..candidates.len()];
+        let mut count = 0usize;
+        for &j in candidates {
+            let (offset, distance_squared) =
+                periodic.separation::<FOLD>(position, positions[j as usize]);
+            // `count` never passes the candidate's own position, so these stay in bounds.
+            index[count] = j;
+            offsets[count] = offset;
+            squared[count] = distance_squared;
+            count += (distance_squared < support_squared) as usize;
+        }
+        count
+    }
+}
+
+/// The minimum-image fold of a domain's periodic axes.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Periodic<const D: usize> {
+    /// Period along each axis (0 when not periodic).
+    period: [f64; D],
+    /// Half the period (+∞ when not periodic): a separation beyond it folds by one period.
+    half_period: [f64; D],
+}
+
+impl<const D: usize> Periodic<D> {
+    /// [`NeighborList::fold`].
+    #[inline(always)]
+    fn fold(&self, mut separation: Vector<D>) -> Vector<D> {
+        for axis in 0..D {
+            let d = separation[axis];
+            let half = self.half_period[axis];
+            let period = self.period[axis];
+            let wrap = f64::from(u8::from(d > half)) - f64::from(u8::from(d < -half));
+            separation[axis] = d - wrap * period;
+        }
+        separation
     }
 
     /// rᵢⱼ = `position` − `other` (folded to the minimum image if `FOLD`) and its square: the
@@ -430,37 +487,6 @@ impl<const D: usize> NeighborList<D> {
             separation
         };
         (offset, offset.norm_squared())
-    }
-
-    /// Writes the candidates within the support to the front of `index`, `offsets` and
-    /// `squared` (each as long as `candidates`) without a branch per candidate (a hit
-    /// advances the cursor); returns how many. `FOLD`: fold to the minimum image (see
-    /// [`NeighborList::needs_fold`]).
-    #[inline(always)]
-    fn compact<const FOLD: bool>(
-        &self,
-        position: Vector<D>,
-        candidates: &[u32],
-        positions: &[Vector<D>],
-        index: &mut [u32],
-        offsets: &mut [Vector<D>],
-        squared: &mut [f64],
-    ) -> usize {
-        let support_squared = self.support_radius * self.support_radius;
-        let index = &mut index[..candidates.len()];
-        let offsets = &mut offsets[..candidates.len()];
-        let squared = &mut squared[..candidates.len()];
-        let mut count = 0usize;
-        for &j in candidates {
-            let (offset, distance_squared) =
-                self.separation::<FOLD>(position, positions[j as usize]);
-            // `count` never passes the candidate's own position, so these stay in bounds.
-            index[count] = j;
-            offsets[count] = offset;
-            squared[count] = distance_squared;
-            count += (distance_squared < support_squared) as usize;
-        }
-        count
     }
 }
 
