@@ -11,6 +11,7 @@ mod common;
 
 use std::sync::OnceLock;
 
+use common::long_channel;
 use common::{read_series, read_summary, run_once};
 use sph_verify::ProfileReference;
 use sph_verify::analytic::PoiseuilleStartup;
@@ -72,10 +73,6 @@ fn the_time_series_tracks_the_momentum_the_body_force_puts_in() {
     }
 }
 
-/// Width L, body force F and density ρ0 of the scene.
-const WIDTH: f64 = 1e-3;
-const BODY_FORCE: f64 = 0.8;
-const DENSITY: f64 = 1000.0;
 /// Steady centre speed F L²/(8ν).
 const CENTRE_SPEED: f64 = 0.1;
 
@@ -98,27 +95,9 @@ fn long_run() -> &'static std::path::Path {
     )
 }
 
-/// The share of the steady shear stress ρ F (L/2 − y) Lx that the `part` pair forces
-/// (`pressure`, `viscous`) carry across y = L/4 and 3L/4, averaged over the two planes, per
-/// row of the series with the row's time.
+/// The shares of the steady shear stress the `part` pair forces carry, per row of the long run.
 fn stress_shares(part: &str) -> Vec<(f64, f64)> {
-    let series = read_series(long_run());
-    let resolution = 10.0;
-    let (lower, upper) = (
-        series.column(&format!("plane_1_{part}_force_x")),
-        series.column(&format!("plane_2_{part}_force_x")),
-    );
-    let fluid = series.column("fluid_particles");
-    let times = series.column("time");
-    (0..times.len())
-        .map(|k| {
-            // The periodic length: the fluid is `resolution` particles high, Δx = L/N apart.
-            let length = fluid[k] / resolution * WIDTH / resolution;
-            let exact = DENSITY * BODY_FORCE * (0.5 * WIDTH - 0.25 * WIDTH) * length;
-            // The fluid above the lower plane is held back (−x), above the upper one pulled on.
-            (times[k], 0.5 * (-lower[k] + upper[k]) / exact)
-        })
-        .collect()
+    long_channel::stress_shares(&read_series(long_run()), part, 10.0)
 }
 
 fn mean_after(values: &[(f64, f64)], start: f64) -> f64 {
@@ -201,23 +180,7 @@ fn after_the_lattice_breaks_up_the_flow_stays_bounded_but_short_of_the_parabola(
         100.0 * mean
     );
     assert!(mean <= 0.3, "mean {:.2} %", 100.0 * mean);
-    // The steady flow's momentum ρ0 Lx ∫ u dy = ρ0 Lx F L³/(12 ν), ν = 1e-6 m²/s.
-    let series = read_series(long_run());
-    let steady_momentum = |fluid: f64| {
-        let length = fluid / 10.0 * WIDTH / 10.0;
-        DENSITY * length * BODY_FORCE * WIDTH.powi(3) / (12.0 * 1e-6)
-    };
-    let ratios: Vec<(f64, f64)> = series
-        .column("time")
-        .into_iter()
-        .zip(
-            series
-                .column("momentum_x")
-                .into_iter()
-                .zip(series.column("fluid_particles"))
-                .map(|(momentum, fluid)| momentum / steady_momentum(fluid)),
-        )
-        .collect();
+    let ratios = long_channel::flow_rates(&read_series(long_run()), 10.0);
     let flow_rate = mean_after(&ratios, 2.0);
     eprintln!(
         "flow rate after 2 L²/ν: {:.1} % of the steady one",

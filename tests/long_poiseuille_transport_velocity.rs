@@ -10,15 +10,10 @@ mod common;
 
 use std::sync::OnceLock;
 
+use common::long_channel::{flow_rates, stress_shares};
 use common::{read_series, read_summary, run_once};
 
 const SCENE: &str = "scenes/long-poiseuille-transport-velocity.toml";
-
-/// Width L, body force F and density ρ0 of the scene; ν = 1e-6 m²/s.
-const WIDTH: f64 = 1e-3;
-const BODY_FORCE: f64 = 0.8;
-const DENSITY: f64 = 1000.0;
-const VISCOSITY: f64 = 1e-6;
 
 fn run(resolution: usize) -> &'static std::path::Path {
     static COARSE: OnceLock<tempfile::TempDir> = OnceLock::new();
@@ -62,21 +57,9 @@ fn at_20_across_the_profile_stays_within_two_percent_of_the_parabola_for_ten_dif
 
 #[test]
 fn the_flow_rate_stays_at_the_steady_one_from_two_to_ten_diffusion_times() {
-    // The steady flow's momentum ρ0 Lx ∫ u dy = ρ0 Lx F L³/(12 ν), per row of the series.
-    let series = read_series(run(20));
-    let (times, momentum, fluid) = (
-        series.column("time"),
-        series.column("momentum_x"),
-        series.column("fluid_particles"),
-    );
-    let ratios: Vec<(f64, f64)> = (0..times.len())
-        .filter(|&k| times[k] >= 2.0)
-        .map(|k| {
-            // The periodic length: the fluid is 20 particles high, Δx = L/20 apart.
-            let length = fluid[k] / 20.0 * WIDTH / 20.0;
-            let steady = DENSITY * length * BODY_FORCE * WIDTH.powi(3) / (12.0 * VISCOSITY);
-            (times[k], momentum[k] / steady)
-        })
+    let ratios: Vec<(f64, f64)> = flow_rates(&read_series(run(20)), 20.0)
+        .into_iter()
+        .filter(|(time, _)| *time >= 2.0)
         .collect();
     assert!(ratios.len() >= 150, "{} rows", ratios.len());
     let (first, last) = (ratios[0], ratios[ratios.len() - 1]);
@@ -100,15 +83,8 @@ fn the_flow_rate_stays_at_the_steady_one_from_two_to_ten_diffusion_times() {
 #[test]
 fn the_arrangement_stays_ordered_and_the_pressure_pair_forces_carry_no_shear() {
     let series = read_series(run(20));
-    let (times, spread, fluid) = (
-        series.column("time"),
-        series.column("row_spread_y"),
-        series.column("fluid_particles"),
-    );
-    let (lower, upper) = (
-        series.column("plane_1_pressure_force_x"),
-        series.column("plane_2_pressure_force_x"),
-    );
+    let (times, spread) = (series.column("time"), series.column("row_spread_y"));
+    let shares = stress_shares(&series, "pressure", 20.0);
     for k in (0..times.len()).filter(|&k| times[k] >= 2.0) {
         assert!(
             spread[k] < 0.5,
@@ -116,10 +92,7 @@ fn the_arrangement_stays_ordered_and_the_pressure_pair_forces_carry_no_shear() {
             spread[k],
             times[k]
         );
-        // The steady shear stress across y = L/4 and 3L/4, ρ F L/4 per unit length.
-        let length = fluid[k] / 20.0 * WIDTH / 20.0;
-        let exact = DENSITY * BODY_FORCE * 0.25 * WIDTH * length;
-        let share = 0.5 * (-lower[k] + upper[k]) / exact;
+        let share = shares[k].1;
         assert!(
             share.abs() < 0.01,
             "pressure share {:.2} % at {}",

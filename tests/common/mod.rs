@@ -290,3 +290,62 @@ pub fn read_series(out: &Path) -> Series {
         .collect();
     Series { header, rows }
 }
+
+/// The Re = 100 channel of `scenes/long-poiseuille*.toml`: width L, body force F, density ρ0
+/// and kinematic viscosity ν, periodic along x, one particle per Δx = L/N.
+pub mod long_channel {
+    use super::Series;
+
+    /// L, m.
+    pub const WIDTH: f64 = 1e-3;
+    /// F, m/s².
+    pub const BODY_FORCE: f64 = 0.8;
+    /// ρ0, kg/m².
+    pub const DENSITY: f64 = 1000.0;
+    /// ν, m²/s.
+    pub const VISCOSITY: f64 = 1e-6;
+
+    /// The periodic length of a run with `fluid` particles at `resolution` across: the fluid
+    /// is `resolution` particles high, Δx = L/N apart.
+    fn periodic_length(fluid: f64, resolution: f64) -> f64 {
+        fluid / resolution * WIDTH / resolution
+    }
+
+    /// Per row of the series, its time and the momentum over the steady flow's,
+    /// ρ0 Lx ∫ u dy = ρ0 Lx F L³/(12 ν): the flow rate over the steady one.
+    pub fn flow_rates(series: &Series, resolution: f64) -> Vec<(f64, f64)> {
+        let (times, momentum, fluid) = (
+            series.column("time"),
+            series.column("momentum_x"),
+            series.column("fluid_particles"),
+        );
+        (0..times.len())
+            .map(|k| {
+                let length = periodic_length(fluid[k], resolution);
+                let steady = DENSITY * length * BODY_FORCE * WIDTH.powi(3) / (12.0 * VISCOSITY);
+                (times[k], momentum[k] / steady)
+            })
+            .collect()
+    }
+
+    /// Per row of the series, its time and the share of the steady shear stress
+    /// ρ F (L/2 − y) Lx that the `part` pair forces (`pressure`, `viscous`) carry across
+    /// y = L/4 and 3L/4, averaged over the two planes.
+    pub fn stress_shares(series: &Series, part: &str, resolution: f64) -> Vec<(f64, f64)> {
+        let (lower, upper) = (
+            series.column(&format!("plane_1_{part}_force_x")),
+            series.column(&format!("plane_2_{part}_force_x")),
+        );
+        let fluid = series.column("fluid_particles");
+        let times = series.column("time");
+        (0..times.len())
+            .map(|k| {
+                let length = periodic_length(fluid[k], resolution);
+                let exact = DENSITY * BODY_FORCE * (0.5 * WIDTH - 0.25 * WIDTH) * length;
+                // The fluid above the lower plane is held back (−x), above the upper one
+                // pulled on.
+                (times[k], 0.5 * (-lower[k] + upper[k]) / exact)
+            })
+            .collect()
+    }
+}
