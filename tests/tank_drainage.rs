@@ -70,12 +70,33 @@ fn drainage_follows_torricelli_within_one_and_a_half_percent_with_the_fitted_dis
 }
 
 #[test]
+fn discharge_coefficient_falls_with_the_head_as_a_low_reynolds_number_orifice_does() {
+    // The jet Reynolds number √(2gy)·hole/ν falls from 14 to 6 over the fitted heads, and an
+    // orifice's coefficient at such Reynolds numbers rises with it (viscous losses grow as it
+    // falls): one Cd for the whole drain leaves a residual that refinement does not remove.
+    for n in RESOLUTIONS {
+        let third = |name: &str| scalar(n, &format!("discharge_coefficient_{name}_third"));
+        let (upper, middle, lower) = (third("upper"), third("middle"), third("lower"));
+        let whole = scalar(n, "discharge_coefficient");
+        eprintln!("N={n}: Cd {upper:.3} / {middle:.3} / {lower:.3} by thirds, {whole:.3} fitted");
+        assert!(
+            upper > middle && middle > lower,
+            "N={n}: {upper} {middle} {lower}"
+        );
+        assert!(
+            lower < whole && whole < upper,
+            "N={n}: {whole} not within the thirds'"
+        );
+    }
+}
+
+#[test]
 fn tank_drains_to_the_hole_with_no_water_left_on_the_walls() {
     for n in RESOLUTIONS {
         assert_eq!(
             scalar(n, "stuck_particles"),
             0.0,
-            "N={n}: particles above the pool + 2Δx"
+            "N={n}: particles more than 2Δx above their column's level"
         );
         assert_eq!(
             scalar(n, "penetrated_particles"),

@@ -7,6 +7,7 @@ pub mod analytic_flow;
 pub mod front;
 pub mod length;
 pub mod observation;
+pub mod pool;
 pub mod reference_table;
 pub mod scene_build;
 pub mod scene_check;

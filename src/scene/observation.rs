@@ -776,6 +776,50 @@ impl DrainageObserver {
         }
     }
 
+    /// The discharge coefficient over the upper, middle and lower third of the fitted heads
+    /// (from the initial head down to the fit's end, two hole heights): a drain whose
+    /// coefficient changes as the head falls (at a jet Reynolds number of 6–14 it does) leaves
+    /// a residual against the one-coefficient law that no refinement removes, and these show
+    /// by how much it changes. Rows `discharge_coefficient_local` (coordinate: the band's mean
+    /// head, time: its mean time) and scalars `discharge_coefficient_{upper,middle,lower}_third`.
+    fn local_discharge(
+        &self,
+        recorded_times: &[f64],
+        rows: &mut Vec<ProfileRow>,
+        scalars: &mut NamedScalars,
+    ) {
+        let fit_until = 2.0 * self.spec.hole_height;
+        let fitted = self
+            .heads
+            .iter()
+            .take_while(|&&head| head >= fit_until)
+            .count();
+        let (times, heads) = (&recorded_times[..fitted], &self.heads[..fitted]);
+        let top = self.spec.water_height - 0.5 * self.spec.hole_height;
+        let third = (top - fit_until) / 3.0;
+        let law = self.torricelli(1.0);
+        for (k, name) in ["lower", "middle", "upper"].into_iter().enumerate().rev() {
+            let lower = fit_until + k as f64 * third;
+            // The top band takes whatever lies above the initial head (a first sample's
+            // compression); the others end where the next begins.
+            let upper = if k == 2 { f64::INFINITY } else { lower + third };
+            let Some(band) = law.local_discharge_coefficient(times, heads, lower, upper) else {
+                continue;
+            };
+            rows.push(ProfileRow {
+                observable: "discharge_coefficient_local".into(),
+                time: band.mean_time,
+                coordinate: Some(band.mean_head),
+                value: band.discharge_coefficient,
+                reference: None,
+            });
+            scalars.push(
+                format!("discharge_coefficient_{name}_third"),
+                band.discharge_coefficient,
+            );
+        }
+    }
+
     /// The fit, the head rows against the closed form, Dopri5 and RK4, and the scalars.
     pub fn finish<const D: usize>(
         &self,
@@ -835,16 +879,16 @@ impl DrainageObserver {
                 }
             }
         }
+        self.local_discharge(recorded_times, rows, scalars);
         let width = self.spec.tank_width;
         let spacing = self.spacing;
-        let pool_surface = self.in_tank(particles) as f64 * spacing * spacing / width;
-        let stuck = (0..particles.len())
+        let in_tank: Vec<(f64, f64)> = (0..particles.len())
             .filter(|&k| {
-                particles.kind[k] == ParticleKind::Fluid
-                    && particles.position[k][0] < width
-                    && particles.position[k][1] > pool_surface + 2.0 * spacing
+                particles.kind[k] == ParticleKind::Fluid && particles.position[k][0] < width
             })
-            .count();
+            .map(|k| (particles.position[k][0], particles.position[k][1]))
+            .collect();
+        let stuck = super::pool::off_the_pool(&in_tank, width, spacing);
         scalars.push("stuck_particles", stuck);
         // Fluid sunk into the floor or the left wall by more than half a spacing.
         let penetrated = (0..particles.len())

@@ -384,7 +384,6 @@ fn gates_table(runs: &[RunResult]) -> Option<Table> {
     (!table.rows.is_empty()).then_some(table)
 }
 
-/// Discharge coefficient and fit residuals per run (tank drainage), `None` without any.
 /// The wall analysis of a channel's runs (`output.profile.walls`) at their last sample.
 fn walls_table(runs: &[RunResult]) -> Option<Table> {
     if !runs.iter().any(|run| {
@@ -433,6 +432,11 @@ fn walls_table(runs: &[RunResult]) -> Option<Table> {
     Some(table)
 }
 
+/// Discharge coefficient and fit residuals per run (tank drainage), `None` without any: the
+/// one-coefficient fit, the coefficient over each third of the fitted heads (a coefficient
+/// that changes with the head leaves a residual against the one-coefficient law that
+/// refinement cannot remove), and how far each run is from the next coarser run of its
+/// scheme (what does fall with refinement when the scheme converges).
 fn discharge_table(runs: &[RunResult]) -> Option<Table> {
     if !runs
         .iter()
@@ -446,8 +450,13 @@ fn discharge_table(runs: &[RunResult]) -> Option<Table> {
             "scheme",
             "resolution",
             "Cd",
+            "Cd upper third",
+            "Cd middle third",
+            "Cd lower third",
             "RMS residual / head",
             "max residual / head",
+            "Cd − coarser",
+            "head gap to coarser (RMS / head)",
             "stuck particles",
             "reached t [s]",
             "status",
@@ -455,13 +464,26 @@ fn discharge_table(runs: &[RunResult]) -> Option<Table> {
     );
     for run in runs {
         let summary = &run.summary;
+        let scalar = |name: &str| Cell::optional_float(summary.scalar(name));
+        let coarser = next_coarser(runs, run);
+        let cd_change = coarser.and_then(|coarser| {
+            Some(
+                summary.scalar("discharge_coefficient")?
+                    - coarser.summary.scalar("discharge_coefficient")?,
+            )
+        });
         table.push_row(vec![
             Cell::Text(summary.scheme.name.clone()),
             Cell::from(summary.resolution),
-            Cell::optional_float(summary.scalar("discharge_coefficient")),
-            Cell::optional_float(summary.scalar("fit_rms_residual_over_initial_head")),
-            Cell::optional_float(summary.scalar("fit_max_residual_over_initial_head")),
-            Cell::optional_float(summary.scalar("stuck_particles")),
+            scalar("discharge_coefficient"),
+            scalar("discharge_coefficient_upper_third"),
+            scalar("discharge_coefficient_middle_third"),
+            scalar("discharge_coefficient_lower_third"),
+            scalar("fit_rms_residual_over_initial_head"),
+            scalar("fit_max_residual_over_initial_head"),
+            Cell::optional_float(cd_change),
+            Cell::optional_float(coarser.and_then(|coarser| head_gap(run, coarser))),
+            scalar("stuck_particles"),
             Cell::Float(summary.simulated_time),
             Cell::Text(
                 summary
@@ -472,6 +494,43 @@ fn discharge_table(runs: &[RunResult]) -> Option<Table> {
         ]);
     }
     Some(table)
+}
+
+/// The run of `run`'s scheme at the finest resolution coarser than its own.
+fn next_coarser<'a>(runs: &'a [RunResult], run: &RunResult) -> Option<&'a RunResult> {
+    runs.iter()
+        .filter(|other| {
+            other.summary.scheme.name == run.summary.scheme.name
+                && other.summary.resolution < run.summary.resolution
+        })
+        .max_by_key(|other| other.summary.resolution)
+}
+
+/// RMS difference of two drains' heads at their common sample times while the finer run's
+/// head is at least two hole heights (the fit's window), over the initial head.
+fn head_gap(fine: &RunResult, coarse: &RunResult) -> Option<f64> {
+    let drainage = &fine.summary.parameters["output"]["drainage"];
+    let hole = drainage["hole_height"].as_f64()?;
+    let initial_head = drainage["water_height"].as_f64()? - 0.5 * hole;
+    let heads = |run: &RunResult| -> Vec<(f64, f64)> {
+        run.profiles
+            .iter()
+            .filter(|row| row.observable == "head")
+            .map(|row| (row.time, row.value))
+            .collect()
+    };
+    let coarse = heads(coarse);
+    let gaps: Vec<f64> = heads(fine)
+        .into_iter()
+        .take_while(|&(_, head)| head >= 2.0 * hole)
+        .filter_map(|(time, head)| {
+            let (_, other) = coarse.iter().find(|(t, _)| *t == time)?;
+            Some(head - other)
+        })
+        .collect();
+    (!gaps.is_empty()).then(|| {
+        (gaps.iter().map(|gap| gap * gap).sum::<f64>() / gaps.len() as f64).sqrt() / initial_head
+    })
 }
 
 /// The headline error as a plot's y title (which norm of what, short enough for the axis) and

@@ -27,7 +27,7 @@ pub use released_column::ReleasedColumn;
 pub use sod_shock_tube::SodShockTube;
 pub use star_state::StarState;
 pub use taylor_green::TaylorGreen;
-pub use torricelli::Torricelli;
+pub use torricelli::{LocalDischarge, Torricelli};
 
 /// Relative tolerance at which the start-up series stop: a series stops at the first term
 /// whose magnitude bound falls below this fraction of the flow's velocity scale.

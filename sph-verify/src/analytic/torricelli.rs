@@ -216,6 +216,64 @@ impl Torricelli {
     }
 }
 
+impl Torricelli {
+    /// The discharge coefficient the drain shows while its head is within `lower..=upper`:
+    /// Torricelli's law makes √y fall linearly in time, √y(t) = √y(t₀) − (Cd S √(2g)/2)(t − t₀),
+    /// so the least-squares slope of √y against t over the samples in the band gives
+    /// Cd = −2 slope / (S √(2g)), with no assumption about where the drain started. A drain
+    /// whose coefficient changes with the head (an orifice at low jet Reynolds number) shows a
+    /// different value in each band, which a single fitted Cd cannot follow. `None` with fewer
+    /// than three samples in the band. `self.discharge_coefficient` is ignored.
+    pub fn local_discharge_coefficient(
+        &self,
+        times: &[f64],
+        heads: &[f64],
+        lower: f64,
+        upper: f64,
+    ) -> Option<LocalDischarge> {
+        let band: Vec<(f64, f64)> = times
+            .iter()
+            .zip(heads)
+            .filter(|&(_, &head)| (lower..=upper).contains(&head))
+            .map(|(&time, &head)| (time, head.sqrt()))
+            .collect();
+        if band.len() < 3 {
+            return None;
+        }
+        let count = band.len() as f64;
+        let mean_time = band.iter().map(|point| point.0).sum::<f64>() / count;
+        let mean_root = band.iter().map(|point| point.1).sum::<f64>() / count;
+        let (covariance, variance) = band.iter().fold((0.0, 0.0), |(c, v), &(time, root)| {
+            let dt = time - mean_time;
+            (c + dt * (root - mean_root), v + dt * dt)
+        });
+        if variance <= 0.0 {
+            return None;
+        }
+        let slope = covariance / variance;
+        Some(LocalDischarge {
+            discharge_coefficient: -2.0 * slope / (self.area_ratio * (2.0 * self.gravity).sqrt()),
+            mean_head: band.iter().map(|point| point.1 * point.1).sum::<f64>() / count,
+            mean_time,
+            points: band.len(),
+        })
+    }
+}
+
+/// A drain's discharge coefficient over one band of heads
+/// ([`Torricelli::local_discharge_coefficient`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LocalDischarge {
+    /// Cd from the slope of √y against t in the band.
+    pub discharge_coefficient: f64,
+    /// The mean head of the band's samples, m.
+    pub mean_head: f64,
+    /// The mean time of the band's samples, s.
+    pub mean_time: f64,
+    /// Samples in the band.
+    pub points: usize,
+}
+
 /// Times must be finite, ≥ 0 and ascending, because the integrators march forward from t = 0.
 fn check_times(times: &[f64]) -> Result<(), VerifyError> {
     let mut previous = 0.0;
@@ -400,6 +458,52 @@ mod tests {
             .expect("points");
         assert!(fit.max_residual > 1e-2 * law.initial_head);
         assert!(fit.rms_residual <= fit.max_residual);
+    }
+
+    #[test]
+    fn local_discharge_coefficient_recovers_each_segment_of_a_drain_whose_coefficient_changes() {
+        // A drain at Cd = 0.6 down to half its head, then at Cd = 0.3: the closed form of each
+        // segment, the second started where the first left off.
+        let first = tank(0.6);
+        let half = 0.5 * first.initial_head;
+        let switch = 2.0 * (first.initial_head.sqrt() - half.sqrt()) / first.rate_constant();
+        let second = Torricelli {
+            initial_head: half,
+            ..tank(0.3)
+        };
+        let times: Vec<f64> = (0..=120).map(|i| f64::from(i) * 0.002).collect();
+        let heads: Vec<f64> = times
+            .iter()
+            .map(|&t| {
+                if t <= switch {
+                    first.closed_form(t)
+                } else {
+                    second.closed_form(t - switch)
+                }
+            })
+            .collect();
+        let law = tank(1.0);
+        let upper = law
+            .local_discharge_coefficient(&times, &heads, half * 1.001, 1.0)
+            .expect("samples above half");
+        let lower = law
+            .local_discharge_coefficient(&times, &heads, 0.1 * half, half * 0.999)
+            .expect("samples below half");
+        assert!(
+            (upper.discharge_coefficient - 0.6).abs() < 1e-9,
+            "{upper:?}"
+        );
+        assert!(
+            (lower.discharge_coefficient - 0.3).abs() < 1e-9,
+            "{lower:?}"
+        );
+        assert!(upper.mean_head > half && lower.mean_head < half);
+        assert!(upper.mean_time < switch && lower.mean_time > switch);
+        // Fewer than three samples: no estimate.
+        assert!(
+            law.local_discharge_coefficient(&times, &heads, 2.0, 3.0)
+                .is_none()
+        );
     }
 
     #[test]
