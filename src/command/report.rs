@@ -189,11 +189,6 @@ fn plain_vortex(resolutions: &[usize]) -> CaseStudyConfig {
     }
 }
 
-/// The time-step sweep: on three scenes whose step different limits set — the Morris channel
-/// (viscous, to 0.5 L²/ν), the Re = 100 channel (acoustic, to 0.01 L²/ν) and the dam break
-/// (acoustic and force, to T = t √(2g/a) = 1) — every integrator at multiples of the default
-/// step factors from 0.25 to 8, at 10 across. A channel run holds while its profile stays
-/// within 50 % relative L2 of the start-up series.
 /// The paper's Poiseuille findings (its Table 1 drives the channel at several forces): the
 /// Poiseuille scene at four body forces spanning 20× at fixed ν, with fixed wall particles
 /// (`lammps`) and Adami walls, for the walls table (slip, layering, flow rate).
@@ -210,6 +205,11 @@ fn driving_forces(resolutions: &[usize]) -> CaseStudyConfig {
     }
 }
 
+/// The time-step sweep: on three scenes whose step different limits set — the Morris channel
+/// (viscous, to 0.5 L²/ν), the Re = 100 channel (acoustic, to 0.01 L²/ν) and the dam break
+/// (acoustic and force, to T = t √(2g/a) = 1) — every integrator at multiples of the default
+/// step factors from 0.25 to 8, at 10 across. A channel run holds while its profile stays
+/// within 50 % relative L2 of the start-up series.
 pub fn time_step_sweeps() -> Vec<CaseStudyConfig> {
     let variations = vec![
         Variation {
