@@ -92,7 +92,16 @@ fn discharge_coefficient_falls_with_the_head_as_a_low_reynolds_number_orifice_do
 
 #[test]
 fn tank_drains_to_the_hole_with_no_water_left_on_the_walls() {
+    // A no-slip wall keeps Jeffreys's draining film, √(ν z/(g t)) thick: at the end (0.6 s)
+    // 12 µm at the pool, half a spacing at 42 across and a quarter at 21, too thin for a
+    // particle to stand for; so nothing may stay on a wall here, and never more than the film.
     for n in RESOLUTIONS {
+        let film = scalar(n, "wall_film_particles");
+        let jeffreys = scalar(n, "wall_film_jeffreys_particles");
+        assert!(
+            film <= jeffreys,
+            "N={n}: {film} particles on the walls, Jeffreys's film holds {jeffreys:.1}"
+        );
         assert_eq!(
             scalar(n, "stuck_particles"),
             0.0,

@@ -7,7 +7,9 @@ use sph_cases::ProfileRow;
 use sph_core::equation_of_state::EquationOfState;
 use sph_core::{ParticleKind, Particles};
 use sph_verify::ProfileReference;
-use sph_verify::analytic::{CouetteStartup, PeriodicHotLayer, PoiseuilleStartup, Torricelli};
+use sph_verify::analytic::{
+    CouetteStartup, DrainingFilm, PeriodicHotLayer, PoiseuilleStartup, Torricelli,
+};
 use sph_verify::binning::bin_profile;
 use sph_verify::norms::ErrorNorms;
 use sph_verify::wall_slip::{
@@ -723,11 +725,19 @@ pub struct DrainageObserver {
     pub conserved: bool,
     /// Fluid particles at the start.
     pub initial_fluid: usize,
+    /// The fluid's kinematic viscosity (for the walls' draining film), m²/s.
+    pub kinematic_viscosity: f64,
 }
 
 impl DrainageObserver {
     /// The observer of `spec`, recording up to `end_time`.
-    pub fn new(spec: &DrainageOutput, spacing: f64, end_time: f64, initial_fluid: usize) -> Self {
+    pub fn new(
+        spec: &DrainageOutput,
+        spacing: f64,
+        end_time: f64,
+        initial_fluid: usize,
+        kinematic_viscosity: f64,
+    ) -> Self {
         let samples = (end_time / spec.sample_interval).round() as usize;
         Self {
             spec: spec.clone(),
@@ -738,6 +748,7 @@ impl DrainageObserver {
             heads: Vec::new(),
             conserved: true,
             initial_fluid,
+            kinematic_viscosity,
         }
     }
 
@@ -889,6 +900,22 @@ impl DrainageObserver {
             .map(|k| (particles.position[k][0], particles.position[k][1]))
             .collect();
         let stuck = super::pool::off_the_pool(&in_tank, width, spacing);
+        // The film Jeffreys's drainage leaves on each side wall from the initial water line
+        // down to where the count starts (two spacings above the middle's level), in
+        // particles of spacing² each, against the particles found there.
+        let level = super::pool::middle_level(&in_tank, width, spacing);
+        let film = super::pool::wall_film(&in_tank, width, spacing, self.spec.hole_height, level);
+        let jeffreys = DrainingFilm {
+            kinematic_viscosity: self.kinematic_viscosity,
+            gravity: self.spec.gravity,
+        };
+        let depth = self.spec.water_height - level - 2.0 * spacing;
+        let end_time = recorded_times.last().copied().unwrap_or(0.0);
+        scalars.push("wall_film_particles", film);
+        scalars.push(
+            "wall_film_jeffreys_particles",
+            2.0 * jeffreys.cross_section(depth, end_time) / (spacing * spacing),
+        );
         scalars.push("stuck_particles", stuck);
         // Fluid sunk into the floor or the left wall by more than half a spacing.
         let penetrated = (0..particles.len())

@@ -1,4 +1,5 @@
-//! Water left behind by a draining tank: the fluid that sits above the pool it belongs to.
+//! Water left behind by a draining tank: the fluid that sits above the pool it belongs to, and
+//! the film on its side walls.
 //!
 //! A particle is off the pool when it lies more than two spacings above the pool's local
 //! surface, taken per column two spacings wide as the column's fluid volume over its width.
@@ -24,6 +25,36 @@ pub fn off_the_pool(points: &[(f64, f64)], width: f64, spacing: f64) -> usize {
         .filter(|&&(x, y)| {
             let level = counts[column(x)] as f64 * spacing * spacing / column_width;
             y > level + 2.0 * spacing
+        })
+        .count()
+}
+
+/// The pool's level away from its walls and its hole: the fluid volume over the middle half
+/// of the tank's width divided by that width (each particle holding `spacing`²).
+pub fn middle_level(points: &[(f64, f64)], width: f64, spacing: f64) -> f64 {
+    let middle = points
+        .iter()
+        .filter(|&&(x, _)| (0.25 * width..0.75 * width).contains(&x))
+        .count();
+    middle as f64 * spacing * spacing / (0.5 * width)
+}
+
+/// The water on the side walls above the pool: particles within four spacings of either
+/// wall's face (x = 0, x = `width`) standing more than two spacings above `level`, and on the
+/// right wall above the hole (`hole_height`) by two spacings too (below it the stream leaves).
+pub fn wall_film(
+    points: &[(f64, f64)],
+    width: f64,
+    spacing: f64,
+    hole_height: f64,
+    level: f64,
+) -> usize {
+    let band = 4.0 * spacing;
+    points
+        .iter()
+        .filter(|&&(x, y)| {
+            y > level + 2.0 * spacing
+                && (x < band || (x > width - band && y > hole_height + 2.0 * spacing))
         })
         .count()
 }
@@ -63,6 +94,26 @@ mod tests {
                 .count();
             assert_eq!(above_mean > 0, spacing < 1.0 / 200.0, "Δx = {spacing}");
         }
+    }
+
+    #[test]
+    fn the_wall_film_counts_what_stands_on_either_wall_above_the_level_and_the_hole() {
+        let spacing = 1.0 / 168.0;
+        let mut points = pool(spacing, |_| 0.05);
+        let level = middle_level(&points, WIDTH, spacing);
+        assert!((level - 0.05).abs() < spacing, "{level}");
+        let film = |x: f64, rows: std::ops::Range<usize>| {
+            rows.map(move |j| (x, (j as f64 + 0.5) * spacing))
+        };
+        // Two particles thick on the left wall from 0.1 to 0.2 (17 rows each), one thick on
+        // the right from 0.3 to 0.4, and a drop mid-tank (not on a wall).
+        points.extend(film(0.5 * spacing, 17..34));
+        points.extend(film(1.5 * spacing, 17..34));
+        points.extend(film(WIDTH - 0.5 * spacing, 50..67));
+        points.push((0.5, 0.1));
+        assert_eq!(wall_film(&points, WIDTH, spacing, 0.02, level), 3 * 17);
+        // A hole reaching above the film on the right: that column is the stream, not film.
+        assert_eq!(wall_film(&points, WIDTH, spacing, 0.5, level), 2 * 17);
     }
 
     #[test]

@@ -236,11 +236,15 @@ pub fn drive<const D: usize>(
     let wall_blocks = series
         .as_ref()
         .map_or(0, |recorder| recorder.wall_names.len());
-    let mut drainage = scene
-        .output
-        .drainage
-        .as_ref()
-        .map(|spec| DrainageObserver::new(spec, run.spacing, scene.end_time, initial_fluid));
+    let mut drainage = scene.output.drainage.as_ref().map(|spec| {
+        DrainageObserver::new(
+            spec,
+            run.spacing,
+            scene.end_time,
+            initial_fluid,
+            scene.physics.kinematic_viscosity.unwrap_or(0.0),
+        )
+    });
     let mut stops: Vec<f64> = vec![scene.end_time];
     if let Some(spec) = &scene.output.profile {
         stops.extend(spec.times.iter().copied());

@@ -105,6 +105,17 @@ pub fn write_case_section(
     if let Some(table) = discharge_table(runs) {
         write_atomic(&file("discharge.csv"), table.to_csv())?;
         text.push_str(&demote(&table.to_markdown()));
+        text.push_str(
+            "\nCd: one coefficient fitted to the head from the start down to two hole heights; \
+             by thirds: the slope of √head against time over each third of those heads (the \
+             coefficient falls with the jet Reynolds number, so one coefficient leaves a \
+             residual that no refinement removes). Coarser: the same scheme's next coarser run \
+             (the head gap at the common sample times, over the initial head). Stuck: \
+             particles in the tank more than 2 Δx above their column's level at the end. Wall \
+             film: particles within 4 Δx of a side wall above the pool; Jeffreys film: the \
+             draining film a no-slip wall keeps there, √(ν z/(g t)) thick, in particles' worth \
+             of its cross-section.\n",
+        );
         text.push('\n');
     }
     if let Some(table) = walls_table(runs) {
@@ -435,8 +446,9 @@ fn walls_table(runs: &[RunResult]) -> Option<Table> {
 /// Discharge coefficient and fit residuals per run (tank drainage), `None` without any: the
 /// one-coefficient fit, the coefficient over each third of the fitted heads (a coefficient
 /// that changes with the head leaves a residual against the one-coefficient law that
-/// refinement cannot remove), and how far each run is from the next coarser run of its
-/// scheme (what does fall with refinement when the scheme converges).
+/// refinement cannot remove), how far each run is from the next coarser run of its scheme
+/// (what does fall with refinement when the scheme converges), and the particles left on the
+/// walls against Jeffreys's draining film (in particles' worth of its cross-section).
 fn discharge_table(runs: &[RunResult]) -> Option<Table> {
     if !runs
         .iter()
@@ -458,6 +470,8 @@ fn discharge_table(runs: &[RunResult]) -> Option<Table> {
             "Cd − coarser",
             "head gap to coarser (RMS / head)",
             "stuck particles",
+            "wall film",
+            "Jeffreys film",
             "reached t [s]",
             "status",
         ],
@@ -484,6 +498,8 @@ fn discharge_table(runs: &[RunResult]) -> Option<Table> {
             Cell::optional_float(cd_change),
             Cell::optional_float(coarser.and_then(|coarser| head_gap(run, coarser))),
             scalar("stuck_particles"),
+            scalar("wall_film_particles"),
+            scalar("wall_film_jeffreys_particles"),
             Cell::Float(summary.simulated_time),
             Cell::Text(
                 summary

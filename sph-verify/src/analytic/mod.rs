@@ -1,10 +1,11 @@
 //! Analytic reference solutions, each a plain struct with its formula and source: channel
-//! start-up flows, Torricelli drainage, hydrostatics, a released column's pressure, Taylor–Green
-//! decay, the Sod shock tube and 1D heat conduction.
+//! start-up flows, Torricelli drainage and a wall's draining film, hydrostatics, a released
+//! column's pressure, Taylor–Green decay, the Sod shock tube and 1D heat conduction.
 
 mod couette_startup;
 mod discharge_fit;
 mod drainage_ode;
+mod draining_film;
 mod error_function;
 mod gas_state;
 mod heat_conduction;
@@ -18,6 +19,7 @@ mod torricelli;
 
 pub use couette_startup::CouetteStartup;
 pub use discharge_fit::DischargeFit;
+pub use draining_film::DrainingFilm;
 pub use error_function::{error_function, error_function_complement};
 pub use gas_state::GasState;
 pub use heat_conduction::{HeatConduction, PeriodicHotLayer};
