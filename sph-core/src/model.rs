@@ -10,10 +10,11 @@ mod half_pairs;
 mod half_pass;
 mod neighbor_list;
 mod per_thread;
+mod wall_rows;
 
 use rayon::prelude::*;
 
-use crate::boundary::{WallTreatment, adami};
+use crate::boundary::WallTreatment;
 use crate::dimension::Vector;
 use crate::equation_of_state::EquationOfState;
 use crate::error::ConfigError;
@@ -26,6 +27,7 @@ use half_pairs::HalfPairs;
 use half_pass::{Hits, PassInputs, RecordedHits, Shared, SharedRates, half_pass};
 use neighbor_list::{HitBuffer, NeighborList};
 use per_thread::PerThread;
+use wall_rows::WallRows;
 
 /// How density is obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
@@ -74,7 +76,8 @@ pub struct Model<const D: usize, K: Kernel<D>, T: PairTerm<D>> {
     grid: NeighborGrid<D>,
     list: NeighborList<D>,
     fields: ParticleFields<D>,
-    wall_scratch: Vec<adami::WallValues<D>>,
+    /// Each Adami wall particle's fluid candidates, for the wall pass.
+    wall_rows: WallRows<D>,
     pairs: HalfPairs<D>,
     shared: SharedRates<D>,
     /// The interacting pairs the density pass found, which the force pass that follows at
@@ -158,7 +161,7 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
             grid,
             list,
             fields: ParticleFields::default(),
-            wall_scratch: Vec::new(),
+            wall_rows: WallRows::default(),
             pairs: HalfPairs::default(),
             shared: SharedRates::default(),
             recorded: RecordedHits::default(),
@@ -378,18 +381,18 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
 
         // Wall values.
         if self.settings.wall_treatment == WallTreatment::Adami {
-            adami::extrapolate_wall_values_with(
+            wall_rows::extrapolate_wall_values(
+                &mut self.wall_rows,
                 &self.list,
                 &self.kernel,
                 state,
                 &self.settings,
                 fields,
-                &mut self.wall_scratch,
+                &mut self.hit_buffers,
             );
-            for i in 0..n {
-                if state.kind[i].is_wall() {
-                    fields.inverse_density[i] = 1.0 / fields.density[i];
-                }
+            for &i in self.wall_rows.walls() {
+                let i = i as usize;
+                fields.inverse_density[i] = 1.0 / fields.density[i];
             }
         }
 

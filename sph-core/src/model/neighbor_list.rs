@@ -20,7 +20,7 @@ use rayon::prelude::*;
 
 use crate::dimension::Vector;
 use crate::error::ConfigError;
-use crate::neighbor_grid::{Domain, NeighborBuffer, NeighborGrid, NeighborVisitor};
+use crate::neighbor_grid::{Domain, NeighborBuffer, NeighborGrid};
 
 /// Skin as a fraction of the support radius (shortened when a periodic axis is short).
 const SKIN_FRACTION: f64 = 0.1;
@@ -487,18 +487,6 @@ impl<const D: usize> Periodic<D> {
             separation
         };
         (offset, offset.norm_squared())
-    }
-}
-
-impl<const D: usize> NeighborVisitor<D> for NeighborList<D> {
-    #[inline(always)]
-    fn visit_neighbors<F: FnMut(usize, Vector<D>, f64)>(
-        &self,
-        i: usize,
-        positions: &[Vector<D>],
-        visit: F,
-    ) {
-        self.for_each_neighbor(i, positions, visit);
     }
 }
 
