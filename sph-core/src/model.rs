@@ -16,7 +16,7 @@ use rayon::prelude::*;
 
 use crate::boundary::WallTreatment;
 use crate::dimension::Vector;
-use crate::equation_of_state::EquationOfState;
+use crate::equation_of_state::{EquationOfState, StateFields};
 use crate::error::ConfigError;
 use crate::integrator::{RateModel, StateView};
 use crate::kernel::Kernel;
@@ -362,14 +362,13 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
                         density.copy_from_slice(state_density);
                     }
                     viscous_velocity.copy_from_slice(state_velocity);
-                    for k in 0..pressure.len() {
-                        let (density, energy) = (density[k], energy[k]);
-                        let p = eos.pressure(density, energy);
-                        pressure[k] = p;
-                        pressure_over_density_squared[k] = p / (density * density);
-                        sound_speed[k] = eos.sound_speed(density, energy);
-                        inverse_density[k] = 1.0 / density;
-                    }
+                    let out = StateFields {
+                        pressure,
+                        pressure_over_density_squared,
+                        sound_speed,
+                        inverse_density,
+                    };
+                    eos.fill_fields(density, energy, out);
                 },
             );
         if self.terms.needs_temperature() {

@@ -23,7 +23,51 @@ pub enum EquationOfState {
     IdealGas(IdealGas),
 }
 
+/// Where [`EquationOfState::fill_fields`] writes, one entry per particle (all as long as
+/// `pressure`).
+pub(crate) struct StateFields<'a> {
+    pub(crate) pressure: &'a mut [f64],
+    pub(crate) pressure_over_density_squared: &'a mut [f64],
+    pub(crate) sound_speed: &'a mut [f64],
+    pub(crate) inverse_density: &'a mut [f64],
+}
+
 impl EquationOfState {
+    /// Every particle's pressure p, p/ρ², sound speed and 1/ρ from its `density` and `energy`:
+    /// the match on the equation is made once, outside the loop, so that the loop of a Tait
+    /// liquid vectorises (its divisions and products side by side in vector lanes; per
+    /// particle, with the match inside, it was a few per cent of a small channel's step). The
+    /// same operations per particle as [`EquationOfState::pressure`] and
+    /// [`EquationOfState::sound_speed`]: the same bits.
+    #[inline]
+    pub(crate) fn fill_fields(&self, density: &[f64], energy: &[f64], out: StateFields<'_>) {
+        match self {
+            EquationOfState::Tait(eos) => {
+                fill(
+                    density,
+                    energy,
+                    out,
+                    |d, _| eos.pressure(d),
+                    |d, _| eos.sound_speed(d),
+                );
+            }
+            EquationOfState::TaitNonNegative(eos) => fill(
+                density,
+                energy,
+                out,
+                |d, _| eos.pressure(d).max(0.0),
+                |d, _| eos.sound_speed(d),
+            ),
+            _ => fill(
+                density,
+                energy,
+                out,
+                |d, e| self.pressure(d, e),
+                |d, e| self.sound_speed(d, e),
+            ),
+        }
+    }
+
     /// Pressure, Pa.
     #[inline]
     pub fn pressure(&self, density: f64, energy: f64) -> f64 {
@@ -89,5 +133,30 @@ impl EquationOfState {
             EquationOfState::Linear(eos) => Some(eos.sound_speed),
             EquationOfState::IdealGas(_) => None,
         }
+    }
+}
+
+/// The loop of [`EquationOfState::fill_fields`] for one equation's `pressure` and
+/// `sound_speed`, every slice cut to one length (one bounds check serves them all).
+#[inline(always)]
+fn fill(
+    density: &[f64],
+    energy: &[f64],
+    out: StateFields<'_>,
+    pressure: impl Fn(f64, f64) -> f64,
+    sound_speed: impl Fn(f64, f64) -> f64,
+) {
+    let n = out.pressure.len();
+    let (density, energy) = (&density[..n], &energy[..n]);
+    let pressure_over_density_squared = &mut out.pressure_over_density_squared[..n];
+    let sound_speeds = &mut out.sound_speed[..n];
+    let inverse_density = &mut out.inverse_density[..n];
+    for k in 0..n {
+        let (density, energy) = (density[k], energy[k]);
+        let p = pressure(density, energy);
+        out.pressure[k] = p;
+        pressure_over_density_squared[k] = p / (density * density);
+        sound_speeds[k] = sound_speed(density, energy);
+        inverse_density[k] = 1.0 / density;
     }
 }
