@@ -157,10 +157,13 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>, I: TimeIntegrator<D>> Simulat
                             .reduce(|| 0.0, f64::max)
                     });
                 // |v|² of the fluid and |a|² of every particle, both maxima in one pass, and
-                // one square root of each (√ is monotone: the bits of the largest norm).
+                // one square root of each (√ is monotone: the bits of the largest norm). A
+                // particle that drifts with the transport velocity also moves by ½dt²·â
+                // (the extra vector), so â counts as an acceleration too.
                 let rates = self.integrator.last_rates();
                 let particles = &self.particles;
                 let with_rates = rates.len() == particles.len();
+                let transport = self.model.drifts_with_transport_velocity();
                 let (speed_squared, acceleration_squared) = (0..particles.len())
                     .into_par_iter()
                     .with_min_len(crate::PARTICLES_PER_TASK)
@@ -170,10 +173,15 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>, I: TimeIntegrator<D>> Simulat
                         } else {
                             0.0
                         };
-                        let acceleration = if with_rates {
-                            rates[k].acceleration.norm_squared()
-                        } else {
+                        let acceleration = if !with_rates {
                             0.0
+                        } else if transport {
+                            let rate = &rates[k];
+                            rate.acceleration
+                                .norm_squared()
+                                .max(rate.auxiliary.norm_squared())
+                        } else {
+                            rates[k].acceleration.norm_squared()
                         };
                         (speed, acceleration)
                     })

@@ -706,3 +706,44 @@ fn the_transport_velocity_switched_off_leaves_the_rates_bitwise_alone_and_on_wri
         assert_eq!(switched_off[k].auxiliary, Vector::<2>::zeros());
     }
 }
+
+#[test]
+fn a_strong_transport_velocity_acceleration_sets_the_adaptive_step_as_a_force_would() {
+    use crate::integrator::KickDriftKick;
+    use crate::simulation::Simulation;
+    use crate::time_step::{TimeStepControl, TimeStepFactors, TimeStepLimit};
+    let (particles, domain) = channel(6);
+    let (continuity, pressure, viscosity) = terms();
+    // â ~ (p_b/ρ)·(the lattice's jitter)/Δx: 2e4 m/s² here, where the flow's own
+    // accelerations are ~1e2 and the acoustic step would allow ~8e3 m/s² before the force
+    // limit binds.
+    let step_limit = |background_pressure: Option<f64>| {
+        let model = Model::new(
+            WendlandC2::<2>::new(0.013),
+            (
+                continuity,
+                pressure,
+                viscosity,
+                background_pressure.map(|background_pressure| TransportVelocity {
+                    background_pressure,
+                }),
+            ),
+            settings(DensityMethod::Continuity),
+            domain,
+        )
+        .unwrap();
+        let mut simulation = Simulation::new(
+            particles.clone(),
+            model,
+            KickDriftKick::default(),
+            TimeStepControl::Adaptive(TimeStepFactors::default()),
+        );
+        simulation.step_until(f64::INFINITY).expect("a sane step");
+        simulation.proposed_step()
+    };
+    let (plain, plain_limit) = step_limit(None);
+    let (transport, transport_limit) = step_limit(Some(2e6));
+    assert_eq!(plain_limit, TimeStepLimit::Acoustic);
+    assert_eq!(transport_limit, TimeStepLimit::Force);
+    assert!(transport < plain, "{transport} against {plain}");
+}
