@@ -44,6 +44,16 @@ impl RunResult {
         Ok(())
     }
 
+    /// The (time, value) rows of one scalar series of `profiles.csv` (the tank's `head`), in
+    /// the file's order.
+    pub fn series(&self, observable: &str) -> Vec<(f64, f64)> {
+        self.profiles
+            .iter()
+            .filter(|row| row.observable == observable)
+            .map(|row| (row.time, row.value))
+            .collect()
+    }
+
     /// Reads a run folder written by [`RunResult::write`].
     pub fn read(folder: &Path) -> Result<Self> {
         let summary_path = folder.join(SUMMARY_FILE);

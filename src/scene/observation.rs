@@ -752,13 +752,15 @@ impl DrainageObserver {
         }
     }
 
-    fn in_tank<const D: usize>(&self, particles: &Particles<D>) -> usize {
-        (0..particles.len())
-            .filter(|&k| {
-                particles.kind[k] == ParticleKind::Fluid
-                    && particles.position[k][0] < self.spec.tank_width
-            })
-            .count()
+    /// The fluid particles inside the tank (x below its width).
+    fn in_tank<'a, const D: usize>(
+        &self,
+        particles: &'a Particles<D>,
+    ) -> impl Iterator<Item = usize> + 'a {
+        let width = self.spec.tank_width;
+        (0..particles.len()).filter(move |&k| {
+            particles.kind[k] == ParticleKind::Fluid && particles.position[k][0] < width
+        })
     }
 
     /// Whether `time` is a sample time.
@@ -774,7 +776,8 @@ impl DrainageObserver {
     /// Records the head (volume height minus half the hole) at a sample time.
     pub fn record<const D: usize>(&mut self, particles: &Particles<D>) {
         let width = self.spec.tank_width;
-        let volume_height = self.in_tank(particles) as f64 * self.spacing * self.spacing / width;
+        let volume_height =
+            self.in_tank(particles).count() as f64 * self.spacing * self.spacing / width;
         self.heads.push(volume_height - 0.5 * self.spec.hole_height);
     }
 
@@ -893,10 +896,8 @@ impl DrainageObserver {
         self.local_discharge(recorded_times, rows, scalars);
         let width = self.spec.tank_width;
         let spacing = self.spacing;
-        let in_tank: Vec<(f64, f64)> = (0..particles.len())
-            .filter(|&k| {
-                particles.kind[k] == ParticleKind::Fluid && particles.position[k][0] < width
-            })
+        let in_tank: Vec<(f64, f64)> = self
+            .in_tank(particles)
             .map(|k| (particles.position[k][0], particles.position[k][1]))
             .collect();
         let stuck = super::pool::off_the_pool(&in_tank, width, spacing);
@@ -927,6 +928,6 @@ impl DrainageObserver {
             })
             .count();
         scalars.push("penetrated_particles", penetrated);
-        scalars.push("remaining_in_tank", self.in_tank(particles));
+        scalars.push("remaining_in_tank", in_tank.len());
     }
 }

@@ -528,15 +528,9 @@ fn head_gap(fine: &RunResult, coarse: &RunResult) -> Option<f64> {
     let drainage = &fine.summary.parameters["output"]["drainage"];
     let hole = drainage["hole_height"].as_f64()?;
     let initial_head = drainage["water_height"].as_f64()? - 0.5 * hole;
-    let heads = |run: &RunResult| -> Vec<(f64, f64)> {
-        run.profiles
-            .iter()
-            .filter(|row| row.observable == "head")
-            .map(|row| (row.time, row.value))
-            .collect()
-    };
-    let coarse = heads(coarse);
-    let gaps: Vec<f64> = heads(fine)
+    let coarse = coarse.series("head");
+    let gaps: Vec<f64> = fine
+        .series("head")
         .into_iter()
         .take_while(|&(_, head)| head >= 2.0 * hole)
         .filter_map(|(time, head)| {

@@ -133,14 +133,7 @@ fn smooth_reference(
 
 /// Drainage head against time: SPH, Torricelli closed form, Dopri5 and RK4.
 pub fn drainage_svg(run: &RunResult, title: &str) -> Option<String> {
-    let series = |observable: &str| -> Vec<(f64, f64)> {
-        run.profiles
-            .iter()
-            .filter(|row| row.observable == observable)
-            .map(|row| (row.time, row.value))
-            .collect()
-    };
-    let sph = series("head");
+    let sph = run.series("head");
     if sph.is_empty() {
         return None;
     }
@@ -154,8 +147,8 @@ pub fn drainage_svg(run: &RunResult, title: &str) -> Option<String> {
         title,
         &sph,
         &closed_form,
-        &series("head_dopri5"),
-        &series("head_rk4"),
+        &run.series("head_dopri5"),
+        &run.series("head_rk4"),
     )
     .ok()
 }
