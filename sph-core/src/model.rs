@@ -22,7 +22,7 @@ use crate::integrator::{RateModel, StateView};
 use crate::kernel::Kernel;
 use crate::neighbor_grid::{Domain, NeighborGrid};
 use crate::particles::ParticleKind;
-use crate::terms::{Pair, PairTerm, ParticleFields, ParticleRate};
+use crate::terms::{Lanes, Pair, PairLanes, PairTerm, ParticleFields, ParticleRate, RateLanes};
 use half_pairs::HalfPairs;
 use half_pass::{Hits, PassInputs, RecordedHits, Shared, SharedRates, half_pass};
 use neighbor_list::{HitBuffer, NeighborList};
@@ -552,6 +552,10 @@ impl<const D: usize> IntoRate<D> for ForceRate<D> {
 /// indices, so it is the same for any thread count and any neighbour-list history.
 const LANES: usize = 4;
 const _: () = assert!(LANES == 4, "lane_sum is written out for four lanes");
+const _: () = assert!(
+    LANES == crate::terms::PAIR_LANES,
+    "the terms' lanes are the pair loops' lanes"
+);
 
 /// A partial sum of the pair loops.
 trait PartialSum: Copy {
@@ -659,30 +663,92 @@ impl<const D: usize> PartialSum for ForceRate<D> {
 }
 
 impl<const D: usize, T: PairTerm<D>> PairSum<D, T> for ForceRate<D> {
+    type Lanes = RateLanes<D>;
     #[inline(always)]
     fn accumulate_pair(terms: &T, pair: &Pair<D>, sum_i: &mut Self, sum_j: &mut Self) {
         terms.accumulate_pair_forces(pair, &mut sum_i.0, &mut sum_j.0);
+    }
+    #[inline(always)]
+    fn lanes_identity() -> RateLanes<D> {
+        RateLanes::splat(&ParticleRate::plus_identity())
+    }
+    #[inline(always)]
+    fn accumulate_lanes(
+        terms: &T,
+        pairs: &PairLanes<D>,
+        sum_i: &mut RateLanes<D>,
+        sum_j: &mut RateLanes<D>,
+    ) {
+        terms.accumulate_pair_forces_lanes(pairs, sum_i, sum_j);
+    }
+    #[inline(always)]
+    fn lane(lanes: &RateLanes<D>, l: usize) -> Self {
+        ForceRate(lanes.lane(l))
     }
 }
 
 /// What a pass adds per pair: all terms ([`ParticleRate`]), the forces alone
 /// ([`ForceRate`]) or the density terms (f64).
 trait PairSum<const D: usize, T: PairTerm<D>>: PartialSum {
+    /// Four partial sums, lane by lane ([`crate::terms::lanes`]).
+    type Lanes: Copy;
     /// Adds the pair's contribution to i and its swapped contribution to j.
     fn accumulate_pair(terms: &T, pair: &Pair<D>, sum_i: &mut Self, sum_j: &mut Self);
+    /// [`PartialSum::plus_identity`] in every lane.
+    fn lanes_identity() -> Self::Lanes;
+    /// [`PairSum::accumulate_pair`] for the four pairs of `pairs`, lane by lane.
+    fn accumulate_lanes(
+        terms: &T,
+        pairs: &PairLanes<D>,
+        sum_i: &mut Self::Lanes,
+        sum_j: &mut Self::Lanes,
+    );
+    /// Lane l.
+    fn lane(lanes: &Self::Lanes, l: usize) -> Self;
 }
 
 impl<const D: usize, T: PairTerm<D>> PairSum<D, T> for ParticleRate<D> {
+    type Lanes = RateLanes<D>;
     #[inline(always)]
     fn accumulate_pair(terms: &T, pair: &Pair<D>, sum_i: &mut Self, sum_j: &mut Self) {
         terms.accumulate_pair(pair, sum_i, sum_j);
     }
+    #[inline(always)]
+    fn lanes_identity() -> RateLanes<D> {
+        RateLanes::splat(&ParticleRate::plus_identity())
+    }
+    #[inline(always)]
+    fn accumulate_lanes(
+        terms: &T,
+        pairs: &PairLanes<D>,
+        sum_i: &mut RateLanes<D>,
+        sum_j: &mut RateLanes<D>,
+    ) {
+        terms.accumulate_pair_lanes(pairs, sum_i, sum_j);
+    }
+    #[inline(always)]
+    fn lane(lanes: &RateLanes<D>, l: usize) -> Self {
+        lanes.lane(l)
+    }
 }
 
 impl<const D: usize, T: PairTerm<D>> PairSum<D, T> for f64 {
+    type Lanes = Lanes;
     #[inline(always)]
     fn accumulate_pair(terms: &T, pair: &Pair<D>, sum_i: &mut Self, sum_j: &mut Self) {
         terms.accumulate_pair_density(pair, sum_i, sum_j);
+    }
+    #[inline(always)]
+    fn lanes_identity() -> Lanes {
+        Lanes::splat(-0.0)
+    }
+    #[inline(always)]
+    fn accumulate_lanes(terms: &T, pairs: &PairLanes<D>, sum_i: &mut Lanes, sum_j: &mut Lanes) {
+        terms.accumulate_pair_density_lanes(pairs, sum_i, sum_j);
+    }
+    #[inline(always)]
+    fn lane(lanes: &Lanes, l: usize) -> Self {
+        lanes.lane(l)
     }
 }
 

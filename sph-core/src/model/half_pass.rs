@@ -29,12 +29,15 @@ use rayon::prelude::*;
 use super::half_pairs::HalfPairs;
 use super::neighbor_list::{HitBuffer, NeighborList, Periodic, RowHits};
 use super::per_thread::PerThread;
-use super::{ForceRate, LaneItem, PairSum, lane_sum};
+use super::{ForceRate, LaneItem, PairSum};
 use crate::dimension::Vector;
 use crate::integrator::StateView;
 use crate::kernel::Kernel;
 use crate::particles::ParticleKind;
-use crate::terms::{FieldsView, Pair, PairTerm, ParticleFields, ParticleRate};
+use crate::terms::{
+    FieldsView, Lanes, PAIR_LANES, Pair, PairLanes, PairTerm, ParticleFields, ParticleRate,
+    VectorLanes,
+};
 
 /// One f64 that one writer at a time adds to.
 #[derive(Debug, Default)]
@@ -607,13 +610,68 @@ where
         operands,
         smoothing_length: inputs.smoothing_length,
     };
-    lane_sum(indices.len(), R::plus_identity(), &items)
+    lane_pair_sum(&items)
+}
+
+/// Σ over a row's hits of the i halves, the j halves scattered: each full group of
+/// [`PAIR_LANES`] hits evaluated at once by the terms' lane forms, hit k in lane k mod 4, the
+/// rest (fewer than four) one by one into lanes 0, 1, 2; the lanes then summed as
+/// [`lane_sum`] sums them. The same sums, in the same order, as [`lane_sum`] over the items.
+/// (Padding the last group to four lanes and masking the extra ones out instead was measured
+/// slower: the rest is 1.5 hits per row on average.)
+#[inline(always)]
+fn lane_pair_sum<const D: usize, T, R, S>(items: &HalfPairItems<'_, D, T, S>) -> R
+where
+    T: PairTerm<D>,
+    R: PairSum<D, T> + Shared<D>,
+    S: Separations<D>,
+{
+    let count = items.indices.len();
+    let full = count - count % PAIR_LANES;
+    let mut lanes = R::lanes_identity();
+    let mut base = 0;
+    while base < full {
+        let pairs = items.lanes(std::array::from_fn(|l| base + l));
+        let mut others = R::lanes_identity();
+        R::accumulate_lanes(items.terms, &pairs, &mut lanes, &mut others);
+        for (l, &j) in pairs.j.iter().enumerate() {
+            R::lane(&others, l).add_to(&items.operands.sums, j, items.writes);
+        }
+        base += PAIR_LANES;
+    }
+    let [mut l0, mut l1, mut l2, l3] = std::array::from_fn(|l| R::lane(&lanes, l));
+    let rest = count - full;
+    if rest > 0 {
+        items.add(full, &mut l0);
+    }
+    if rest > 1 {
+        items.add(full + 1, &mut l1);
+    }
+    if rest > 2 {
+        items.add(full + 2, &mut l2);
+    }
+    l0.plus(l1).plus(l2.plus(l3))
 }
 
 /// Where a row's pair separations rᵢⱼ and squared distances come from.
 trait Separations<const D: usize> {
     /// Hit k's (partner j's) separation and its square.
     fn at(&self, k: usize, j: usize) -> (Vector<D>, f64);
+    /// Hits `hits` (partners `j`) at once, component by component: lane l is what
+    /// [`Separations::at`] gives hit `hits[l]`.
+    #[inline(always)]
+    fn lanes(
+        &self,
+        hits: &[usize; PAIR_LANES],
+        j: &[usize; PAIR_LANES],
+    ) -> (VectorLanes<D>, Lanes) {
+        let separations: [(Vector<D>, f64); PAIR_LANES] =
+            std::array::from_fn(|l| self.at(hits[l], j[l]));
+        (
+            std::array::from_fn(|axis| Lanes::from_fn(|l| separations[l].0[axis])),
+            Lanes::from_fn(|l| separations[l].1),
+        )
+    }
 }
 
 /// As a search compacted them (one entry per hit).
@@ -664,6 +722,18 @@ impl<const D: usize, const FOLD: bool> Separations<D> for Recomputed<'_, D, FOLD
         );
         separation
     }
+
+    /// [`Periodic::separation_lanes`]: the same operations as `at`, four hits at once.
+    #[inline(always)]
+    fn lanes(
+        &self,
+        _hits: &[usize; PAIR_LANES],
+        j: &[usize; PAIR_LANES],
+    ) -> (VectorLanes<D>, Lanes) {
+        let others: [Vector<D>; PAIR_LANES] = std::array::from_fn(|l| self.positions[j[l]]);
+        self.periodic
+            .separation_lanes::<FOLD>(&self.position, &others)
+    }
 }
 
 /// The pairs of row i as a lane sum's items; each item also adds the j half to the sums.
@@ -680,6 +750,34 @@ struct HalfPairItems<'a, const D: usize, T, S> {
     i_is_fluid: bool,
     operands: Operands<'a, D>,
     smoothing_length: f64,
+}
+
+impl<'a, const D: usize, T, S: Separations<D>> HalfPairItems<'a, D, T, S> {
+    /// Hits `hits` (hit `hits[l]` in lane l) as the terms' lanes.
+    #[inline(always)]
+    fn lanes(&self, hits: [usize; PAIR_LANES]) -> PairLanes<'a, D> {
+        let operands = &self.operands;
+        let j: [usize; PAIR_LANES] = hits.map(|k| self.indices[k] as usize);
+        let (offset, distance_squared) = self.separations.lanes(&hits, &j);
+        let velocity_difference: [Vector<D>; PAIR_LANES] =
+            std::array::from_fn(|l| self.velocity_i - operands.velocity[j[l]]);
+        PairLanes {
+            i: self.i,
+            j,
+            offset,
+            distance_squared,
+            gradient_factor: Lanes::from_fn(|l| self.gradient_factors[hits[l]]),
+            velocity_difference: std::array::from_fn(|axis| {
+                Lanes::from_fn(|l| velocity_difference[l][axis])
+            }),
+            mass_j: Lanes::from_fn(|l| operands.mass[j[l]]),
+            mass_i: self.mass_i,
+            j_is_fluid: std::array::from_fn(|l| operands.kind[j[l]] == ParticleKind::Fluid),
+            i_is_fluid: self.i_is_fluid,
+            smoothing_length: self.smoothing_length,
+            fields: operands.fields,
+        }
+    }
 }
 
 impl<const D: usize, T: PairTerm<D>, R: PairSum<D, T> + Shared<D>, S: Separations<D>> LaneItem<R>

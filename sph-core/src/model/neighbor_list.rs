@@ -21,6 +21,7 @@ use rayon::prelude::*;
 use crate::dimension::Vector;
 use crate::error::ConfigError;
 use crate::neighbor_grid::{Domain, NeighborBuffer, NeighborGrid};
+use crate::terms::lanes::{Lanes, PAIR_LANES, VectorLanes};
 
 /// Skin as a fraction of the support radius (shortened when a periodic axis is short).
 const SKIN_FRACTION: f64 = 0.1;
@@ -487,6 +488,30 @@ impl<const D: usize> Periodic<D> {
             separation
         };
         (offset, offset.norm_squared())
+    }
+
+    /// [`Periodic::separation`] of `position` against four others, component by component:
+    /// the same operations lane by lane (r² as nalgebra's `norm_squared` sums it).
+    #[inline(always)]
+    pub(crate) fn separation_lanes<const FOLD: bool>(
+        &self,
+        position: &Vector<D>,
+        others: &[Vector<D>; PAIR_LANES],
+    ) -> (VectorLanes<D>, Lanes) {
+        let offset: VectorLanes<D> = std::array::from_fn(|axis| {
+            let d = position[axis] - Lanes::from_fn(|l| others[l][axis]);
+            if FOLD {
+                let half = self.half_period[axis];
+                let (one, zero) = (Lanes::splat(1.0), Lanes::splat(0.0));
+                let wrap = Lanes::select(d.greater_than(half), one, zero)
+                    - Lanes::select(d.less_than(-half), one, zero);
+                d - wrap * self.period[axis]
+            } else {
+                d
+            }
+        });
+        let squared = crate::terms::lanes::dot(&offset, &offset);
+        (offset, squared)
     }
 }
 

@@ -1,6 +1,7 @@
 //! Monaghan artificial viscosity (paper eq. 18–19).
 
-use super::{Pair, PairTerm, ParticleRate};
+use super::lanes::dot;
+use super::{Lanes, Pair, PairLanes, PairTerm, ParticleRate, RateLanes};
 
 /// Monaghan (1992), paper eq. 18–19: dvᵢ/dt = −Σⱼ mⱼ Πᵢⱼ ∇ᵢWᵢⱼ with
 /// Πᵢⱼ = −α h (cᵢ+cⱼ)/(ρᵢ+ρⱼ) · vᵢⱼ·rᵢⱼ/(rᵢⱼ² + εh²) for approaching pairs (vᵢⱼ·rᵢⱼ < 0), else 0.
@@ -36,6 +37,41 @@ impl<const D: usize> PairTerm<D> for ArtificialViscosity {
         let pi = self.pi(pair);
         rate.acceleration -= pair.offset * (pair.mass_j * pi * pair.gradient_factor);
     }
+    #[inline(always)]
+    fn accumulate_pair_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut RateLanes<D>,
+        rate_j: &mut RateLanes<D>,
+    ) {
+        // Πᵢⱼ = Πⱼᵢ bit for bit: the swapped pair's vⱼᵢ·rⱼᵢ = (−vᵢⱼ)·(−rᵢⱼ) and its sums of
+        // sound speeds and densities are the same numbers.
+        let fields = pairs.fields;
+        let h = pairs.smoothing_length;
+        let approach = dot(&pairs.velocity_difference, &pairs.offset);
+        let sound_speed = fields.sound_speed[pairs.i] + pairs.of_j(fields.sound_speed);
+        let density = fields.density[pairs.i] + pairs.of_j(fields.density);
+        let pi = -self.alpha * h * sound_speed / density * approach
+            / (pairs.distance_squared + self.epsilon * h * h);
+        let pi = Lanes::select(approach.at_least(0.0), Lanes::splat(0.0), pi);
+        let factor_i = pairs.mass_j * pi * pairs.gradient_factor;
+        let factor_j = pairs.mass_i * pi * pairs.gradient_factor;
+        for axis in 0..D {
+            rate_i.acceleration[axis] -= pairs.offset[axis] * factor_i;
+            rate_j.acceleration[axis] -= -pairs.offset[axis] * factor_j;
+        }
+    }
+    #[inline(always)]
+    fn accumulate_pair_forces_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut RateLanes<D>,
+        rate_j: &mut RateLanes<D>,
+    ) {
+        self.accumulate_pair_lanes(pairs, rate_i, rate_j);
+    }
+    #[inline(always)]
+    fn accumulate_pair_density_lanes(&self, _: &PairLanes<D>, _: &mut Lanes, _: &mut Lanes) {}
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push("artificial-viscosity");
     }

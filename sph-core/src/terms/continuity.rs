@@ -1,6 +1,7 @@
 //! Continuity density (paper eq. 16).
 
-use super::{Pair, PairTerm, ParticleRate};
+use super::lanes::dot;
+use super::{Lanes, Pair, PairLanes, PairTerm, ParticleRate, RateLanes};
 
 /// Paper eq. 16 (Monaghan 1992): dρᵢ/dt = Σⱼ mⱼ vᵢⱼ·∇ᵢWᵢⱼ, walls with their prescribed velocity.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -44,6 +45,38 @@ impl<const D: usize> PairTerm<D> for Continuity {
         let projection = pair.gradient_factor * pair.velocity_difference.dot(&pair.offset);
         *rate_i += pair.mass_j * projection;
         *rate_j += pair.mass_i * projection;
+    }
+    #[inline(always)]
+    fn accumulate_pair_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut RateLanes<D>,
+        rate_j: &mut RateLanes<D>,
+    ) {
+        self.accumulate_pair_density_lanes(
+            pairs,
+            &mut rate_i.density_rate,
+            &mut rate_j.density_rate,
+        );
+    }
+    #[inline(always)]
+    fn accumulate_pair_forces_lanes(
+        &self,
+        _pairs: &PairLanes<D>,
+        _rate_i: &mut RateLanes<D>,
+        _rate_j: &mut RateLanes<D>,
+    ) {
+    }
+    #[inline(always)]
+    fn accumulate_pair_density_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut Lanes,
+        rate_j: &mut Lanes,
+    ) {
+        let projection = pairs.gradient_factor * dot(&pairs.velocity_difference, &pairs.offset);
+        *rate_i += pairs.mass_j * projection;
+        *rate_j += pairs.mass_i * projection;
     }
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push("continuity");

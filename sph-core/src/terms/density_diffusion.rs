@@ -1,6 +1,7 @@
 //! δ-SPH density diffusion (Molteni & Colagrossi 2009).
 
-use super::{Pair, PairTerm, ParticleRate};
+use super::lanes::Mask;
+use super::{Lanes, Pair, PairLanes, PairTerm, ParticleRate, RateLanes};
 
 /// Molteni & Colagrossi (2009): dρᵢ/dt += δ h c0 Σⱼ 2(ρⱼ − ρᵢ) (rⱼᵢ·∇ᵢWᵢⱼ)/(rᵢⱼ² + 0.01h²) mⱼ/ρⱼ,
 /// fluid neighbours only (a wall's extrapolated density carries the hydrostatic jump).
@@ -41,6 +42,49 @@ impl<const D: usize> PairTerm<D> for DensityDiffusion {
             * projection
             * pair.mass_j
             / density_j;
+    }
+    #[inline(always)]
+    fn accumulate_pair_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut RateLanes<D>,
+        rate_j: &mut RateLanes<D>,
+    ) {
+        self.accumulate_pair_density_lanes(
+            pairs,
+            &mut rate_i.density_rate,
+            &mut rate_j.density_rate,
+        );
+    }
+    #[inline(always)]
+    fn accumulate_pair_forces_lanes(
+        &self,
+        _pairs: &PairLanes<D>,
+        _rate_i: &mut RateLanes<D>,
+        _rate_j: &mut RateLanes<D>,
+    ) {
+    }
+    #[inline(always)]
+    fn accumulate_pair_density_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut Lanes,
+        rate_j: &mut Lanes,
+    ) {
+        let fields = pairs.fields;
+        let h = pairs.smoothing_length;
+        let squared = pairs.distance_squared;
+        let projection = -pairs.gradient_factor * squared / (squared + 0.01 * h * h);
+        let density_i = fields.density[pairs.i];
+        let density_j = pairs.of_j(fields.density);
+        let scale = self.delta * h * self.sound_speed * 2.0;
+        // A wall neighbour adds nothing to i (−0.0 is the additive identity); a wall i
+        // takes nothing from its neighbours.
+        let to_i = scale * (density_j - density_i) * projection * pairs.mass_j / density_j;
+        *rate_i += Lanes::select(Mask::new(pairs.j_is_fluid), to_i, Lanes::splat(-0.0));
+        if pairs.i_is_fluid {
+            *rate_j += scale * (density_i - density_j) * projection * pairs.mass_i / density_i;
+        }
     }
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push("density-diffusion");

@@ -14,6 +14,7 @@ mod energy_equation;
 mod heat_conduction;
 mod hydrostatic_density_diffusion;
 mod kernel_gradient_correction;
+pub mod lanes;
 mod morris_viscosity;
 mod pressure_gradient;
 mod regularised_heat_conduction;
@@ -27,6 +28,7 @@ pub use energy_equation::EnergyEquation;
 pub use heat_conduction::HeatConduction;
 pub use hydrostatic_density_diffusion::HydrostaticDensityDiffusion;
 pub use kernel_gradient_correction::{KernelGradientCorrection, correction_matrix};
+pub use lanes::{Lanes, PAIR_LANES, PairLanes, RateLanes, VectorLanes};
 pub use morris_viscosity::MorrisViscosity;
 pub use pressure_gradient::PressureGradient;
 pub use regularised_heat_conduction::RegularisedHeatConduction;
@@ -252,6 +254,44 @@ pub trait PairTerm<const D: usize>: Send + Sync + std::fmt::Debug + Clone {
         self.accumulate_density(pair, rate_i);
         self.accumulate_density(&pair.swapped(), rate_j);
     }
+    /// [`PairTerm::accumulate_pair`] on four pairs of one row at once, lane l of each rate
+    /// getting exactly what `accumulate_pair` gives pair `pairs.lane(l)` (see [`lanes`]). The
+    /// default runs `accumulate_pair` lane by lane; a term overrides it with lane arithmetic.
+    #[inline(always)]
+    fn accumulate_pair_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut RateLanes<D>,
+        rate_j: &mut RateLanes<D>,
+    ) {
+        lanes::lane_by_lane(pairs, rate_i, rate_j, |pair, i, j| {
+            self.accumulate_pair(pair, i, j)
+        });
+    }
+    /// [`PairTerm::accumulate_pair_lanes`] for [`PairTerm::accumulate_pair_forces`].
+    #[inline(always)]
+    fn accumulate_pair_forces_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut RateLanes<D>,
+        rate_j: &mut RateLanes<D>,
+    ) {
+        lanes::lane_by_lane(pairs, rate_i, rate_j, |pair, i, j| {
+            self.accumulate_pair_forces(pair, i, j)
+        });
+    }
+    /// [`PairTerm::accumulate_pair_lanes`] for [`PairTerm::accumulate_pair_density`].
+    #[inline(always)]
+    fn accumulate_pair_density_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut Lanes,
+        rate_j: &mut Lanes,
+    ) {
+        lanes::lane_by_lane::<D, f64>(pairs, rate_i, rate_j, |pair, i, j| {
+            self.accumulate_pair_density(pair, i, j)
+        });
+    }
     /// Largest diffusivity (kinematic viscosity, thermal diffusivity) the term applies, m²/s,
     /// for the viscous time-step limit; `reference_density` converts dynamic to kinematic.
     fn diffusivity(&self, _reference_density: f64) -> f64 {
@@ -324,6 +364,18 @@ impl<const D: usize> PairTerm<D> for () {
     }
     #[inline(always)]
     fn accumulate_pair_density(&self, _: &Pair<D>, _: &mut f64, _: &mut f64) {}
+    #[inline(always)]
+    fn accumulate_pair_lanes(&self, _: &PairLanes<D>, _: &mut RateLanes<D>, _: &mut RateLanes<D>) {}
+    #[inline(always)]
+    fn accumulate_pair_forces_lanes(
+        &self,
+        _: &PairLanes<D>,
+        _: &mut RateLanes<D>,
+        _: &mut RateLanes<D>,
+    ) {
+    }
+    #[inline(always)]
+    fn accumulate_pair_density_lanes(&self, _: &PairLanes<D>, _: &mut Lanes, _: &mut Lanes) {}
     fn names(&self, _out: &mut Vec<&'static str>) {}
 }
 
@@ -376,6 +428,39 @@ impl<const D: usize, T: PairTerm<D>> PairTerm<D> for Option<T> {
     fn accumulate_pair_density(&self, pair: &Pair<D>, rate_i: &mut f64, rate_j: &mut f64) {
         if let Some(term) = self {
             term.accumulate_pair_density(pair, rate_i, rate_j);
+        }
+    }
+    #[inline(always)]
+    fn accumulate_pair_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut RateLanes<D>,
+        rate_j: &mut RateLanes<D>,
+    ) {
+        if let Some(term) = self {
+            term.accumulate_pair_lanes(pairs, rate_i, rate_j);
+        }
+    }
+    #[inline(always)]
+    fn accumulate_pair_forces_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut RateLanes<D>,
+        rate_j: &mut RateLanes<D>,
+    ) {
+        if let Some(term) = self {
+            term.accumulate_pair_forces_lanes(pairs, rate_i, rate_j);
+        }
+    }
+    #[inline(always)]
+    fn accumulate_pair_density_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut Lanes,
+        rate_j: &mut Lanes,
+    ) {
+        if let Some(term) = self {
+            term.accumulate_pair_density_lanes(pairs, rate_i, rate_j);
         }
     }
     fn diffusivity(&self, reference_density: f64) -> f64 {
@@ -442,6 +527,33 @@ macro_rules! tuple_pair_term {
             #[inline(always)]
             fn accumulate_pair_density(&self, pair: &Pair<D>, rate_i: &mut f64, rate_j: &mut f64) {
                 $(self.$index.accumulate_pair_density(pair, rate_i, rate_j);)+
+            }
+            #[inline(always)]
+            fn accumulate_pair_lanes(
+                &self,
+                pairs: &PairLanes<D>,
+                rate_i: &mut RateLanes<D>,
+                rate_j: &mut RateLanes<D>,
+            ) {
+                $(self.$index.accumulate_pair_lanes(pairs, rate_i, rate_j);)+
+            }
+            #[inline(always)]
+            fn accumulate_pair_forces_lanes(
+                &self,
+                pairs: &PairLanes<D>,
+                rate_i: &mut RateLanes<D>,
+                rate_j: &mut RateLanes<D>,
+            ) {
+                $(self.$index.accumulate_pair_forces_lanes(pairs, rate_i, rate_j);)+
+            }
+            #[inline(always)]
+            fn accumulate_pair_density_lanes(
+                &self,
+                pairs: &PairLanes<D>,
+                rate_i: &mut Lanes,
+                rate_j: &mut Lanes,
+            ) {
+                $(self.$index.accumulate_pair_density_lanes(pairs, rate_i, rate_j);)+
             }
             fn diffusivity(&self, reference_density: f64) -> f64 {
                 let mut largest: f64 = 0.0;

@@ -1,6 +1,6 @@
 //! Morris, Fox & Zhu (1997) laminar viscosity.
 
-use super::{Pair, PairTerm, ParticleRate};
+use super::{Lanes, Pair, PairLanes, PairTerm, ParticleRate, RateLanes};
 
 /// Morris et al. (1997) eq. 8: dvᵢ/dt = Σⱼ mⱼ (μᵢ+μⱼ) rᵢⱼ·∇ᵢWᵢⱼ vᵢⱼ / (ρᵢρⱼ(rᵢⱼ² + η²)),
 /// η² = `regularisation` · h². LAMMPS uses η = 0; Morris chose η² = 0.01 h². The velocity of j
@@ -59,6 +59,39 @@ impl<const D: usize> PairTerm<D> for MorrisViscosity {
     ) {
         self.accumulate_pair(pair, rate_i, rate_j);
     }
+    #[inline(always)]
+    fn accumulate_pair_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut RateLanes<D>,
+        rate_j: &mut RateLanes<D>,
+    ) {
+        let fields = pairs.fields;
+        let eta_squared = self.regularisation * pairs.smoothing_length * pairs.smoothing_length;
+        let squared = pairs.distance_squared;
+        let weight = pairs.gradient_factor * squared / (squared + eta_squared);
+        let velocity_j = pairs.vector_of_j(fields.viscous_velocity);
+        let velocity_i = fields.viscous_velocity[pairs.i];
+        let inverse_density = fields.inverse_density[pairs.i] * pairs.of_j(fields.inverse_density);
+        let common = 2.0 * self.dynamic_viscosity * weight * inverse_density;
+        let (factor_i, factor_j) = (pairs.mass_j * common, pairs.mass_i * common);
+        for axis in 0..D {
+            let velocity_difference = velocity_i[axis] - velocity_j[axis];
+            rate_i.acceleration[axis] += velocity_difference * factor_i;
+            rate_j.acceleration[axis] -= velocity_difference * factor_j;
+        }
+    }
+    #[inline(always)]
+    fn accumulate_pair_forces_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut RateLanes<D>,
+        rate_j: &mut RateLanes<D>,
+    ) {
+        self.accumulate_pair_lanes(pairs, rate_i, rate_j);
+    }
+    #[inline(always)]
+    fn accumulate_pair_density_lanes(&self, _: &PairLanes<D>, _: &mut Lanes, _: &mut Lanes) {}
     fn diffusivity(&self, reference_density: f64) -> f64 {
         self.dynamic_viscosity / reference_density
     }

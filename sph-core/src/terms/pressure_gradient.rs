@@ -1,6 +1,6 @@
 //! Symmetric pressure gradient (paper eq. 14–15).
 
-use super::{Pair, PairTerm, ParticleRate};
+use super::{Lanes, Pair, PairLanes, PairTerm, ParticleRate, RateLanes};
 
 /// Monaghan (1992), paper eq. 14–15: dvᵢ/dt = −Σⱼ mⱼ (pᵢ/ρᵢ² + pⱼ/ρⱼ²) ∇ᵢWᵢⱼ.
 /// Antisymmetric in (i, j), so it conserves linear momentum exactly.
@@ -40,6 +40,32 @@ impl<const D: usize> PairTerm<D> for PressureGradient {
     ) {
         self.accumulate_pair(pair, rate_i, rate_j);
     }
+    #[inline(always)]
+    fn accumulate_pair_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut RateLanes<D>,
+        rate_j: &mut RateLanes<D>,
+    ) {
+        let over_squared = pairs.fields.pressure_over_density_squared;
+        let common = (over_squared[pairs.i] + pairs.of_j(over_squared)) * pairs.gradient_factor;
+        let (factor_i, factor_j) = (pairs.mass_j * common, pairs.mass_i * common);
+        for axis in 0..D {
+            rate_i.acceleration[axis] -= pairs.offset[axis] * factor_i;
+            rate_j.acceleration[axis] += pairs.offset[axis] * factor_j;
+        }
+    }
+    #[inline(always)]
+    fn accumulate_pair_forces_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut RateLanes<D>,
+        rate_j: &mut RateLanes<D>,
+    ) {
+        self.accumulate_pair_lanes(pairs, rate_i, rate_j);
+    }
+    #[inline(always)]
+    fn accumulate_pair_density_lanes(&self, _: &PairLanes<D>, _: &mut Lanes, _: &mut Lanes) {}
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push("pressure-gradient");
     }

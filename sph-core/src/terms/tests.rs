@@ -392,3 +392,207 @@ fn the_transport_acceleration_pushes_a_particle_away_from_its_neighbour_and_leav
         -pair.kernel_gradient() * (1000.0 * (volumes[0].powi(2) + volumes[1].powi(2)) / masses[0]);
     assert!((rate_i.auxiliary - expected).norm() <= 1e-13 * expected.norm());
 }
+
+/// Fields for `n` particles with random values (as [`random_pair_fields`]).
+fn random_fields(n: usize, rng: &mut ChaCha8Rng) -> ParticleFields<2> {
+    let mut fields = ParticleFields::<2>::default();
+    fields.resize(n);
+    fields.resize_correction(n);
+    for k in 0..n {
+        fields.density[k] = 1000.0 * rng.random_range(0.95..1.05);
+        fields.pressure[k] = rng.random_range(-50.0..500.0);
+        fields.pressure_over_density_squared[k] =
+            fields.pressure[k] / (fields.density[k] * fields.density[k]);
+        fields.inverse_density[k] = 1.0 / fields.density[k];
+        fields.sound_speed[k] = rng.random_range(9.0..11.0);
+        fields.viscous_velocity[k] =
+            Vector::<2>::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+        fields.temperature[k] = rng.random_range(280.0..320.0);
+        let shear = rng.random_range(-0.2..0.2);
+        fields.correction[k] = crate::dimension::Matrix::<2>::new(
+            rng.random_range(0.8..1.2),
+            shear,
+            shear,
+            rng.random_range(0.8..1.2),
+        );
+    }
+    fields
+}
+
+fn random_rate(rng: &mut ChaCha8Rng) -> ParticleRate<2> {
+    let mut value = || rng.random_range(-1.0..1.0);
+    ParticleRate {
+        acceleration: Vector::<2>::new(value(), value()),
+        density_rate: value(),
+        energy_rate: value(),
+        auxiliary: Vector::<2>::new(value(), value()),
+    }
+}
+
+fn same_bits(a: &ParticleRate<2>, b: &ParticleRate<2>) -> bool {
+    let bits = |r: &ParticleRate<2>| {
+        [
+            r.acceleration[0],
+            r.acceleration[1],
+            r.density_rate,
+            r.energy_rate,
+            r.auxiliary[0],
+            r.auxiliary[1],
+        ]
+        .map(f64::to_bits)
+    };
+    bits(a) == bits(b)
+}
+
+/// Evaluates `terms` on random lanes (particle 0 against 1–4, walls among them, approaching
+/// and receding pairs, zero velocity differences) both ways and asserts the same bits.
+fn assert_lanes_match_scalar<T: PairTerm<2>>(terms: T, what: &str) {
+    let kernel = WendlandC2::<2>::new(0.013);
+    for seed in 0..40u64 {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let fields = random_fields(1 + PAIR_LANES, &mut rng);
+        let view = fields.view(1 + PAIR_LANES);
+        let i_is_fluid = seed % 5 != 4;
+        let lane_pairs: [Pair<2>; PAIR_LANES] = std::array::from_fn(|l| {
+            let offset =
+                Vector::<2>::new(rng.random_range(-0.02..0.02), rng.random_range(-0.02..0.02));
+            let velocity_difference = if (seed + l as u64).is_multiple_of(7) {
+                Vector::<2>::zeros()
+            } else {
+                Vector::<2>::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
+            };
+            let masses = [rng.random_range(0.05..0.15), rng.random_range(0.05..0.15)];
+            Pair {
+                i: 0,
+                j: 1 + l,
+                ..pair_of(
+                    &kernel,
+                    view,
+                    (offset, velocity_difference, masses),
+                    (i_is_fluid, rng.random_range(0.0..1.0) < 0.7),
+                )
+            }
+        });
+        // One i: the same mass in every lane.
+        let lane_pairs = lane_pairs.map(|pair| Pair {
+            mass_i: lane_pairs[0].mass_i,
+            ..pair
+        });
+        let pairs = PairLanes {
+            i: 0,
+            j: std::array::from_fn(|l| lane_pairs[l].j),
+            offset: std::array::from_fn(|axis| Lanes::from_fn(|l| lane_pairs[l].offset[axis])),
+            distance_squared: Lanes::from_fn(|l| lane_pairs[l].distance_squared),
+            gradient_factor: Lanes::from_fn(|l| lane_pairs[l].gradient_factor),
+            velocity_difference: std::array::from_fn(|axis| {
+                Lanes::from_fn(|l| lane_pairs[l].velocity_difference[axis])
+            }),
+            mass_j: Lanes::from_fn(|l| lane_pairs[l].mass_j),
+            mass_i: lane_pairs[0].mass_i,
+            j_is_fluid: std::array::from_fn(|l| lane_pairs[l].j_is_fluid),
+            i_is_fluid,
+            smoothing_length: kernel.smoothing_length(),
+            fields: view,
+        };
+        for l in 0..PAIR_LANES {
+            let pair = pairs.lane(l);
+            assert_eq!(pair.offset, lane_pairs[l].offset);
+            assert_eq!(pair.j_is_fluid, lane_pairs[l].j_is_fluid);
+        }
+        let start_i: [ParticleRate<2>; PAIR_LANES] = std::array::from_fn(|_| random_rate(&mut rng));
+        let start_j: [ParticleRate<2>; PAIR_LANES] = std::array::from_fn(|_| random_rate(&mut rng));
+        let lanes_of = |rates: &[ParticleRate<2>; PAIR_LANES]| {
+            let mut lanes = RateLanes::splat(&rates[0]);
+            for (l, rate) in rates.iter().enumerate() {
+                lanes.set_lane(l, rate);
+            }
+            lanes
+        };
+        type Scalar<T> = fn(&T, &Pair<2>, &mut ParticleRate<2>, &mut ParticleRate<2>);
+        type Lane<T> = fn(&T, &PairLanes<2>, &mut RateLanes<2>, &mut RateLanes<2>);
+        let passes: [(&str, Scalar<T>, Lane<T>); 3] = [
+            ("all", T::accumulate_pair, T::accumulate_pair_lanes),
+            (
+                "forces",
+                T::accumulate_pair_forces,
+                T::accumulate_pair_forces_lanes,
+            ),
+            (
+                "density",
+                |terms, pair, i, j| {
+                    terms.accumulate_pair_density(pair, &mut i.density_rate, &mut j.density_rate)
+                },
+                |terms, pairs, i, j| {
+                    terms.accumulate_pair_density_lanes(
+                        pairs,
+                        &mut i.density_rate,
+                        &mut j.density_rate,
+                    )
+                },
+            ),
+        ];
+        for (pass, scalar, lane) in passes {
+            let (mut lanes_i, mut lanes_j) = (lanes_of(&start_i), lanes_of(&start_j));
+            lane(&terms, &pairs, &mut lanes_i, &mut lanes_j);
+            for l in 0..PAIR_LANES {
+                let (mut rate_i, mut rate_j) = (start_i[l], start_j[l]);
+                scalar(&terms, &lane_pairs[l], &mut rate_i, &mut rate_j);
+                assert!(
+                    same_bits(&lanes_i.lane(l), &rate_i) && same_bits(&lanes_j.lane(l), &rate_j),
+                    "{what}, {pass} pass, seed {seed}, lane {l}: lanes {:?} / {:?}, scalar {:?} / {:?}",
+                    lanes_i.lane(l),
+                    lanes_j.lane(l),
+                    rate_i,
+                    rate_j
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn lanes_match_the_scalar_terms_bit_for_bit() {
+    assert_lanes_match_scalar(Continuity, "continuity");
+    assert_lanes_match_scalar(PressureGradient, "pressure gradient");
+    let morris = MorrisViscosity {
+        dynamic_viscosity: 1e-3,
+        regularisation: 0.01,
+    };
+    assert_lanes_match_scalar(morris, "Morris viscosity");
+    let artificial = ArtificialViscosity {
+        alpha: 0.1,
+        epsilon: 0.01,
+    };
+    assert_lanes_match_scalar(artificial, "artificial viscosity");
+    let diffusion = DensityDiffusion {
+        delta: 0.1,
+        sound_speed: 10.0,
+    };
+    assert_lanes_match_scalar(diffusion, "density diffusion");
+    // Terms without lanes of their own run lane by lane.
+    assert_lanes_match_scalar(
+        EnergyEquation {
+            artificial_viscosity: Some(artificial),
+        },
+        "energy equation",
+    );
+    assert_lanes_match_scalar(
+        TransportVelocity {
+            background_pressure: 1000.0,
+        },
+        "transport velocity",
+    );
+    // A term set as the scenes run it, some members off.
+    assert_lanes_match_scalar(
+        (
+            Some(Continuity),
+            PressureGradient,
+            Some(morris),
+            Some(artificial),
+            None::<DensityDiffusion>,
+            Some(diffusion),
+            Some((None::<BackgroundPressure>, Some(KernelGradientCorrection))),
+        ),
+        "a scene's term set",
+    );
+}
