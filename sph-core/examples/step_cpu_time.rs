@@ -1,7 +1,8 @@
 //! CPU time per step of the benches' periodic box (2D, N ≈ 1e5, one thread), from the
 //! thread's own CPU clock: a steadier number than wall time on a shared machine.
-//! `cargo run --release -p sph-core --example step_cpu_time [-- particles steps threads reorder]`
-//! (`reorder`: steps between sorts by cell, 0 = never; default the simulation's)
+//! `cargo run --release -p sph-core --example step_cpu_time [-- particles steps threads reorder
+//! dimension]` (`reorder`: steps between sorts by cell, 0 = never, `-` the simulation's
+//! default; `dimension`: 2 or 3, default 2)
 //! (with more than one thread the CPU column is the calling thread's share only: read the
 //! wall column then, on a quiet machine).
 
@@ -33,10 +34,19 @@ fn main() {
     let steps: usize = args.next().and_then(|v| v.parse().ok()).unwrap_or(200);
     let threads: usize = args.next().and_then(|v| v.parse().ok()).unwrap_or(1);
     let reorder: Option<u64> = args.next().and_then(|v| v.parse().ok());
+    let dimension: usize = args.next().and_then(|v| v.parse().ok()).unwrap_or(2);
+    match dimension {
+        2 => run::<2>(target, steps, threads, reorder),
+        3 => run::<3>(target, steps, threads, reorder),
+        other => eprintln!("dimension {other}: accepted 2 or 3"),
+    }
+}
+
+fn run<const D: usize>(target: usize, steps: usize, threads: usize, reorder: Option<u64>) {
     let pool = common::pool(threads);
     pool.install(|| {
-        let mut scene = common::periodic_box::<2, _>(
-            common::per_axis::<2>(target),
+        let mut scene = common::periodic_box::<D, _>(
+            common::per_axis::<D>(target),
             common::standard_terms(),
             DensityMethod::Continuity,
         );
@@ -71,7 +81,7 @@ fn main() {
             format!("{:.1} CPU / {:.1} wall", per_particle(cpu), per_particle(wall))
         };
         let mut density_rates = Vec::new();
-        let mut rates: Vec<ParticleRate<2>> = Vec::new();
+        let mut rates: Vec<ParticleRate<D>> = Vec::new();
         let particles = scene.particles.clone();
         let model = &mut scene.model;
         let density = timed(&mut || {

@@ -15,11 +15,14 @@
 //! force pass replays them, recomputing only rᵢⱼ and r² (a subtraction, from the same
 //! operands: the same bits). The record costs the density pass next to nothing and takes the
 //! compaction and the kernel evaluations off the force pass (≈ 10 % of a 2D step). The replay
-//! recomputes rᵢⱼ and r² in 2D inside the pair loop, at each pair, rather than into a buffer
-//! the loop then reads back (three stores and three loads fewer per pair: the force pass's
-//! pair loop is bound by its loads and stores, not its arithmetic; ≈ 8 % off the 2D replay).
-//! In 3D the buffer is faster (measured: recomputing there made the replay ≈ 8 % slower), so
-//! 3D keeps it.
+//! recomputes rᵢⱼ and r² inside the pair loop, four hits at a time in lanes, rather than into
+//! a buffer the loop then reads back (the force pass's pair loop is bound by its loads and
+//! stores, not its arithmetic). With the scalar pair loop, 3D was faster with the buffer;
+//! in lanes, recomputing takes ≈ 10 % off a 3D step too.
+//!
+//! The pair loop runs the terms on four hits of a row at once ([`crate::terms::lanes`]): hit
+//! k in lane k mod 4, the rest of a row (fewer than four) one at a time; each lane's sums are
+//! the ones the scalar loop adds, in its order, so the results are the same bits.
 
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -514,7 +517,6 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                     first += count;
                 }
             } else {
-                let mut hits = hit_buffers.lock();
                 debug_assert_eq!(
                     counts.len(),
                     block_rows.len(),
@@ -524,15 +526,7 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                 for (i, &count) in block_rows.zip(counts.iter()) {
                     let last = first + count as usize;
                     let (indices, mapped) = (&index[first..last], &mapped[first..last]);
-                    let sum: R = if D == 2 {
-                        recomputed_pair_sum(&pair_inputs, operands, i, indices, mapped)
-                    } else {
-                        let row =
-                            inputs
-                                .list
-                                .recorded_hits(i, (indices, mapped), positions, &mut hits);
-                        pair_sum(&pair_inputs, operands, i, row)
-                    };
+                    let sum: R = recomputed_pair_sum(&pair_inputs, operands, i, indices, mapped);
                     sum.add_to(&operands.sums, i, writes);
                     first = last;
                 }

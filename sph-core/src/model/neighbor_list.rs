@@ -378,44 +378,6 @@ impl<const D: usize> NeighborList<D> {
         )
     }
 
-    /// Hits an earlier pass at the same positions found (`indices`, each within the support,
-    /// ascending) and mapped (`mapped`) as a row's hits: only the separations and squared
-    /// distances are recomputed (into `hits`, ahead of the pair loop), by the compaction's own
-    /// [`Periodic::separation`], so they are the same bit for bit.
-    #[inline(always)]
-    pub(crate) fn recorded_hits<'a>(
-        &self,
-        i: usize,
-        (indices, mapped): (&'a [u32], &'a [f64]),
-        positions: &[Vector<D>],
-        hits: &'a mut HitBuffer<D>,
-    ) -> RowHits<'a, D> {
-        let count = indices.len();
-        hits.reserve(count);
-        let position = positions[i];
-        let offsets = &mut hits.offset[..count];
-        let squared = &mut hits.distance_squared[..count];
-        let fold = self.needs_fold(&position);
-        let periodic = self.periodic;
-        for ((&j, offset), squared) in indices
-            .iter()
-            .zip(offsets.iter_mut())
-            .zip(squared.iter_mut())
-        {
-            let other = positions[j as usize];
-            (*offset, *squared) = if fold {
-                periodic.separation::<true>(position, other)
-            } else {
-                periodic.separation::<false>(position, other)
-            };
-            debug_assert!(
-                *squared < self.support_radius * self.support_radius,
-                "replayed hits of other positions"
-            );
-        }
-        (indices, offsets, squared, mapped)
-    }
-
     /// Writes the candidates within the support to the front of `index`, `offsets` and
     /// `squared` (each as long as `candidates`) without a branch per candidate (a hit
     /// advances the cursor); returns how many. `FOLD`: fold to the minimum image (see
