@@ -506,7 +506,7 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                     let slices = hits.slices_with(candidates.len(), kept.0, kept.1);
                     let row = inputs
                         .list
-                        .candidates_within(i, candidates, positions, slices, map);
+                        .candidates_within_call(i, candidates, positions, slices, map);
                     let count = row.0.len();
                     pair_sum::<D, T, R>(&pair_inputs, operands, i, row).add_to(
                         &operands.sums,
@@ -753,20 +753,17 @@ impl<'a, const D: usize, T, S: Separations<D>> HalfPairItems<'a, D, T, S> {
         let operands = &self.operands;
         let j: [usize; PAIR_LANES] = hits.map(|k| self.indices[k] as usize);
         let (offset, distance_squared) = self.separations.lanes(&hits, &j);
-        let velocity_difference: [Vector<D>; PAIR_LANES] =
-            std::array::from_fn(|l| self.velocity_i - operands.velocity[j[l]]);
         PairLanes {
             i: self.i,
             j,
             offset,
             distance_squared,
             gradient_factor: Lanes::from_fn(|l| self.gradient_factors[hits[l]]),
-            velocity_difference: std::array::from_fn(|axis| {
-                Lanes::from_fn(|l| velocity_difference[l][axis])
-            }),
+            velocity_i: self.velocity_i,
+            velocity: operands.velocity,
             mass_j: Lanes::from_fn(|l| operands.mass[j[l]]),
             mass_i: self.mass_i,
-            j_is_fluid: std::array::from_fn(|l| operands.kind[j[l]] == ParticleKind::Fluid),
+            kind: operands.kind,
             i_is_fluid: self.i_is_fluid,
             smoothing_length: self.smoothing_length,
             fields: operands.fields,

@@ -346,6 +346,22 @@ impl<const D: usize> NeighborList<D> {
     /// a record that outlives the call), with `map` (a kernel evaluation) applied to the
     /// squared distances in a separate elementwise loop. Returns them as a row's hits, not
     /// through a closure, so that the caller's pair loop is compiled in line.
+    /// [`NeighborList::candidates_within`] as a call of its own, not inlined: the recording
+    /// density pass runs faster so (its pair loop then has the registers to itself; measured
+    /// ≈ 20 % off `sph run poiseuille --resolution 20`), the searching pass of the
+    /// one-evaluation integrators slower (the LAMMPS deck ≈ 10 %), which inlines it.
+    #[inline(never)]
+    pub(crate) fn candidates_within_call<'a>(
+        &self,
+        i: usize,
+        candidates: &[u32],
+        positions: &[Vector<D>],
+        slices: HitSlices<'a, D>,
+        map: impl Fn(f64) -> f64,
+    ) -> RowHits<'a, D> {
+        self.candidates_within(i, candidates, positions, slices, map)
+    }
+
     #[inline(always)]
     pub(crate) fn candidates_within<'a>(
         &self,

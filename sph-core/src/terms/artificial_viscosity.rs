@@ -48,7 +48,7 @@ impl<const D: usize> PairTerm<D> for ArtificialViscosity {
         // sound speeds and densities are the same numbers.
         let fields = pairs.fields;
         let h = pairs.smoothing_length;
-        let approach = dot(&pairs.velocity_difference, &pairs.offset);
+        let approach = dot(&pairs.velocity_difference(), &pairs.offset);
         let sound_speed = fields.sound_speed[pairs.i] + pairs.of_j(fields.sound_speed);
         let density = fields.density[pairs.i] + pairs.of_j(fields.density);
         let pi = -self.alpha * h * sound_speed / density * approach

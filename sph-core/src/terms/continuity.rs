@@ -74,7 +74,7 @@ impl<const D: usize> PairTerm<D> for Continuity {
         rate_i: &mut Lanes,
         rate_j: &mut Lanes,
     ) {
-        let projection = pairs.gradient_factor * dot(&pairs.velocity_difference, &pairs.offset);
+        let projection = pairs.gradient_factor * dot(&pairs.velocity_difference(), &pairs.offset);
         *rate_i += pairs.mass_j * projection;
         *rate_j += pairs.mass_i * projection;
     }

@@ -81,7 +81,7 @@ impl<const D: usize> PairTerm<D> for DensityDiffusion {
         // A wall neighbour adds nothing to i (−0.0 is the additive identity); a wall i
         // takes nothing from its neighbours.
         let to_i = scale * (density_j - density_i) * projection * pairs.mass_j / density_j;
-        *rate_i += Lanes::select(Mask::new(pairs.j_is_fluid), to_i, Lanes::splat(-0.0));
+        *rate_i += Lanes::select(Mask::new(pairs.j_is_fluid()), to_i, Lanes::splat(-0.0));
         if pairs.i_is_fluid {
             *rate_j += scale * (density_i - density_j) * projection * pairs.mass_i / density_i;
         }

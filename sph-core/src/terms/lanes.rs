@@ -16,6 +16,7 @@ use wide::{CmpGe, CmpGt, CmpLt, f64x4};
 
 use super::{FieldsView, Pair, ParticleRate};
 use crate::dimension::Vector;
+use crate::particles::ParticleKind;
 
 /// How many pairs a [`PairLanes`] holds.
 pub const PAIR_LANES: usize = 4;
@@ -184,14 +185,16 @@ pub struct PairLanes<'a, const D: usize> {
     pub distance_squared: Lanes,
     /// (1/r)·dW/dr at each distance.
     pub gradient_factor: Lanes,
-    /// vᵢ − vⱼ with the velocities the state carries, m/s.
-    pub velocity_difference: VectorLanes<D>,
+    /// vᵢ with the velocity the state carries, m/s.
+    pub velocity_i: Vector<D>,
+    /// The velocities the state carries, m/s (see [`PairLanes::velocity_difference`]).
+    pub velocity: &'a [Vector<D>],
     /// Mass of each j, kg.
     pub mass_j: Lanes,
     /// Mass of i, kg.
     pub mass_i: f64,
-    /// Whether each j is a fluid particle.
-    pub j_is_fluid: [bool; PAIR_LANES],
+    /// The kinds of the particles (see [`PairLanes::j_is_fluid`]).
+    pub kind: &'a [ParticleKind],
     /// Whether i is a fluid particle.
     pub i_is_fluid: bool,
     /// Smoothing length h, m.
@@ -210,16 +213,28 @@ impl<'a, const D: usize> PairLanes<'a, D> {
             offset: Vector::<D>::from_fn(|axis, _| self.offset[axis].lane(l)),
             distance_squared: self.distance_squared.lane(l),
             gradient_factor: self.gradient_factor.lane(l),
-            velocity_difference: Vector::<D>::from_fn(|axis, _| {
-                self.velocity_difference[axis].lane(l)
-            }),
+            velocity_difference: self.velocity_i - self.velocity[self.j[l]],
             mass_j: self.mass_j.lane(l),
             mass_i: self.mass_i,
-            j_is_fluid: self.j_is_fluid[l],
+            j_is_fluid: self.kind[self.j[l]] == ParticleKind::Fluid,
             i_is_fluid: self.i_is_fluid,
             smoothing_length: self.smoothing_length,
             fields: self.fields,
         }
+    }
+
+    /// vᵢ − vⱼ of each lane (the velocities the state carries), m/s: read where a term asks,
+    /// so a term set that does not pays nothing for it.
+    #[inline(always)]
+    pub fn velocity_difference(&self) -> VectorLanes<D> {
+        let velocity_j = self.vector_of_j(self.velocity);
+        std::array::from_fn(|axis| self.velocity_i[axis] - velocity_j[axis])
+    }
+
+    /// Whether each lane's j is a fluid particle (read where a term asks).
+    #[inline(always)]
+    pub fn j_is_fluid(&self) -> [bool; PAIR_LANES] {
+        self.j.map(|j| self.kind[j] == ParticleKind::Fluid)
     }
 
     /// `values[j]` of each lane's j.
@@ -281,68 +296,5 @@ impl<const D: usize> RateLanes<D> {
         }
         self.density_rate.set_lane(l, rate.density_rate);
         self.energy_rate.set_lane(l, rate.energy_rate);
-    }
-}
-
-/// Runs `pair_term` on each lane of `pairs` in turn, with lane l of both rates: the default
-/// lane evaluation of a term that has none of its own.
-#[inline(always)]
-pub(crate) fn lane_by_lane<const D: usize, R: LaneValue<D>>(
-    pairs: &PairLanes<D>,
-    rate_i: &mut R::Lanes,
-    rate_j: &mut R::Lanes,
-    mut pair_term: impl FnMut(&Pair<D>, &mut R, &mut R),
-) {
-    for l in 0..PAIR_LANES {
-        let pair = pairs.lane(l);
-        let (mut lane_i, mut lane_j) = (R::get(rate_i, l), R::get(rate_j, l));
-        pair_term(&pair, &mut lane_i, &mut lane_j);
-        R::set(rate_i, l, &lane_i);
-        R::set(rate_j, l, &lane_j);
-    }
-}
-
-/// A per-particle rate and its lane form: f64 (dρ/dt) in a [`Lanes`], [`ParticleRate`] in a
-/// [`RateLanes`].
-pub trait LaneValue<const D: usize>: Sized {
-    /// Four of `Self`, lane by lane.
-    type Lanes: Copy;
-    /// `value` in every lane.
-    fn splat(value: &Self) -> Self::Lanes;
-    /// Lane l.
-    fn get(lanes: &Self::Lanes, l: usize) -> Self;
-    /// Sets lane l to `value`.
-    fn set(lanes: &mut Self::Lanes, l: usize, value: &Self);
-}
-
-impl<const D: usize> LaneValue<D> for f64 {
-    type Lanes = Lanes;
-    #[inline(always)]
-    fn splat(value: &Self) -> Lanes {
-        Lanes::splat(*value)
-    }
-    #[inline(always)]
-    fn get(lanes: &Lanes, l: usize) -> Self {
-        lanes.lane(l)
-    }
-    #[inline(always)]
-    fn set(lanes: &mut Lanes, l: usize, value: &Self) {
-        lanes.set_lane(l, *value);
-    }
-}
-
-impl<const D: usize> LaneValue<D> for ParticleRate<D> {
-    type Lanes = RateLanes<D>;
-    #[inline(always)]
-    fn splat(value: &Self) -> RateLanes<D> {
-        RateLanes::splat(value)
-    }
-    #[inline(always)]
-    fn get(lanes: &RateLanes<D>, l: usize) -> Self {
-        lanes.lane(l)
-    }
-    #[inline(always)]
-    fn set(lanes: &mut RateLanes<D>, l: usize, value: &Self) {
-        lanes.set_lane(l, value);
     }
 }

@@ -257,6 +257,9 @@ pub trait PairTerm<const D: usize>: Send + Sync + std::fmt::Debug + Clone {
     /// [`PairTerm::accumulate_pair`] on four pairs of one row at once, lane l of each rate
     /// getting exactly what `accumulate_pair` gives pair `pairs.lane(l)` (see [`lanes`]). The
     /// default runs `accumulate_pair` lane by lane; a term overrides it with lane arithmetic.
+    /// (The defaults call the scalar methods directly, not through a closure: a closure is not
+    /// inlined, and a call that takes the lanes makes the pair loop build them in memory, one
+    /// lane at a time, for every group, even while the term is off.)
     #[inline(always)]
     fn accumulate_pair_lanes(
         &self,
@@ -264,9 +267,13 @@ pub trait PairTerm<const D: usize>: Send + Sync + std::fmt::Debug + Clone {
         rate_i: &mut RateLanes<D>,
         rate_j: &mut RateLanes<D>,
     ) {
-        lanes::lane_by_lane(pairs, rate_i, rate_j, |pair, i, j| {
-            self.accumulate_pair(pair, i, j)
-        });
+        for l in 0..PAIR_LANES {
+            let pair = pairs.lane(l);
+            let (mut lane_i, mut lane_j) = (rate_i.lane(l), rate_j.lane(l));
+            self.accumulate_pair(&pair, &mut lane_i, &mut lane_j);
+            rate_i.set_lane(l, &lane_i);
+            rate_j.set_lane(l, &lane_j);
+        }
     }
     /// [`PairTerm::accumulate_pair_lanes`] for [`PairTerm::accumulate_pair_forces`].
     #[inline(always)]
@@ -276,9 +283,13 @@ pub trait PairTerm<const D: usize>: Send + Sync + std::fmt::Debug + Clone {
         rate_i: &mut RateLanes<D>,
         rate_j: &mut RateLanes<D>,
     ) {
-        lanes::lane_by_lane(pairs, rate_i, rate_j, |pair, i, j| {
-            self.accumulate_pair_forces(pair, i, j)
-        });
+        for l in 0..PAIR_LANES {
+            let pair = pairs.lane(l);
+            let (mut lane_i, mut lane_j) = (rate_i.lane(l), rate_j.lane(l));
+            self.accumulate_pair_forces(&pair, &mut lane_i, &mut lane_j);
+            rate_i.set_lane(l, &lane_i);
+            rate_j.set_lane(l, &lane_j);
+        }
     }
     /// [`PairTerm::accumulate_pair_lanes`] for [`PairTerm::accumulate_pair_density`].
     #[inline(always)]
@@ -288,9 +299,13 @@ pub trait PairTerm<const D: usize>: Send + Sync + std::fmt::Debug + Clone {
         rate_i: &mut Lanes,
         rate_j: &mut Lanes,
     ) {
-        lanes::lane_by_lane::<D, f64>(pairs, rate_i, rate_j, |pair, i, j| {
-            self.accumulate_pair_density(pair, i, j)
-        });
+        for l in 0..PAIR_LANES {
+            let pair = pairs.lane(l);
+            let (mut lane_i, mut lane_j) = (rate_i.lane(l), rate_j.lane(l));
+            self.accumulate_pair_density(&pair, &mut lane_i, &mut lane_j);
+            rate_i.set_lane(l, lane_i);
+            rate_j.set_lane(l, lane_j);
+        }
     }
     /// Largest diffusivity (kinematic viscosity, thermal diffusivity) the term applies, m²/s,
     /// for the viscous time-step limit; `reference_density` converts dynamic to kinematic.

@@ -453,30 +453,44 @@ fn assert_lanes_match_scalar<T: PairTerm<2>>(terms: T, what: &str) {
         let fields = random_fields(1 + PAIR_LANES, &mut rng);
         let view = fields.view(1 + PAIR_LANES);
         let i_is_fluid = seed % 5 != 4;
+        // Particle 0's velocity and kind, then its four neighbours' (one at rest relative to
+        // it now and then).
+        let mut velocity = vec![Vector::<2>::new(
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+        )];
+        let mut kind = vec![if i_is_fluid {
+            ParticleKind::Fluid
+        } else {
+            ParticleKind::Wall
+        }];
+        for l in 0..PAIR_LANES {
+            velocity.push(if (seed + l as u64).is_multiple_of(7) {
+                velocity[0]
+            } else {
+                Vector::<2>::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
+            });
+            kind.push(if rng.random_range(0.0..1.0) < 0.7 {
+                ParticleKind::Fluid
+            } else {
+                ParticleKind::Wall
+            });
+        }
+        let mass_i = rng.random_range(0.05..0.15);
         let lane_pairs: [Pair<2>; PAIR_LANES] = std::array::from_fn(|l| {
             let offset =
                 Vector::<2>::new(rng.random_range(-0.02..0.02), rng.random_range(-0.02..0.02));
-            let velocity_difference = if (seed + l as u64).is_multiple_of(7) {
-                Vector::<2>::zeros()
-            } else {
-                Vector::<2>::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
-            };
-            let masses = [rng.random_range(0.05..0.15), rng.random_range(0.05..0.15)];
+            let masses = [mass_i, rng.random_range(0.05..0.15)];
             Pair {
                 i: 0,
                 j: 1 + l,
                 ..pair_of(
                     &kernel,
                     view,
-                    (offset, velocity_difference, masses),
-                    (i_is_fluid, rng.random_range(0.0..1.0) < 0.7),
+                    (offset, velocity[0] - velocity[1 + l], masses),
+                    (i_is_fluid, kind[1 + l] == ParticleKind::Fluid),
                 )
             }
-        });
-        // One i: the same mass in every lane.
-        let lane_pairs = lane_pairs.map(|pair| Pair {
-            mass_i: lane_pairs[0].mass_i,
-            ..pair
         });
         let pairs = PairLanes {
             i: 0,
@@ -484,12 +498,11 @@ fn assert_lanes_match_scalar<T: PairTerm<2>>(terms: T, what: &str) {
             offset: std::array::from_fn(|axis| Lanes::from_fn(|l| lane_pairs[l].offset[axis])),
             distance_squared: Lanes::from_fn(|l| lane_pairs[l].distance_squared),
             gradient_factor: Lanes::from_fn(|l| lane_pairs[l].gradient_factor),
-            velocity_difference: std::array::from_fn(|axis| {
-                Lanes::from_fn(|l| lane_pairs[l].velocity_difference[axis])
-            }),
+            velocity_i: velocity[0],
+            velocity: &velocity,
             mass_j: Lanes::from_fn(|l| lane_pairs[l].mass_j),
-            mass_i: lane_pairs[0].mass_i,
-            j_is_fluid: std::array::from_fn(|l| lane_pairs[l].j_is_fluid),
+            mass_i,
+            kind: &kind,
             i_is_fluid,
             smoothing_length: kernel.smoothing_length(),
             fields: view,
@@ -497,6 +510,7 @@ fn assert_lanes_match_scalar<T: PairTerm<2>>(terms: T, what: &str) {
         for l in 0..PAIR_LANES {
             let pair = pairs.lane(l);
             assert_eq!(pair.offset, lane_pairs[l].offset);
+            assert_eq!(pair.velocity_difference, lane_pairs[l].velocity_difference);
             assert_eq!(pair.j_is_fluid, lane_pairs[l].j_is_fluid);
         }
         let start_i: [ParticleRate<2>; PAIR_LANES] = std::array::from_fn(|_| random_rate(&mut rng));
