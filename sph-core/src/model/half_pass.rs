@@ -610,7 +610,8 @@ where
 /// Σ over a row's hits of the i halves, the j halves scattered: each full group of
 /// [`PAIR_LANES`] hits evaluated at once by the terms' lane forms, hit k in lane k mod 4, the
 /// rest (fewer than four) one by one into lanes 0, 1, 2; the lanes then summed as
-/// [`lane_sum`] sums them. The same sums, in the same order, as [`lane_sum`] over the items.
+/// [`lane_sum`](super::lane_sum) sums them. The same sums, in the same order, as `lane_sum` over
+/// the items.
 /// (Padding the last group to four lanes and masking the extra ones out instead was measured
 /// slower: the rest is 1.5 hits per row on average.)
 #[inline(always)]
