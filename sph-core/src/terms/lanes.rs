@@ -40,12 +40,6 @@ impl Lanes {
         Self(f64x4::new(std::array::from_fn(f)))
     }
 
-    /// The four values.
-    #[inline(always)]
-    pub fn to_array(self) -> [f64; PAIR_LANES] {
-        self.0.to_array()
-    }
-
     /// Lane l.
     #[inline(always)]
     pub fn lane(&self, l: usize) -> f64 {
@@ -163,12 +157,6 @@ pub fn dot<const D: usize>(a: &VectorLanes<D>, b: &VectorLanes<D>) -> Lanes {
         sum += a[axis] * b[axis];
     }
     sum
-}
-
-/// `value` times `factor`, component by component.
-#[inline(always)]
-pub fn scale<const D: usize>(value: &VectorLanes<D>, factor: Lanes) -> VectorLanes<D> {
-    std::array::from_fn(|axis| value[axis] * factor)
 }
 
 /// Four consecutive hits of row i as the terms see them (lane l: the pair (i, `j[l]`)), the
