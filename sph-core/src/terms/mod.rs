@@ -5,6 +5,10 @@
 //! run time: the cases and scene files run with two fixed tuples of such terms (isothermal
 //! flow, and flow with internal energy), so the pair loops are compiled once per kernel and
 //! dimension for each, whatever terms a run switches on.
+//!
+//! The pair passes call the terms on four pairs at once ([`lanes`]: the `…_lanes` methods),
+//! so an `Option` costs one predictable branch per four pairs; a term without lane forms of
+//! its own runs its scalar methods lane by lane, with the same results.
 
 mod artificial_viscosity;
 mod background_pressure;
