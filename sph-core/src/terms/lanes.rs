@@ -277,7 +277,7 @@ impl<const D: usize> RateLanes<D> {
 
     /// Sets lane l to `rate`.
     #[inline(always)]
-    pub fn set_lane(&mut self, l: usize, rate: &ParticleRate<D>) {
+    pub fn set_lane(&mut self, l: usize, rate: ParticleRate<D>) {
         for axis in 0..D {
             self.acceleration[axis].set_lane(l, rate.acceleration[axis]);
             self.auxiliary[axis].set_lane(l, rate.auxiliary[axis]);

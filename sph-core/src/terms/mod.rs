@@ -40,6 +40,21 @@ pub use transport_velocity::{TRANSPORT_ACCELERATION, TransportVelocity};
 
 use crate::dimension::{Matrix, Vector};
 
+/// The default lane forms of [`PairTerm`]: the scalar `method` on each lane of `pairs` in turn,
+/// with lane l of both rates (a macro, not a function taking a closure: the closure would not
+/// be inlined, see [`PairTerm::accumulate_pair_lanes`]).
+macro_rules! lane_by_lane {
+    ($term:ident . $method:ident, $pairs:expr, $rate_i:expr, $rate_j:expr) => {
+        for l in 0..PAIR_LANES {
+            let pair = $pairs.lane(l);
+            let (mut lane_i, mut lane_j) = ($rate_i.lane(l), $rate_j.lane(l));
+            $term.$method(&pair, &mut lane_i, &mut lane_j);
+            $rate_i.set_lane(l, lane_i);
+            $rate_j.set_lane(l, lane_j);
+        }
+    };
+}
+
 /// Per-particle values derived once per rate evaluation and read by the pair terms.
 #[derive(Debug, Clone, Default)]
 pub struct ParticleFields<const D: usize> {
@@ -271,13 +286,7 @@ pub trait PairTerm<const D: usize>: Send + Sync + std::fmt::Debug + Clone {
         rate_i: &mut RateLanes<D>,
         rate_j: &mut RateLanes<D>,
     ) {
-        for l in 0..PAIR_LANES {
-            let pair = pairs.lane(l);
-            let (mut lane_i, mut lane_j) = (rate_i.lane(l), rate_j.lane(l));
-            self.accumulate_pair(&pair, &mut lane_i, &mut lane_j);
-            rate_i.set_lane(l, &lane_i);
-            rate_j.set_lane(l, &lane_j);
-        }
+        lane_by_lane!(self.accumulate_pair, pairs, rate_i, rate_j);
     }
     /// [`PairTerm::accumulate_pair_lanes`] for [`PairTerm::accumulate_pair_forces`].
     #[inline(always)]
@@ -287,13 +296,7 @@ pub trait PairTerm<const D: usize>: Send + Sync + std::fmt::Debug + Clone {
         rate_i: &mut RateLanes<D>,
         rate_j: &mut RateLanes<D>,
     ) {
-        for l in 0..PAIR_LANES {
-            let pair = pairs.lane(l);
-            let (mut lane_i, mut lane_j) = (rate_i.lane(l), rate_j.lane(l));
-            self.accumulate_pair_forces(&pair, &mut lane_i, &mut lane_j);
-            rate_i.set_lane(l, &lane_i);
-            rate_j.set_lane(l, &lane_j);
-        }
+        lane_by_lane!(self.accumulate_pair_forces, pairs, rate_i, rate_j);
     }
     /// [`PairTerm::accumulate_pair_lanes`] for [`PairTerm::accumulate_pair_density`].
     #[inline(always)]
@@ -303,13 +306,7 @@ pub trait PairTerm<const D: usize>: Send + Sync + std::fmt::Debug + Clone {
         rate_i: &mut Lanes,
         rate_j: &mut Lanes,
     ) {
-        for l in 0..PAIR_LANES {
-            let pair = pairs.lane(l);
-            let (mut lane_i, mut lane_j) = (rate_i.lane(l), rate_j.lane(l));
-            self.accumulate_pair_density(&pair, &mut lane_i, &mut lane_j);
-            rate_i.set_lane(l, lane_i);
-            rate_j.set_lane(l, lane_j);
-        }
+        lane_by_lane!(self.accumulate_pair_density, pairs, rate_i, rate_j);
     }
     /// Largest diffusivity (kinematic viscosity, thermal diffusivity) the term applies, m²/s,
     /// for the viscous time-step limit; `reference_density` converts dynamic to kinematic.

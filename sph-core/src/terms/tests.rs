@@ -518,7 +518,7 @@ fn assert_lanes_match_scalar<T: PairTerm<2>>(terms: T, what: &str) {
         let lanes_of = |rates: &[ParticleRate<2>; PAIR_LANES]| {
             let mut lanes = RateLanes::splat(&rates[0]);
             for (l, rate) in rates.iter().enumerate() {
-                lanes.set_lane(l, rate);
+                lanes.set_lane(l, *rate);
             }
             lanes
         };
