@@ -30,6 +30,20 @@ impl ArtificialViscosity {
     }
 }
 
+impl ArtificialViscosity {
+    /// [`ArtificialViscosity::pi`] on lanes, given each pair's vᵢⱼ·rᵢⱼ (`approach`).
+    #[inline(always)]
+    pub(crate) fn pi_lanes<const D: usize>(&self, pairs: &PairLanes<D>, approach: Lanes) -> Lanes {
+        let fields = pairs.fields;
+        let h = pairs.smoothing_length;
+        let sound_speed = fields.sound_speed[pairs.i] + pairs.of_j(fields.sound_speed);
+        let density = fields.density[pairs.i] + pairs.of_j(fields.density);
+        let pi = -self.alpha * h * sound_speed / density * approach
+            / (pairs.distance_squared + self.epsilon * h * h);
+        Lanes::select(approach.at_least(0.0), Lanes::splat(0.0), pi)
+    }
+}
+
 impl<const D: usize> PairTerm<D> for ArtificialViscosity {
     const CHANGES_ENERGY: bool = false;
     #[inline(always)]
@@ -46,14 +60,7 @@ impl<const D: usize> PairTerm<D> for ArtificialViscosity {
     ) {
         // Πᵢⱼ = Πⱼᵢ bit for bit: the swapped pair's vⱼᵢ·rⱼᵢ = (−vᵢⱼ)·(−rᵢⱼ) and its sums of
         // sound speeds and densities are the same numbers.
-        let fields = pairs.fields;
-        let h = pairs.smoothing_length;
-        let approach = dot(&pairs.velocity_difference(), &pairs.offset);
-        let sound_speed = fields.sound_speed[pairs.i] + pairs.of_j(fields.sound_speed);
-        let density = fields.density[pairs.i] + pairs.of_j(fields.density);
-        let pi = -self.alpha * h * sound_speed / density * approach
-            / (pairs.distance_squared + self.epsilon * h * h);
-        let pi = Lanes::select(approach.at_least(0.0), Lanes::splat(0.0), pi);
+        let pi = self.pi_lanes(pairs, dot(&pairs.velocity_difference(), &pairs.offset));
         let factor_i = pairs.mass_j * pi * pairs.gradient_factor;
         let factor_j = pairs.mass_i * pi * pairs.gradient_factor;
         for axis in 0..D {

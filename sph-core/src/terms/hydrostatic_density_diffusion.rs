@@ -1,6 +1,7 @@
 //! δ-SPH density diffusion with the hydrostatic part removed (Fourtakas et al. 2019).
 
-use super::{Pair, PairTerm, ParticleRate};
+use super::lanes::{Mask, dot};
+use super::{Lanes, Pair, PairLanes, PairTerm, ParticleRate, RateLanes, VectorLanes};
 use crate::dimension::Vector;
 
 /// Fourtakas, Vacondio, Domínguez & Rogers (2019, Comput. Fluids 190, eq. 11–13), the
@@ -59,7 +60,94 @@ impl<const D: usize> PairTerm<D> for HydrostaticDensityDiffusion<D> {
             * pair.mass_j
             / density_j;
     }
+    #[inline(always)]
+    fn accumulate_pair_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut RateLanes<D>,
+        rate_j: &mut RateLanes<D>,
+    ) {
+        self.accumulate_pair_density_lanes(
+            pairs,
+            &mut rate_i.density_rate,
+            &mut rate_j.density_rate,
+        );
+    }
+    #[inline(always)]
+    fn accumulate_pair_forces_lanes(
+        &self,
+        _pairs: &PairLanes<D>,
+        _rate_i: &mut RateLanes<D>,
+        _rate_j: &mut RateLanes<D>,
+    ) {
+    }
+    /// Each half as [`PairTerm::accumulate_density`] computes it, the j half from the swapped
+    /// pair's operands (−rᵢⱼ, the densities and sound speeds exchanged, mᵢ).
+    #[inline(always)]
+    fn accumulate_pair_density_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut Lanes,
+        rate_j: &mut Lanes,
+    ) {
+        let fields = pairs.fields;
+        let density_i = Lanes::splat(fields.density[pairs.i]);
+        let density_j = pairs.of_j(fields.density);
+        let sound_i = Lanes::splat(fields.sound_speed[pairs.i]);
+        let sound_j = pairs.of_j(fields.sound_speed);
+        let to_i = self.rate_lanes(
+            pairs,
+            &pairs.offset,
+            [density_i, density_j],
+            [sound_i, sound_j],
+            pairs.mass_j,
+        );
+        // A wall neighbour adds nothing to i (−0.0 is the additive identity); a wall i
+        // takes nothing from its neighbours.
+        *rate_i += Lanes::select(Mask::new(pairs.j_is_fluid()), to_i, Lanes::splat(-0.0));
+        if pairs.i_is_fluid {
+            let reversed: VectorLanes<D> = pairs.offset.map(|component| -component);
+            *rate_j += self.rate_lanes(
+                pairs,
+                &reversed,
+                [density_j, density_i],
+                [sound_j, sound_i],
+                Lanes::splat(pairs.mass_i),
+            );
+        }
+    }
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push("hydrostatic-density-diffusion");
+    }
+}
+
+impl<const D: usize> HydrostaticDensityDiffusion<D> {
+    /// [`PairTerm::accumulate_density`]'s contribution on lanes, operation for operation:
+    /// `offset` = xᵢ − xⱼ, `densities` and `sound_speeds` = [i's, j's], `mass_j` the
+    /// neighbour's mass (the pair's wall test left to the caller).
+    #[inline(always)]
+    fn rate_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        offset: &VectorLanes<D>,
+        [density_i, density_j]: [Lanes; 2],
+        [sound_i, sound_j]: [Lanes; 2],
+        mass_j: Lanes,
+    ) -> Lanes {
+        let h = pairs.smoothing_length;
+        let squared = pairs.distance_squared;
+        let projection = -pairs.gradient_factor * squared / (squared + 0.01 * h * h);
+        let mean_density = 0.5 * (density_i + density_j);
+        let mean_sound_squared = 0.5 * (sound_i * sound_i + sound_j * sound_j);
+        let gravity: VectorLanes<D> = std::array::from_fn(|axis| Lanes::splat(self.gravity[axis]));
+        let hydrostatic_difference = -mean_density * dot(&gravity, offset) / mean_sound_squared;
+        self.delta
+            * h
+            * self.sound_speed
+            * 2.0
+            * (density_j - density_i - hydrostatic_difference)
+            * projection
+            * mass_j
+            / density_j
     }
 }

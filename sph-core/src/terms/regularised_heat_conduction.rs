@@ -1,6 +1,6 @@
 //! Heat conduction with a chosen regularisation η² (Cleary & Monaghan 1999).
 
-use super::{Pair, PairTerm, ParticleRate};
+use super::{Lanes, Pair, PairLanes, PairTerm, ParticleRate, RateLanes};
 
 /// Cleary & Monaghan (1999) with η² = `regularisation` · h²:
 /// deᵢ/dt += Σⱼ mⱼ (κᵢ+κⱼ)(Tᵢ − Tⱼ) rᵢⱼ·∇ᵢWᵢⱼ / (ρᵢρⱼ(rᵢⱼ² + η²)), T = e/c_v.
@@ -33,6 +33,41 @@ impl<const D: usize> PairTerm<D> for RegularisedHeatConduction {
             * weight
             / (fields.density[pair.i] * fields.density[pair.j]);
     }
+    /// Each half as [`PairTerm::accumulate`] computes it, the j half from the swapped pair's
+    /// operands (the temperatures and densities exchanged, mᵢ).
+    #[inline(always)]
+    fn accumulate_pair_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut RateLanes<D>,
+        rate_j: &mut RateLanes<D>,
+    ) {
+        let fields = pairs.fields;
+        let h = pairs.smoothing_length;
+        let eta_squared = self.regularisation * h * h;
+        let squared = pairs.distance_squared;
+        let weight = pairs.gradient_factor * squared / (squared + eta_squared);
+        let (temperature_i, temperature_j) =
+            (fields.temperature[pairs.i], pairs.of_j(fields.temperature));
+        let (density_i, density_j) = (fields.density[pairs.i], pairs.of_j(fields.density));
+        let scale_i = pairs.mass_j * 2.0 * self.conductivity;
+        let scale_j = pairs.mass_i * 2.0 * self.conductivity;
+        rate_i.energy_rate +=
+            scale_i * (temperature_i - temperature_j) * weight / (density_i * density_j);
+        rate_j.energy_rate +=
+            scale_j * (temperature_j - temperature_i) * weight / (density_j * density_i);
+    }
+    #[inline(always)]
+    fn accumulate_pair_forces_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut RateLanes<D>,
+        rate_j: &mut RateLanes<D>,
+    ) {
+        self.accumulate_pair_lanes(pairs, rate_i, rate_j);
+    }
+    #[inline(always)]
+    fn accumulate_pair_density_lanes(&self, _: &PairLanes<D>, _: &mut Lanes, _: &mut Lanes) {}
     fn diffusivity(&self, reference_density: f64) -> f64 {
         self.conductivity / (reference_density * self.heat_capacity)
     }

@@ -583,12 +583,24 @@ fn lanes_match_the_scalar_terms_bit_for_bit() {
         sound_speed: 10.0,
     };
     assert_lanes_match_scalar(diffusion, "density diffusion");
-    // Terms without lanes of their own run lane by lane.
+    let hydrostatic = HydrostaticDensityDiffusion::<2> {
+        delta: 0.1,
+        sound_speed: 10.0,
+        gravity: Vector::<2>::new(0.5, -9.81),
+    };
+    assert_lanes_match_scalar(hydrostatic, "hydrostatic density diffusion");
+    // Gravity along one axis: products with a zero component, whose signs the swapped pair
+    // must reproduce.
     assert_lanes_match_scalar(
-        EnergyEquation {
-            artificial_viscosity: Some(artificial),
+        HydrostaticDensityDiffusion::<2> {
+            gravity: Vector::<2>::new(0.0, -9.81),
+            ..hydrostatic
         },
-        "energy equation",
+        "hydrostatic density diffusion, vertical gravity",
+    );
+    assert_lanes_match_scalar(
+        BackgroundPressure { pressure: 500.0 },
+        "background pressure",
     );
     assert_lanes_match_scalar(
         TransportVelocity {
@@ -596,6 +608,22 @@ fn lanes_match_the_scalar_terms_bit_for_bit() {
         },
         "transport velocity",
     );
+    for viscosity in [Some(artificial), None] {
+        assert_lanes_match_scalar(
+            EnergyEquation {
+                artificial_viscosity: viscosity,
+            },
+            "energy equation",
+        );
+    }
+    let conduction = RegularisedHeatConduction {
+        conductivity: 0.6,
+        heat_capacity: 4000.0,
+        regularisation: 0.01,
+    };
+    assert_lanes_match_scalar(conduction, "regularised heat conduction");
+    // The one term without lanes of its own runs lane by lane.
+    assert_lanes_match_scalar(KernelGradientCorrection, "kernel gradient correction");
     // A term set as the scenes run it, some members off.
     assert_lanes_match_scalar(
         (
@@ -608,5 +636,17 @@ fn lanes_match_the_scalar_terms_bit_for_bit() {
             Some((None::<BackgroundPressure>, Some(KernelGradientCorrection))),
         ),
         "a scene's term set",
+    );
+    assert_lanes_match_scalar(
+        (
+            Some(Continuity),
+            Some(PressureGradient),
+            Some(artificial),
+            Some(EnergyEquation {
+                artificial_viscosity: Some(artificial),
+            }),
+            Some(conduction),
+        ),
+        "the thermal term set",
     );
 }

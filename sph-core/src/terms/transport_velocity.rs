@@ -1,6 +1,6 @@
 //! The background-pressure acceleration of the transport-velocity formulation.
 
-use super::{Pair, PairTerm, ParticleRate};
+use super::{Lanes, Pair, PairLanes, PairTerm, ParticleRate, RateLanes};
 
 /// The name of the rates' extra vector when it is the transport acceleration â
 /// ([`TransportVelocity`]); an integrator that reads it drifts with ṽ = v + ½dt·â.
@@ -61,6 +61,36 @@ impl<const D: usize> PairTerm<D> for TransportVelocity {
     ) {
         self.accumulate_pair(pair, rate_i, rate_j);
     }
+    #[inline(always)]
+    fn accumulate_pair_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut RateLanes<D>,
+        rate_j: &mut RateLanes<D>,
+    ) {
+        let fields = pairs.fields;
+        let volume_i = pairs.mass_i * fields.inverse_density[pairs.i];
+        let volume_j = pairs.mass_j * pairs.of_j(fields.inverse_density);
+        let common = self.background_pressure
+            * (volume_i * volume_i + volume_j * volume_j)
+            * pairs.gradient_factor;
+        let (factor_i, factor_j) = (common / pairs.mass_i, common / pairs.mass_j);
+        for axis in 0..D {
+            rate_i.auxiliary[axis] -= pairs.offset[axis] * factor_i;
+            rate_j.auxiliary[axis] += pairs.offset[axis] * factor_j;
+        }
+    }
+    #[inline(always)]
+    fn accumulate_pair_forces_lanes(
+        &self,
+        pairs: &PairLanes<D>,
+        rate_i: &mut RateLanes<D>,
+        rate_j: &mut RateLanes<D>,
+    ) {
+        self.accumulate_pair_lanes(pairs, rate_i, rate_j);
+    }
+    #[inline(always)]
+    fn accumulate_pair_density_lanes(&self, _: &PairLanes<D>, _: &mut Lanes, _: &mut Lanes) {}
     fn auxiliary_name(&self, out: &mut Vec<&'static str>) {
         out.push(TRANSPORT_ACCELERATION);
     }
