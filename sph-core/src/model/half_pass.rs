@@ -470,14 +470,21 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                 for i in block_rows {
                     let candidates = inputs.pairs.row(i);
                     let slices = hits.slices(candidates.len());
-                    let row = inputs
-                        .list
-                        .candidates_within(i, candidates, positions, slices, map);
-                    pair_sum::<D, T, R>(&pair_inputs, operands, i, row).add_to(
-                        &operands.sums,
-                        i,
-                        writes,
-                    );
+                    let list = inputs.list;
+                    let sum: R = if list.needs_fold(&positions[i]) {
+                        let row = list.candidates_within(i, candidates, positions, slices, map);
+                        pair_sum(&pair_inputs, operands, i, row)
+                    } else {
+                        let (indices, mapped) = list.unfolded_hits_within(
+                            positions[i],
+                            candidates,
+                            positions,
+                            slices,
+                            map,
+                        );
+                        unfolded_pair_sum(&pair_inputs, operands, i, indices, mapped)
+                    };
+                    sum.add_to(&operands.sums, i, writes);
                 }
                 return;
             }
@@ -504,15 +511,24 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                     let candidates = inputs.pairs.row(i);
                     let kept = (&mut index[first..], &mut mapped[first..]);
                     let slices = hits.slices_with(candidates.len(), kept.0, kept.1);
-                    let row = inputs
-                        .list
-                        .candidates_within_call(i, candidates, positions, slices, map);
-                    let count = row.0.len();
-                    pair_sum::<D, T, R>(&pair_inputs, operands, i, row).add_to(
-                        &operands.sums,
-                        i,
-                        writes,
-                    );
+                    let list = inputs.list;
+                    let (sum, count): (R, usize) = if list.needs_fold(&positions[i]) {
+                        let row =
+                            list.candidates_within_call(i, candidates, positions, slices, map);
+                        let count = row.0.len();
+                        (pair_sum(&pair_inputs, operands, i, row), count)
+                    } else {
+                        let (indices, mapped) = list.unfolded_hits_within_call(
+                            positions[i],
+                            candidates,
+                            positions,
+                            slices,
+                            map,
+                        );
+                        let sum = unfolded_pair_sum(&pair_inputs, operands, i, indices, mapped);
+                        (sum, indices.len())
+                    };
+                    sum.add_to(&operands.sums, i, writes);
                     counts.push(count as u32);
                     first += count;
                 }
@@ -548,6 +564,25 @@ where
     R: PairSum<D, T> + Shared<D>,
 {
     let separations = Stored { offsets, squared };
+    pair_sum_with(inputs, operands, i, indices, factors, separations)
+}
+
+/// [`pair_sum_with`] over hits `indices` of a row that needs no fold to the minimum image
+/// (with their kernel gradient factors `factors`), the separations recomputed from the
+/// positions at each pair.
+#[inline(always)]
+fn unfolded_pair_sum<const D: usize, T, R>(
+    inputs: &PairInputs<'_, D, T>,
+    operands: Operands<'_, D>,
+    i: usize,
+    indices: &[u32],
+    factors: &[f64],
+) -> R
+where
+    T: PairTerm<D>,
+    R: PairSum<D, T> + Shared<D>,
+{
+    let separations = Recomputed::<D, false>::new(inputs.list, operands.positions, i);
     pair_sum_with(inputs, operands, i, indices, factors, separations)
 }
 

@@ -394,6 +394,75 @@ impl<const D: usize> NeighborList<D> {
         )
     }
 
+    /// The `candidates` of a particle at `position` within the support now, ascending, as
+    /// [`NeighborList::candidates_within`] finds them for a particle that needs no fold to
+    /// the minimum image ([`NeighborList::needs_fold`] false: the caller's guarantee), but
+    /// only their indices and mapped values. The separations are not stored: the pair loop
+    /// recomputes them from the same operands ([`Periodic::separation`], the same bits), as a
+    /// replay does, which is one store fewer per candidate and one gather of stored
+    /// separations fewer per hit. (For a row that needs the fold, recomputing costs more
+    /// than it saves: the fold in lanes is more instructions than the stored separations.)
+    #[inline(always)]
+    pub(crate) fn unfolded_hits_within<'a>(
+        &self,
+        position: Vector<D>,
+        candidates: &[u32],
+        positions: &[Vector<D>],
+        slices: HitSlices<'a, D>,
+        map: impl Fn(f64) -> f64,
+    ) -> (&'a [u32], &'a [f64]) {
+        debug_assert!(!self.needs_fold(&position));
+        let length = candidates.len();
+        let index = &mut slices.index[..length];
+        let mapped = &mut slices.mapped[..length];
+        let squared = &mut slices.distance_squared[..length];
+        let count = self.compact_hits(position, candidates, positions, index, squared);
+        let mapped = &mut mapped[..count];
+        for (mapped, squared) in mapped.iter_mut().zip(&squared[..count]) {
+            *mapped = map(*squared);
+        }
+        (&index[..count], mapped)
+    }
+
+    /// [`NeighborList::unfolded_hits_within`] as a call of its own, not inlined (for the
+    /// recording density pass, as [`NeighborList::candidates_within_call`]).
+    #[inline(never)]
+    pub(crate) fn unfolded_hits_within_call<'a>(
+        &self,
+        position: Vector<D>,
+        candidates: &[u32],
+        positions: &[Vector<D>],
+        slices: HitSlices<'a, D>,
+        map: impl Fn(f64) -> f64,
+    ) -> (&'a [u32], &'a [f64]) {
+        self.unfolded_hits_within(position, candidates, positions, slices, map)
+    }
+
+    /// [`NeighborList::compact`] without the separations, for a particle that needs no fold.
+    #[inline(always)]
+    fn compact_hits(
+        &self,
+        position: Vector<D>,
+        candidates: &[u32],
+        positions: &[Vector<D>],
+        index: &mut [u32],
+        squared: &mut [f64],
+    ) -> usize {
+        let support_squared = self.support_radius * self.support_radius;
+        let periodic = self.periodic;
+        let index = &mut index[..candidates.len()];
+        let squared = &mut squared[..candidates.len()];
+        let mut count = 0usize;
+        for &j in candidates {
+            let (_, distance_squared) =
+                periodic.separation::<false>(position, positions[j as usize]);
+            index[count] = j;
+            squared[count] = distance_squared;
+            count += (distance_squared < support_squared) as usize;
+        }
+        count
+    }
+
     /// Writes the candidates within the support to the front of `index`, `offsets` and
     /// `squared` (each as long as `candidates`) without a branch per candidate (a hit
     /// advances the cursor); returns how many. `FOLD`: fold to the minimum image (see
