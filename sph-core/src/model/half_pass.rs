@@ -20,6 +20,13 @@
 //! stores, not its arithmetic). With the scalar pair loop, 3D was faster with the buffer;
 //! in lanes, recomputing takes ≈ 10 % off a 3D step too.
 //!
+//! A search (the recording density pass, the one-evaluation pass) of a row that needs no
+//! minimum-image fold keeps only its hits' indices and gradient factors and recomputes the
+//! separations in the pair loop, as the replay does (one store per candidate and a gather of
+//! stored separations per hit fewer: ≈ 7 % of a 2D step's instructions); a row near a
+//! periodic face keeps its folded separations from the compaction, whose scalar fold is
+//! cheaper than the fold in lanes.
+//!
 //! The pair loop runs the terms on four hits of a row at once ([`crate::terms::lanes`]): hit
 //! k in lane k mod 4, the rest of a row (fewer than four) one at a time; each lane's sums are
 //! the ones the scalar loop adds, in its order, so the results are the same bits.

@@ -7,8 +7,9 @@
 //! dimension for each, whatever terms a run switches on.
 //!
 //! The pair passes call the terms on four pairs at once ([`lanes`]: the `…_lanes` methods),
-//! so an `Option` costs one predictable branch per four pairs; a term without lane forms of
-//! its own runs its scalar methods lane by lane, with the same results.
+//! so an `Option` costs one predictable branch per four pairs. Every term has lane forms of its
+//! own but the kernel gradient correction, which runs its scalar methods lane by lane (the
+//! default, with the same results).
 
 mod artificial_viscosity;
 mod background_pressure;
