@@ -67,4 +67,12 @@ impl<const D: usize> Kernel<D> for AnyKernel<D> {
     fn name(&self) -> &'static str {
         each_kernel!(self, kernel => Kernel::<D>::name(kernel))
     }
+    /// One match per call, then the chosen kernel's own (vectorised) loop.
+    fn gradient_factors_of_squared(&self, squared: &[f64], out: &mut [f64]) {
+        each_kernel!(self, kernel => kernel.gradient_factors_of_squared(squared, out))
+    }
+    /// One match per call, then the chosen kernel's own loop.
+    fn values_of_squared(&self, squared: &[f64], out: &mut [f64]) {
+        each_kernel!(self, kernel => kernel.values_of_squared(squared, out))
+    }
 }

@@ -315,7 +315,7 @@ impl<const D: usize, K: Kernel<D>, T: PairTerm<D>> Model<D, K, T> {
                             i,
                             positions,
                             &mut hits,
-                            |squared| kernel.value(squared.sqrt()),
+                            |squared, out| kernel.values_of_squared(squared, out),
                             |indices, _, _, weights| {
                                 let items = MassWeights {
                                     indices,

@@ -29,6 +29,23 @@ pub trait Kernel<const D: usize>: Copy + Send + Sync + std::fmt::Debug {
     fn gradient_factor(&self, distance: f64) -> f64;
     /// Short name, as scene files spell it.
     fn name(&self) -> &'static str;
+    /// `out[k]` = [`Kernel::gradient_factor`] at distance √`squared[k]`, for every k (the
+    /// pair passes' kernel evaluations, one loop per row: vectorised for a kernel type, and a
+    /// kernel chosen at run time matches once per row instead of once per pair).
+    #[inline(always)]
+    fn gradient_factors_of_squared(&self, squared: &[f64], out: &mut [f64]) {
+        for (out, squared) in out.iter_mut().zip(squared) {
+            *out = self.gradient_factor(squared.sqrt());
+        }
+    }
+    /// `out[k]` = [`Kernel::value`] at distance √`squared[k]`, for every k (as
+    /// [`Kernel::gradient_factors_of_squared`]).
+    #[inline(always)]
+    fn values_of_squared(&self, squared: &[f64], out: &mut [f64]) {
+        for (out, squared) in out.iter_mut().zip(squared) {
+            *out = self.value(squared.sqrt());
+        }
+    }
 }
 
 /// Which kernel, as a value (scene files, tables); the case crate's kernel dispatch is the

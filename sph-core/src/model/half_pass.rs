@@ -469,7 +469,9 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                 list: inputs.list,
             };
             // The pair terms take the kernel gradient factor of each pair.
-            let map = |squared: f64| kernel.gradient_factor(squared.sqrt());
+            let map = |squared: &[f64], out: &mut [f64]| {
+                kernel.gradient_factors_of_squared(squared, out);
+            };
             let positions = operands.positions;
             let block_rows = inputs.pairs.block_rows(block, n);
             if source == Hits::Search {

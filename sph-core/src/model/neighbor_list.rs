@@ -308,16 +308,18 @@ impl<const D: usize> NeighborList<D> {
     }
 
     /// The neighbours of i as [`NeighborList::for_each_neighbor`] finds them, collected in
-    /// `hits` without a branch per candidate and handed to `visit(j, r_ij, r², map(r²))` as
-    /// slices. `map` (a kernel evaluation) runs as a separate elementwise loop over the hits,
-    /// which the compiler vectorises, sqrt included.
+    /// `hits` without a branch per candidate and handed to `visit(j, r_ij, r², mapped)` as
+    /// slices. `map(squared, mapped)` (a kernel evaluation, e.g.
+    /// [`crate::kernel::Kernel::values_of_squared`]) fills one mapped value per hit from the
+    /// hits' squared distances, in a loop of its own, which the compiler vectorises, √
+    /// included.
     #[inline(always)]
     pub(crate) fn with_neighbors<R>(
         &self,
         i: usize,
         positions: &[Vector<D>],
         hits: &mut HitBuffer<D>,
-        map: impl Fn(f64) -> f64,
+        map: impl Fn(&[f64], &mut [f64]),
         visit: impl FnOnce(&[u32], &[Vector<D>], &[f64], &[f64]) -> R,
     ) -> R {
         self.with_candidates(i, self.row(i), positions, hits, map, visit)
@@ -332,7 +334,7 @@ impl<const D: usize> NeighborList<D> {
         candidates: &[u32],
         positions: &[Vector<D>],
         hits: &mut HitBuffer<D>,
-        map: impl Fn(f64) -> f64,
+        map: impl Fn(&[f64], &mut [f64]),
         visit: impl FnOnce(&[u32], &[Vector<D>], &[f64], &[f64]) -> R,
     ) -> R {
         let slices = hits.slices(candidates.len());
@@ -343,8 +345,8 @@ impl<const D: usize> NeighborList<D> {
 
     /// The `candidates` of i within the support now, ascending, compacted into the front of
     /// `slices` (each at least `candidates.len()` long; the indices and mapped values may be
-    /// a record that outlives the call), with `map` (a kernel evaluation) applied to the
-    /// squared distances in a separate elementwise loop. Returns them as a row's hits, not
+    /// a record that outlives the call), with `map` (a kernel evaluation) applied to the hits'
+    /// squared distances in a loop of its own. Returns them as a row's hits, not
     /// through a closure, so that the caller's pair loop is compiled in line.
     /// [`NeighborList::candidates_within`] as a call of its own, not inlined: the recording
     /// density pass runs faster so (its pair loop then has the registers to itself; measured
@@ -357,7 +359,7 @@ impl<const D: usize> NeighborList<D> {
         candidates: &[u32],
         positions: &[Vector<D>],
         slices: HitSlices<'a, D>,
-        map: impl Fn(f64) -> f64,
+        map: impl Fn(&[f64], &mut [f64]),
     ) -> RowHits<'a, D> {
         self.candidates_within(i, candidates, positions, slices, map)
     }
@@ -369,7 +371,7 @@ impl<const D: usize> NeighborList<D> {
         candidates: &[u32],
         positions: &[Vector<D>],
         slices: HitSlices<'a, D>,
-        map: impl Fn(f64) -> f64,
+        map: impl Fn(&[f64], &mut [f64]),
     ) -> RowHits<'a, D> {
         let length = candidates.len();
         let index = &mut slices.index[..length];
@@ -383,9 +385,7 @@ impl<const D: usize> NeighborList<D> {
             self.compact::<false>(position, candidates, positions, index, offsets, squared)
         };
         let mapped = &mut mapped[..count];
-        for (mapped, squared) in mapped.iter_mut().zip(&squared[..count]) {
-            *mapped = map(*squared);
-        }
+        map(&squared[..count], mapped);
         (
             &index[..count],
             &offsets[..count],
@@ -409,7 +409,7 @@ impl<const D: usize> NeighborList<D> {
         candidates: &[u32],
         positions: &[Vector<D>],
         slices: HitSlices<'a, D>,
-        map: impl Fn(f64) -> f64,
+        map: impl Fn(&[f64], &mut [f64]),
     ) -> (&'a [u32], &'a [f64]) {
         debug_assert!(!self.needs_fold(&position));
         let length = candidates.len();
@@ -418,9 +418,7 @@ impl<const D: usize> NeighborList<D> {
         let squared = &mut slices.distance_squared[..length];
         let count = self.compact_hits(position, candidates, positions, index, squared);
         let mapped = &mut mapped[..count];
-        for (mapped, squared) in mapped.iter_mut().zip(&squared[..count]) {
-            *mapped = map(*squared);
-        }
+        map(&squared[..count], mapped);
         (&index[..count], mapped)
     }
 
@@ -433,7 +431,7 @@ impl<const D: usize> NeighborList<D> {
         candidates: &[u32],
         positions: &[Vector<D>],
         slices: HitSlices<'a, D>,
-        map: impl Fn(f64) -> f64,
+        map: impl Fn(&[f64], &mut [f64]),
     ) -> (&'a [u32], &'a [f64]) {
         self.unfolded_hits_within(position, candidates, positions, slices, map)
     }
@@ -790,7 +788,7 @@ mod tests {
             i,
             positions,
             &mut hits,
-            |x| x,
+            |squared, out| out.copy_from_slice(squared),
             |indices, _, _, _| indices.iter().map(|&j| j as usize).collect::<Vec<_>>(),
         );
         assert_eq!(found, buffered);

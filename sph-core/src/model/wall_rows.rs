@@ -121,7 +121,7 @@ pub(crate) fn extrapolate_wall_values<const D: usize, K: Kernel<D>>(
             .enumerate()
             .for_each(|(chunk, values)| {
                 let mut hits = hit_buffers.lock();
-                let map = |squared: f64| kernel.value(squared.sqrt());
+                let map = |squared: &[f64], out: &mut [f64]| kernel.values_of_squared(squared, out);
                 for (k, values) in values.iter_mut().enumerate() {
                     let w = chunk * WALLS_PER_TASK + k;
                     let i = rows.walls[w] as usize;
