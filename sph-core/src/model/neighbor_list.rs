@@ -638,18 +638,25 @@ fn longest_row(start: &[u32]) -> usize {
 /// Sorts one row's distinct candidates ascending. A remap after a reordering by cell keeps a
 /// row in order but for the particles that changed cells since the last sort (the sort by cell
 /// is stable), so a row that is sorted is left as it is and a short one is sorted by insertion
-/// (linear in the length plus the displacements); a long one goes to the standard sort. Rows
-/// from the grid come as runs of a few ascending indices (the list's cells are support + skin,
-/// not the cells the particles are sorted by), which insertion sorts as fast as the standard
-/// sort does (`neighbours` bench, `list_rebuild` and `list_remap`). Every sort gives the one
-/// ascending order of distinct values: the row is the same whichever runs.
-fn sort_row(row: &mut [u32]) {
+/// (linear in the length plus the displacements). Rows from the grid come as runs of a few
+/// ascending indices (the list's cells are support + skin, not the cells the particles are
+/// sorted by), which insertion sorts as fast as the standard sort does (`neighbours` bench,
+/// `list_rebuild` and `list_remap`). A long row whose indices span at most
+/// [`BITMAP_SPAN_PER_CANDIDATE`] times its length is sorted through a bitmap of that span
+/// (`bitmap`, scratch): a bit set per candidate, then the set bits read in order — a few
+/// instructions per candidate and per 64 indices of span, where the standard sort compares
+/// and moves each candidate ≈ log₂ n times (measured: `sod-shock-tube --resolution 100`, ≈ 200
+/// neighbours per particle and a list rebuilt often, 13 % fewer instructions). Every sort
+/// gives the one ascending order of distinct values: the row is the same whichever runs.
+fn sort_row(row: &mut [u32], bitmap: &mut Vec<u64>) {
     const INSERTION_UP_TO: usize = 64;
     if row.is_sorted() {
         return;
     }
     if row.len() > INSERTION_UP_TO {
-        row.sort_unstable();
+        if !sort_by_bitmap(row, bitmap) {
+            row.sort_unstable();
+        }
         return;
     }
     for k in 1..row.len() {
@@ -661,6 +668,42 @@ fn sort_row(row: &mut [u32]) {
         }
         row[slot] = value;
     }
+}
+
+/// Indices of span per candidate up to which [`sort_row`] sorts a long row by a bitmap.
+const BITMAP_SPAN_PER_CANDIDATE: usize = 32;
+
+/// Sorts `row` (distinct values) ascending through a bitmap of its span if that span is at
+/// most [`BITMAP_SPAN_PER_CANDIDATE`] × its length; returns whether it did (the row is left
+/// as it was otherwise, also if it held a value twice).
+fn sort_by_bitmap(row: &mut [u32], bitmap: &mut Vec<u64>) -> bool {
+    let (low, high) = row
+        .iter()
+        .fold((u32::MAX, 0), |(low, high), &j| (low.min(j), high.max(j)));
+    let span = (high - low) as usize + 1;
+    if span > BITMAP_SPAN_PER_CANDIDATE * row.len() {
+        return false;
+    }
+    bitmap.clear();
+    bitmap.resize(span.div_ceil(64), 0);
+    for &j in row.iter() {
+        let offset = (j - low) as usize;
+        bitmap[offset / 64] |= 1 << (offset % 64);
+    }
+    let set: usize = bitmap.iter().map(|word| word.count_ones() as usize).sum();
+    if set != row.len() {
+        return false;
+    }
+    let mut k = 0;
+    for (w, &word) in bitmap.iter().enumerate() {
+        let mut bits = word;
+        while bits != 0 {
+            row[k] = low + (64 * w) as u32 + bits.trailing_zeros();
+            k += 1;
+            bits &= bits - 1;
+        }
+    }
+    true
 }
 
 /// Builds CSR arrays (`start`, `candidates`) for `count` particles in parallel: `fill(scratch,
@@ -687,16 +730,19 @@ fn assemble<S, I, F>(
         .par_iter_mut()
         .zip(chunk_counts[..chunks].par_iter_mut())
         .enumerate()
-        .for_each_init(&init, |scratch, (chunk, (out, counts))| {
-            out.clear();
-            counts.clear();
-            for i in chunk * CHUNK..((chunk + 1) * CHUNK).min(count) {
-                let begin = out.len();
-                fill(scratch, i, out);
-                sort_row(&mut out[begin..]);
-                counts.push((out.len() - begin) as u32);
-            }
-        });
+        .for_each_init(
+            || (init(), Vec::new()),
+            |(scratch, bitmap), (chunk, (out, counts))| {
+                out.clear();
+                counts.clear();
+                for i in chunk * CHUNK..((chunk + 1) * CHUNK).min(count) {
+                    let begin = out.len();
+                    fill(scratch, i, out);
+                    sort_row(&mut out[begin..], bitmap);
+                    counts.push((out.len() - begin) as u32);
+                }
+            },
+        );
     start.clear();
     start.reserve(count + 1);
     start.push(0);
@@ -864,11 +910,17 @@ mod tests {
     }
 
     #[test]
-    fn a_row_is_sorted_ascending_whatever_its_order_and_length() {
+    fn a_row_is_sorted_ascending_whatever_its_order_length_and_span() {
         let mut rng = ChaCha8Rng::seed_from_u64(11);
-        for length in [0, 1, 2, 5, 63, 64, 65, 200] {
-            let mut values: Vec<u32> = (0..length as u32).map(|k| 3 * k + 1).collect();
+        let mut bitmap = Vec::new();
+        // Strides 3 and 100: a long row's span within and beyond the bitmap's reach.
+        for (length, stride) in [0, 1, 2, 5, 63, 64, 65, 200]
+            .into_iter()
+            .flat_map(|length| [(length, 3), (length, 100)])
+        {
+            let mut values: Vec<u32> = (0..length as u32).map(|k| stride * k + 1).collect();
             let expected = values.clone();
+            let mut sort_row = |values: &mut Vec<u32>| sort_row(values, &mut bitmap);
             sort_row(&mut values);
             assert_eq!(values, expected, "sorted, length {length}");
             for _ in 0..20 {
@@ -886,6 +938,12 @@ mod tests {
                 assert_eq!(values, expected, "shuffled, length {length}");
             }
         }
+        // A value twice (not a row of the list): the bitmap declines, the standard sort keeps both.
+        let mut values: Vec<u32> = (0..100).rev().chain([50]).collect();
+        sort_row(&mut values, &mut bitmap);
+        let mut expected: Vec<u32> = (0..100).chain([50]).collect();
+        expected.sort_unstable();
+        assert_eq!(values, expected);
     }
 
     #[test]
