@@ -380,9 +380,9 @@ impl<const D: usize> NeighborList<D> {
         let squared = &mut slices.distance_squared[..length];
         let position = positions[i];
         let count = if self.needs_fold(&position) {
-            self.compact::<true>(position, candidates, positions, index, offsets, squared)
+            self.compact::<true, true>(position, candidates, positions, index, offsets, squared)
         } else {
-            self.compact::<false>(position, candidates, positions, index, offsets, squared)
+            self.compact::<false, true>(position, candidates, positions, index, offsets, squared)
         };
         let mapped = &mut mapped[..count];
         map(&squared[..count], mapped);
@@ -415,8 +415,10 @@ impl<const D: usize> NeighborList<D> {
         let length = candidates.len();
         let index = &mut slices.index[..length];
         let mapped = &mut slices.mapped[..length];
+        let offsets = &mut slices.offset[..length];
         let squared = &mut slices.distance_squared[..length];
-        let count = self.compact_hits(position, candidates, positions, index, squared);
+        let count =
+            self.compact::<false, false>(position, candidates, positions, index, offsets, squared);
         let mapped = &mut mapped[..count];
         map(&squared[..count], mapped);
         (&index[..count], mapped)
@@ -436,37 +438,13 @@ impl<const D: usize> NeighborList<D> {
         self.unfolded_hits_within(position, candidates, positions, slices, map)
     }
 
-    /// [`NeighborList::compact`] without the separations, for a particle that needs no fold.
-    #[inline(always)]
-    fn compact_hits(
-        &self,
-        position: Vector<D>,
-        candidates: &[u32],
-        positions: &[Vector<D>],
-        index: &mut [u32],
-        squared: &mut [f64],
-    ) -> usize {
-        let support_squared = self.support_radius * self.support_radius;
-        let periodic = self.periodic;
-        let index = &mut index[..candidates.len()];
-        let squared = &mut squared[..candidates.len()];
-        let mut count = 0usize;
-        for &j in candidates {
-            let (_, distance_squared) =
-                periodic.separation::<false>(position, positions[j as usize]);
-            index[count] = j;
-            squared[count] = distance_squared;
-            count += (distance_squared < support_squared) as usize;
-        }
-        count
-    }
-
     /// Writes the candidates within the support to the front of `index`, `offsets` and
     /// `squared` (each as long as `candidates`) without a branch per candidate (a hit
     /// advances the cursor); returns how many. `FOLD`: fold to the minimum image (see
-    /// [`NeighborList::needs_fold`]).
+    /// [`NeighborList::needs_fold`]); `OFFSETS`: store the separations (else `offsets` is
+    /// left alone).
     #[inline(always)]
-    fn compact<const FOLD: bool>(
+    fn compact<const FOLD: bool, const OFFSETS: bool>(
         &self,
         position: Vector<D>,
         candidates: &[u32],
@@ -486,7 +464,9 @@ impl<const D: usize> NeighborList<D> {
                 periodic.separation::<FOLD>(position, positions[j as usize]);
             // `count` never passes the candidate's own position, so these stay in bounds.
             index[count] = j;
-            offsets[count] = offset;
+            if OFFSETS {
+                offsets[count] = offset;
+            }
             squared[count] = distance_squared;
             count += (distance_squared < support_squared) as usize;
         }
