@@ -614,8 +614,7 @@ where
         let separations = Recomputed::<D, true>::new(list, positions, i);
         pair_sum_with(inputs, operands, i, indices, factors, separations)
     } else {
-        let separations = Recomputed::<D, false>::new(list, positions, i);
-        pair_sum_with(inputs, operands, i, indices, factors, separations)
+        unfolded_pair_sum(inputs, operands, i, indices, factors)
     }
 }
 

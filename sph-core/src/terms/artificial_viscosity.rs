@@ -68,17 +68,7 @@ impl<const D: usize> PairTerm<D> for ArtificialViscosity {
             rate_j.acceleration[axis] -= -pairs.offset[axis] * factor_j;
         }
     }
-    #[inline(always)]
-    fn accumulate_pair_forces_lanes(
-        &self,
-        pairs: &PairLanes<D>,
-        rate_i: &mut RateLanes<D>,
-        rate_j: &mut RateLanes<D>,
-    ) {
-        self.accumulate_pair_lanes(pairs, rate_i, rate_j);
-    }
-    #[inline(always)]
-    fn accumulate_pair_density_lanes(&self, _: &PairLanes<D>, _: &mut Lanes, _: &mut Lanes) {}
+    forces_only_lanes!();
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push("artificial-viscosity");
     }

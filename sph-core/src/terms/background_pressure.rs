@@ -1,6 +1,6 @@
 //! A constant background pressure in the symmetric pressure gradient.
 
-use super::{Lanes, Pair, PairLanes, PairTerm, ParticleRate, RateLanes};
+use super::{Pair, PairLanes, PairTerm, ParticleRate, RateLanes};
 
 /// dvᵢ/dt += −Σⱼ mⱼ p_b (1/ρᵢ² + 1/ρⱼ²) ∇ᵢWᵢⱼ: the symmetric gradient of eq. 14–15 with every
 /// pressure raised by p_b (Morris, Fox & Zhu 1997 §2.4). Zero for a uniform lattice and no
@@ -47,17 +47,7 @@ impl<const D: usize> PairTerm<D> for BackgroundPressure {
             rate_j.acceleration[axis] -= -pairs.offset[axis] * factor_j;
         }
     }
-    #[inline(always)]
-    fn accumulate_pair_forces_lanes(
-        &self,
-        pairs: &PairLanes<D>,
-        rate_i: &mut RateLanes<D>,
-        rate_j: &mut RateLanes<D>,
-    ) {
-        self.accumulate_pair_lanes(pairs, rate_i, rate_j);
-    }
-    #[inline(always)]
-    fn accumulate_pair_density_lanes(&self, _: &PairLanes<D>, _: &mut Lanes, _: &mut Lanes) {}
+    forces_only_lanes!();
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push("background-pressure");
     }

@@ -1,7 +1,7 @@
 //! Continuity density (paper eq. 16).
 
 use super::lanes::dot;
-use super::{Lanes, Pair, PairLanes, PairTerm, ParticleRate, RateLanes};
+use super::{Lanes, Pair, PairLanes, PairTerm, ParticleRate};
 
 /// Paper eq. 16 (Monaghan 1992): dρᵢ/dt = Σⱼ mⱼ vᵢⱼ·∇ᵢWᵢⱼ, walls with their prescribed velocity.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -46,27 +46,7 @@ impl<const D: usize> PairTerm<D> for Continuity {
         *rate_i += pair.mass_j * projection;
         *rate_j += pair.mass_i * projection;
     }
-    #[inline(always)]
-    fn accumulate_pair_lanes(
-        &self,
-        pairs: &PairLanes<D>,
-        rate_i: &mut RateLanes<D>,
-        rate_j: &mut RateLanes<D>,
-    ) {
-        self.accumulate_pair_density_lanes(
-            pairs,
-            &mut rate_i.density_rate,
-            &mut rate_j.density_rate,
-        );
-    }
-    #[inline(always)]
-    fn accumulate_pair_forces_lanes(
-        &self,
-        _pairs: &PairLanes<D>,
-        _rate_i: &mut RateLanes<D>,
-        _rate_j: &mut RateLanes<D>,
-    ) {
-    }
+    density_only_lanes!();
     #[inline(always)]
     fn accumulate_pair_density_lanes(
         &self,

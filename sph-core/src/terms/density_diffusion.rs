@@ -1,7 +1,7 @@
 //! δ-SPH density diffusion (Molteni & Colagrossi 2009).
 
 use super::lanes::Mask;
-use super::{Lanes, Pair, PairLanes, PairTerm, ParticleRate, RateLanes};
+use super::{Lanes, Pair, PairLanes, PairTerm, ParticleRate};
 
 /// Molteni & Colagrossi (2009): dρᵢ/dt += δ h c0 Σⱼ 2(ρⱼ − ρᵢ) (rⱼᵢ·∇ᵢWᵢⱼ)/(rᵢⱼ² + 0.01h²) mⱼ/ρⱼ,
 /// fluid neighbours only (a wall's extrapolated density carries the hydrostatic jump).
@@ -43,27 +43,7 @@ impl<const D: usize> PairTerm<D> for DensityDiffusion {
             * pair.mass_j
             / density_j;
     }
-    #[inline(always)]
-    fn accumulate_pair_lanes(
-        &self,
-        pairs: &PairLanes<D>,
-        rate_i: &mut RateLanes<D>,
-        rate_j: &mut RateLanes<D>,
-    ) {
-        self.accumulate_pair_density_lanes(
-            pairs,
-            &mut rate_i.density_rate,
-            &mut rate_j.density_rate,
-        );
-    }
-    #[inline(always)]
-    fn accumulate_pair_forces_lanes(
-        &self,
-        _pairs: &PairLanes<D>,
-        _rate_i: &mut RateLanes<D>,
-        _rate_j: &mut RateLanes<D>,
-    ) {
-    }
+    density_only_lanes!();
     #[inline(always)]
     fn accumulate_pair_density_lanes(
         &self,

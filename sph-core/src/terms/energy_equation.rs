@@ -49,17 +49,7 @@ impl<const D: usize> PairTerm<D> for EnergyEquation {
         rate_i.energy_rate += 0.5 * pairs.mass_j * sum_i * pairs.gradient_factor * approach;
         rate_j.energy_rate += 0.5 * pairs.mass_i * sum_j * pairs.gradient_factor * approach;
     }
-    #[inline(always)]
-    fn accumulate_pair_forces_lanes(
-        &self,
-        pairs: &PairLanes<D>,
-        rate_i: &mut RateLanes<D>,
-        rate_j: &mut RateLanes<D>,
-    ) {
-        self.accumulate_pair_lanes(pairs, rate_i, rate_j);
-    }
-    #[inline(always)]
-    fn accumulate_pair_density_lanes(&self, _: &PairLanes<D>, _: &mut Lanes, _: &mut Lanes) {}
+    forces_only_lanes!();
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push("energy-equation");
     }

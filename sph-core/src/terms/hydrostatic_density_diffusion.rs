@@ -1,7 +1,7 @@
 //! δ-SPH density diffusion with the hydrostatic part removed (Fourtakas et al. 2019).
 
 use super::lanes::{Mask, dot};
-use super::{Lanes, Pair, PairLanes, PairTerm, ParticleRate, RateLanes, VectorLanes};
+use super::{Lanes, Pair, PairLanes, PairTerm, ParticleRate, VectorLanes};
 use crate::dimension::Vector;
 
 /// Fourtakas, Vacondio, Domínguez & Rogers (2019, Comput. Fluids 190, eq. 11–13), the
@@ -60,27 +60,7 @@ impl<const D: usize> PairTerm<D> for HydrostaticDensityDiffusion<D> {
             * pair.mass_j
             / density_j;
     }
-    #[inline(always)]
-    fn accumulate_pair_lanes(
-        &self,
-        pairs: &PairLanes<D>,
-        rate_i: &mut RateLanes<D>,
-        rate_j: &mut RateLanes<D>,
-    ) {
-        self.accumulate_pair_density_lanes(
-            pairs,
-            &mut rate_i.density_rate,
-            &mut rate_j.density_rate,
-        );
-    }
-    #[inline(always)]
-    fn accumulate_pair_forces_lanes(
-        &self,
-        _pairs: &PairLanes<D>,
-        _rate_i: &mut RateLanes<D>,
-        _rate_j: &mut RateLanes<D>,
-    ) {
-    }
+    density_only_lanes!();
     /// Each half as [`PairTerm::accumulate_density`] computes it, the j half from the swapped
     /// pair's operands (−rᵢⱼ, the densities and sound speeds exchanged, mᵢ).
     #[inline(always)]

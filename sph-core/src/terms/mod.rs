@@ -11,6 +11,58 @@
 //! own but the kernel gradient correction, which runs its scalar methods lane by lane (the
 //! default, with the same results).
 
+/// The lane forms of a term that changes dρ/dt alone: `accumulate_pair_lanes` is its
+/// `accumulate_pair_density_lanes` (which the term writes), the force pass adds nothing.
+macro_rules! density_only_lanes {
+    () => {
+        #[inline(always)]
+        fn accumulate_pair_lanes(
+            &self,
+            pairs: &$crate::terms::PairLanes<D>,
+            rate_i: &mut $crate::terms::RateLanes<D>,
+            rate_j: &mut $crate::terms::RateLanes<D>,
+        ) {
+            self.accumulate_pair_density_lanes(
+                pairs,
+                &mut rate_i.density_rate,
+                &mut rate_j.density_rate,
+            );
+        }
+        #[inline(always)]
+        fn accumulate_pair_forces_lanes(
+            &self,
+            _pairs: &$crate::terms::PairLanes<D>,
+            _rate_i: &mut $crate::terms::RateLanes<D>,
+            _rate_j: &mut $crate::terms::RateLanes<D>,
+        ) {
+        }
+    };
+}
+
+/// The lane forms of a term that leaves dρ/dt alone: `accumulate_pair_forces_lanes` is its
+/// `accumulate_pair_lanes` (which the term writes), the density pass adds nothing.
+macro_rules! forces_only_lanes {
+    () => {
+        #[inline(always)]
+        fn accumulate_pair_forces_lanes(
+            &self,
+            pairs: &$crate::terms::PairLanes<D>,
+            rate_i: &mut $crate::terms::RateLanes<D>,
+            rate_j: &mut $crate::terms::RateLanes<D>,
+        ) {
+            self.accumulate_pair_lanes(pairs, rate_i, rate_j);
+        }
+        #[inline(always)]
+        fn accumulate_pair_density_lanes(
+            &self,
+            _: &$crate::terms::PairLanes<D>,
+            _: &mut $crate::terms::Lanes,
+            _: &mut $crate::terms::Lanes,
+        ) {
+        }
+    };
+}
+
 mod artificial_viscosity;
 mod background_pressure;
 mod continuity;

@@ -1,6 +1,6 @@
 //! Morris, Fox & Zhu (1997) laminar viscosity.
 
-use super::{Lanes, Pair, PairLanes, PairTerm, ParticleRate, RateLanes};
+use super::{Pair, PairLanes, PairTerm, ParticleRate, RateLanes};
 
 /// Morris et al. (1997) eq. 8: dvᵢ/dt = Σⱼ mⱼ (μᵢ+μⱼ) rᵢⱼ·∇ᵢWᵢⱼ vᵢⱼ / (ρᵢρⱼ(rᵢⱼ² + η²)),
 /// η² = `regularisation` · h². LAMMPS uses η = 0; Morris chose η² = 0.01 h². The velocity of j
@@ -81,17 +81,7 @@ impl<const D: usize> PairTerm<D> for MorrisViscosity {
             rate_j.acceleration[axis] -= velocity_difference * factor_j;
         }
     }
-    #[inline(always)]
-    fn accumulate_pair_forces_lanes(
-        &self,
-        pairs: &PairLanes<D>,
-        rate_i: &mut RateLanes<D>,
-        rate_j: &mut RateLanes<D>,
-    ) {
-        self.accumulate_pair_lanes(pairs, rate_i, rate_j);
-    }
-    #[inline(always)]
-    fn accumulate_pair_density_lanes(&self, _: &PairLanes<D>, _: &mut Lanes, _: &mut Lanes) {}
+    forces_only_lanes!();
     fn diffusivity(&self, reference_density: f64) -> f64 {
         self.dynamic_viscosity / reference_density
     }

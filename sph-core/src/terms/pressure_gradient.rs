@@ -1,6 +1,6 @@
 //! Symmetric pressure gradient (paper eq. 14–15).
 
-use super::{Lanes, Pair, PairLanes, PairTerm, ParticleRate, RateLanes};
+use super::{Pair, PairLanes, PairTerm, ParticleRate, RateLanes};
 
 /// Monaghan (1992), paper eq. 14–15: dvᵢ/dt = −Σⱼ mⱼ (pᵢ/ρᵢ² + pⱼ/ρⱼ²) ∇ᵢWᵢⱼ.
 /// Antisymmetric in (i, j), so it conserves linear momentum exactly.
@@ -55,17 +55,7 @@ impl<const D: usize> PairTerm<D> for PressureGradient {
             rate_j.acceleration[axis] += pairs.offset[axis] * factor_j;
         }
     }
-    #[inline(always)]
-    fn accumulate_pair_forces_lanes(
-        &self,
-        pairs: &PairLanes<D>,
-        rate_i: &mut RateLanes<D>,
-        rate_j: &mut RateLanes<D>,
-    ) {
-        self.accumulate_pair_lanes(pairs, rate_i, rate_j);
-    }
-    #[inline(always)]
-    fn accumulate_pair_density_lanes(&self, _: &PairLanes<D>, _: &mut Lanes, _: &mut Lanes) {}
+    forces_only_lanes!();
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push("pressure-gradient");
     }

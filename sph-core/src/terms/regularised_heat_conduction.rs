@@ -1,6 +1,6 @@
 //! Heat conduction with a chosen regularisation η² (Cleary & Monaghan 1999).
 
-use super::{Lanes, Pair, PairLanes, PairTerm, ParticleRate, RateLanes};
+use super::{Pair, PairLanes, PairTerm, ParticleRate, RateLanes};
 
 /// Cleary & Monaghan (1999) with η² = `regularisation` · h²:
 /// deᵢ/dt += Σⱼ mⱼ (κᵢ+κⱼ)(Tᵢ − Tⱼ) rᵢⱼ·∇ᵢWᵢⱼ / (ρᵢρⱼ(rᵢⱼ² + η²)), T = e/c_v.
@@ -57,17 +57,7 @@ impl<const D: usize> PairTerm<D> for RegularisedHeatConduction {
         rate_j.energy_rate +=
             scale_j * (temperature_j - temperature_i) * weight / (density_j * density_i);
     }
-    #[inline(always)]
-    fn accumulate_pair_forces_lanes(
-        &self,
-        pairs: &PairLanes<D>,
-        rate_i: &mut RateLanes<D>,
-        rate_j: &mut RateLanes<D>,
-    ) {
-        self.accumulate_pair_lanes(pairs, rate_i, rate_j);
-    }
-    #[inline(always)]
-    fn accumulate_pair_density_lanes(&self, _: &PairLanes<D>, _: &mut Lanes, _: &mut Lanes) {}
+    forces_only_lanes!();
     fn diffusivity(&self, reference_density: f64) -> f64 {
         self.conductivity / (reference_density * self.heat_capacity)
     }

@@ -1,6 +1,6 @@
 //! The background-pressure acceleration of the transport-velocity formulation.
 
-use super::{Lanes, Pair, PairLanes, PairTerm, ParticleRate, RateLanes};
+use super::{Pair, PairLanes, PairTerm, ParticleRate, RateLanes};
 
 /// The name of the rates' extra vector when it is the transport acceleration â
 /// ([`TransportVelocity`]); an integrator that reads it drifts with ṽ = v + ½dt·â.
@@ -80,17 +80,7 @@ impl<const D: usize> PairTerm<D> for TransportVelocity {
             rate_j.auxiliary[axis] += pairs.offset[axis] * factor_j;
         }
     }
-    #[inline(always)]
-    fn accumulate_pair_forces_lanes(
-        &self,
-        pairs: &PairLanes<D>,
-        rate_i: &mut RateLanes<D>,
-        rate_j: &mut RateLanes<D>,
-    ) {
-        self.accumulate_pair_lanes(pairs, rate_i, rate_j);
-    }
-    #[inline(always)]
-    fn accumulate_pair_density_lanes(&self, _: &PairLanes<D>, _: &mut Lanes, _: &mut Lanes) {}
+    forces_only_lanes!();
     fn auxiliary_name(&self, out: &mut Vec<&'static str>) {
         out.push(TRANSPORT_ACCELERATION);
     }
