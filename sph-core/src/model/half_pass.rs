@@ -37,7 +37,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use rayon::prelude::*;
 
 use super::half_pairs::HalfPairs;
-use super::neighbor_list::{HitBuffer, NeighborList, Periodic, RowHits};
+use super::neighbor_list::{HitBuffer, NeighborList, Offsets, Periodic, RowHits};
 use super::per_thread::PerThread;
 use super::{ForceRate, LaneItem, PairSum};
 use crate::dimension::Vector;
@@ -712,16 +712,31 @@ trait Separations<const D: usize> {
     }
 }
 
-/// As a search compacted them (one entry per hit).
+/// As a search compacted them (one entry per hit, axis by axis).
 struct Stored<'a, const D: usize> {
-    offsets: &'a [Vector<D>],
+    offsets: Offsets<'a, D>,
     squared: &'a [f64],
 }
 
 impl<const D: usize> Separations<D> for Stored<'_, D> {
     #[inline(always)]
     fn at(&self, k: usize, _j: usize) -> (Vector<D>, f64) {
-        (self.offsets[k], self.squared[k])
+        (self.offsets.at(k), self.squared[k])
+    }
+
+    /// Consecutive hits (the pair loop's groups): one vector load per axis.
+    #[inline(always)]
+    fn lanes(
+        &self,
+        hits: &[usize; PAIR_LANES],
+        _j: &[usize; PAIR_LANES],
+    ) -> (VectorLanes<D>, Lanes) {
+        let first = hits[0];
+        debug_assert!((0..PAIR_LANES).all(|l| hits[l] == first + l));
+        (
+            self.offsets.lanes(first),
+            Lanes::from_slice(&self.squared[first..first + PAIR_LANES]),
+        )
     }
 }
 

@@ -320,7 +320,7 @@ impl<const D: usize> NeighborList<D> {
         positions: &[Vector<D>],
         hits: &mut HitBuffer<D>,
         map: impl Fn(&[f64], &mut [f64]),
-        visit: impl FnOnce(&[u32], &[Vector<D>], &[f64], &[f64]) -> R,
+        visit: impl FnOnce(&[u32], Offsets<'_, D>, &[f64], &[f64]) -> R,
     ) -> R {
         self.with_candidates(i, self.row(i), positions, hits, map, visit)
     }
@@ -335,7 +335,7 @@ impl<const D: usize> NeighborList<D> {
         positions: &[Vector<D>],
         hits: &mut HitBuffer<D>,
         map: impl Fn(&[f64], &mut [f64]),
-        visit: impl FnOnce(&[u32], &[Vector<D>], &[f64], &[f64]) -> R,
+        visit: impl FnOnce(&[u32], Offsets<'_, D>, &[f64], &[f64]) -> R,
     ) -> R {
         let slices = hits.slices(candidates.len());
         let (index, offsets, squared, mapped) =
@@ -373,22 +373,24 @@ impl<const D: usize> NeighborList<D> {
         slices: HitSlices<'a, D>,
         map: impl Fn(&[f64], &mut [f64]),
     ) -> RowHits<'a, D> {
-        let length = candidates.len();
-        let index = &mut slices.index[..length];
-        let mapped = &mut slices.mapped[..length];
-        let offsets = &mut slices.offset[..length];
-        let squared = &mut slices.distance_squared[..length];
         let position = positions[i];
+        let mut slices = slices;
         let count = if self.needs_fold(&position) {
-            self.compact::<true, true>(position, candidates, positions, index, offsets, squared)
+            self.compact::<true, true>(position, candidates, positions, &mut slices)
         } else {
-            self.compact::<false, true>(position, candidates, positions, index, offsets, squared)
+            self.compact::<false, true>(position, candidates, positions, &mut slices)
         };
+        let HitSlices {
+            index,
+            mapped,
+            offset,
+            distance_squared: squared,
+        } = slices;
         let mapped = &mut mapped[..count];
         map(&squared[..count], mapped);
         (
             &index[..count],
-            &offsets[..count],
+            Offsets(offset.map(|axis| &axis[..count])),
             &squared[..count],
             mapped,
         )
@@ -412,13 +414,9 @@ impl<const D: usize> NeighborList<D> {
         map: impl Fn(&[f64], &mut [f64]),
     ) -> (&'a [u32], &'a [f64]) {
         debug_assert!(!self.needs_fold(&position));
-        let length = candidates.len();
-        let index = &mut slices.index[..length];
-        let mapped = &mut slices.mapped[..length];
-        let offsets = &mut slices.offset[..length];
-        let squared = &mut slices.distance_squared[..length];
-        let count =
-            self.compact::<false, false>(position, candidates, positions, index, offsets, squared);
+        let mut slices = slices;
+        let count = self.compact::<false, false>(position, candidates, positions, &mut slices);
+        let (index, mapped, squared) = (slices.index, slices.mapped, slices.distance_squared);
         let mapped = &mut mapped[..count];
         map(&squared[..count], mapped);
         (&index[..count], mapped)
@@ -438,39 +436,151 @@ impl<const D: usize> NeighborList<D> {
         self.unfolded_hits_within(position, candidates, positions, slices, map)
     }
 
-    /// Writes the candidates within the support to the front of `index`, `offsets` and
-    /// `squared` (each as long as `candidates`) without a branch per candidate (a hit
-    /// advances the cursor); returns how many. `FOLD`: fold to the minimum image (see
-    /// [`NeighborList::needs_fold`]); `OFFSETS`: store the separations (else `offsets` is
-    /// left alone).
+    /// Writes the candidates within the support to the front of the `slices`' indices,
+    /// separations (axis by axis) and squared distances (each at least as long as
+    /// `candidates`); returns how many. `FOLD`: fold to the minimum image (see
+    /// [`NeighborList::needs_fold`]); `OFFSETS`: store the separations (else they are left
+    /// alone).
+    ///
+    /// Four candidates at a time: their separations in lanes ([`Periodic::separation_lanes`],
+    /// the operations of [`Periodic::separation`] lane by lane), the hits among them moved to
+    /// the front of the group ([`compress`]) and the whole group written at the cursor, which
+    /// then advances by the number of hits; the rest of the row (fewer than four) one at a
+    /// time, without a branch. Same hits, same order, same bits as one candidate at a time.
     #[inline(always)]
     fn compact<const FOLD: bool, const OFFSETS: bool>(
         &self,
         position: Vector<D>,
         candidates: &[u32],
         positions: &[Vector<D>],
-        index: &mut [u32],
-        offsets: &mut [Vector<D>],
-        squared: &mut [f64],
+        slices: &mut HitSlices<'_, D>,
     ) -> usize {
         let support_squared = self.support_radius * self.support_radius;
         let periodic = self.periodic;
-        let index = &mut index[..candidates.len()];
-        let offsets = &mut offsets[..candidates.len()];
-        let squared = &mut squared[..candidates.len()];
+        let length = candidates.len();
+        let index = &mut slices.index[..length];
+        let squared = &mut slices.distance_squared[..length];
+        let mut offsets = slices.offset.each_mut().map(|axis| &mut axis[..length]);
         let mut count = 0usize;
-        for &j in candidates {
+        let groups = candidates.chunks_exact(PAIR_LANES);
+        let rest = groups.remainder();
+        for group in groups {
+            let j: [u32; PAIR_LANES] = std::array::from_fn(|l| group[l]);
+            let others = j.map(|j| positions[j as usize]);
+            let (offset, distance_squared) = periodic.separation_lanes::<FOLD>(&position, &others);
+            let hits = distance_squared.less_than(support_squared).bits();
+            let lanes = Compressed::new(hits);
+            // The cursor is at most the group's first candidate, so the four stay in bounds.
+            let to = count..count + PAIR_LANES;
+            index[to.clone()].copy_from_slice(&lanes.indices(j));
+            squared[to.clone()].copy_from_slice(&lanes.values(distance_squared.to_array()));
+            if OFFSETS {
+                for (axis, offset) in offsets.iter_mut().zip(offset) {
+                    axis[to.clone()].copy_from_slice(&lanes.values(offset.to_array()));
+                }
+            }
+            count += hits.count_ones() as usize;
+        }
+        for &j in rest {
             let (offset, distance_squared) =
                 periodic.separation::<FOLD>(position, positions[j as usize]);
-            // `count` never passes the candidate's own position, so these stay in bounds.
             index[count] = j;
             if OFFSETS {
-                offsets[count] = offset;
+                for (axis, offsets) in offsets.iter_mut().enumerate() {
+                    offsets[count] = offset[axis];
+                }
             }
             squared[count] = distance_squared;
             count += (distance_squared < support_squared) as usize;
         }
         count
+    }
+}
+
+/// For each set of hits among four lanes (bit l: lane l), the lanes of the hits in ascending
+/// order: where lane k of a compressed group is read from (lanes past the hits read lane 0).
+const COMPRESSED_LANES: [[u32; PAIR_LANES]; 1 << PAIR_LANES] = {
+    let mut table = [[0; PAIR_LANES]; 1 << PAIR_LANES];
+    let mut hits = 0;
+    while hits < table.len() {
+        let (mut lane, mut kept) = (0, 0);
+        while lane < PAIR_LANES {
+            if hits & (1 << lane) != 0 {
+                table[hits][kept] = lane as u32;
+                kept += 1;
+            }
+            lane += 1;
+        }
+        hits += 1;
+    }
+    table
+};
+
+/// [`COMPRESSED_LANES`] with each f64 lane as its two f32 lanes, for an eight-lane permute.
+const COMPRESSED_WORDS: [[i32; 2 * PAIR_LANES]; 1 << PAIR_LANES] = {
+    let mut words = [[0; 2 * PAIR_LANES]; 1 << PAIR_LANES];
+    let mut hits = 0;
+    while hits < words.len() {
+        let mut k = 0;
+        while k < PAIR_LANES {
+            words[hits][2 * k] = 2 * COMPRESSED_LANES[hits][k] as i32;
+            words[hits][2 * k + 1] = 2 * COMPRESSED_LANES[hits][k] as i32 + 1;
+            k += 1;
+        }
+        hits += 1;
+    }
+    words
+};
+
+/// Moves the lanes of a group's hits to its front, in ascending order (the lanes after them
+/// are unspecified): with AVX2, a permute by a table; without, lane by lane.
+#[derive(Clone, Copy)]
+struct Compressed {
+    hits: usize,
+}
+
+impl Compressed {
+    /// For the hits `hits` (bit l: lane l).
+    #[inline(always)]
+    fn new(hits: u32) -> Self {
+        Self {
+            hits: hits as usize & ((1 << PAIR_LANES) - 1),
+        }
+    }
+
+    /// The hits' indices, moved to the front.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
+    #[inline(always)]
+    fn indices(self, index: [u32; PAIR_LANES]) -> [u32; PAIR_LANES] {
+        use safe_arch::{m128, m128i, shuffle_av_f32_all_m128};
+        let lanes = m128i::from(COMPRESSED_LANES[self.hits].map(|lane| lane as i32));
+        shuffle_av_f32_all_m128(m128::from_bits(index), lanes).to_bits()
+    }
+
+    /// The hits' values, moved to the front.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
+    #[inline(always)]
+    fn values(self, values: [f64; PAIR_LANES]) -> [f64; PAIR_LANES] {
+        use safe_arch::{
+            cast_to_m256_from_m256d, cast_to_m256d_from_m256, m256d, m256i, shuffle_av_i32_all_m256,
+        };
+        let words = m256i::from(COMPRESSED_WORDS[self.hits]);
+        let values = cast_to_m256_from_m256d(m256d::from_array(values));
+        cast_to_m256d_from_m256(shuffle_av_i32_all_m256(values, words)).to_array()
+    }
+
+    /// The hits' indices, moved to the front.
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx2")))]
+    #[inline(always)]
+    fn indices(self, index: [u32; PAIR_LANES]) -> [u32; PAIR_LANES] {
+        COMPRESSED_LANES[self.hits].map(|lane| index[lane as usize])
+    }
+
+    /// The hits' values, moved to the front.
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx2")))]
+    #[inline(always)]
+    fn values(self, values: [f64; PAIR_LANES]) -> [f64; PAIR_LANES] {
+        COMPRESSED_LANES[self.hits].map(|lane| values[lane as usize])
     }
 }
 
@@ -542,23 +652,55 @@ impl<const D: usize> Periodic<D> {
 
 /// A row's hits: indices j, separations rᵢⱼ, squared distances, mapped values (e.g. kernel
 /// gradient factors).
-pub(crate) type RowHits<'a, const D: usize> = (&'a [u32], &'a [Vector<D>], &'a [f64], &'a [f64]);
+pub(crate) type RowHits<'a, const D: usize> = (&'a [u32], Offsets<'a, D>, &'a [f64], &'a [f64]);
+
+/// A row's separations rᵢⱼ, axis by axis (hit k's is component k of each axis), so that
+/// consecutive hits' components load as one vector.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Offsets<'a, const D: usize>(pub(crate) [&'a [f64]; D]);
+
+impl<const D: usize> Offsets<'_, D> {
+    /// Hit k's separation.
+    #[inline(always)]
+    pub(crate) fn at(&self, k: usize) -> Vector<D> {
+        Vector::<D>::from_fn(|axis, _| self.0[axis][k])
+    }
+
+    /// The separations of hits `first..first + 4`, axis by axis.
+    #[inline(always)]
+    pub(crate) fn lanes(&self, first: usize) -> VectorLanes<D> {
+        self.0
+            .map(|axis| Lanes::from_slice(&axis[first..first + PAIR_LANES]))
+    }
+}
 
 /// Where [`NeighborList::candidates_within`] writes a row's hits.
 pub(crate) struct HitSlices<'a, const D: usize> {
     index: &'a mut [u32],
     mapped: &'a mut [f64],
-    offset: &'a mut [Vector<D>],
+    offset: [&'a mut [f64]; D],
     distance_squared: &'a mut [f64],
 }
 
-/// Scratch of one task in the pair passes: one particle's neighbours (index, r_ij, r²).
-#[derive(Debug, Clone, Default)]
+/// Scratch of one task in the pair passes: one particle's neighbours (index, r_ij axis by
+/// axis, r²).
+#[derive(Debug, Clone)]
 pub(crate) struct HitBuffer<const D: usize> {
     index: Vec<u32>,
-    offset: Vec<Vector<D>>,
+    offset: [Vec<f64>; D],
     distance_squared: Vec<f64>,
     mapped: Vec<f64>,
+}
+
+impl<const D: usize> Default for HitBuffer<D> {
+    fn default() -> Self {
+        Self {
+            index: Vec::new(),
+            offset: std::array::from_fn(|_| Vec::new()),
+            distance_squared: Vec::new(),
+            mapped: Vec::new(),
+        }
+    }
 }
 
 impl<const D: usize> HitBuffer<D> {
@@ -570,7 +712,7 @@ impl<const D: usize> HitBuffer<D> {
         HitSlices {
             index: &mut self.index[..length],
             mapped: &mut self.mapped[..length],
-            offset: &mut self.offset[..length],
+            offset: self.offset.each_mut().map(|axis| &mut axis[..length]),
             distance_squared: &mut self.distance_squared[..length],
         }
     }
@@ -588,7 +730,7 @@ impl<const D: usize> HitBuffer<D> {
         HitSlices {
             index,
             mapped,
-            offset: &mut self.offset[..length],
+            offset: self.offset.each_mut().map(|axis| &mut axis[..length]),
             distance_squared: &mut self.distance_squared[..length],
         }
     }
@@ -599,7 +741,9 @@ impl<const D: usize> HitBuffer<D> {
     pub(crate) fn reserve(&mut self, length: usize) {
         if self.index.len() < length {
             self.index.resize(length, 0);
-            self.offset.resize(length, Vector::<D>::zeros());
+            for axis in &mut self.offset {
+                axis.resize(length, 0.0);
+            }
             self.distance_squared.resize(length, 0.0);
             self.mapped.resize(length, 0.0);
         }
@@ -924,6 +1068,79 @@ mod tests {
         let mut expected: Vec<u32> = (0..100).chain([50]).collect();
         expected.sort_unstable();
         assert_eq!(values, expected);
+    }
+
+    /// Row by row: the compaction's hits, separations and squared distances against one
+    /// candidate at a time in plain scalar code (the fold, the difference, the square).
+    fn check_compaction<const D: usize>(periodic: [bool; D], seed: u64) {
+        let domain = domain(periodic);
+        let positions = random_positions(&domain, 600, seed);
+        let support = 0.13;
+        let mut list = NeighborList::new(domain, support).unwrap();
+        list.update(&positions);
+        let mut hits = HitBuffer::default();
+        hits.reserve(list.longest_row());
+        let (mut folded_rows, mut lengths) = (0, [false; PAIR_LANES]);
+        for i in 0..positions.len() {
+            let row = list.row(i);
+            lengths[row.len() % PAIR_LANES] = true;
+            let mut expected = Vec::new();
+            for &j in row {
+                let mut offset = positions[i] - positions[j as usize];
+                for axis in 0..D {
+                    if periodic[axis] {
+                        let period = domain.length(axis);
+                        if offset[axis] > 0.5 * period {
+                            offset[axis] -= period;
+                        } else if offset[axis] < -0.5 * period {
+                            offset[axis] += period;
+                        }
+                    }
+                }
+                let squared = offset.norm_squared();
+                if squared < support * support {
+                    expected.push((j, offset.map(f64::to_bits), squared.to_bits()));
+                }
+            }
+            let slices = hits.slices(row.len());
+            let (index, offsets, squared, _) =
+                list.candidates_within(i, row, &positions, slices, |_, _| {});
+            let found: Vec<_> = (0..index.len())
+                .map(|k| {
+                    (
+                        index[k],
+                        offsets.at(k).map(f64::to_bits),
+                        squared[k].to_bits(),
+                    )
+                })
+                .collect();
+            assert_eq!(found, expected, "row {i}");
+            if list.needs_fold(&positions[i]) {
+                folded_rows += 1;
+            } else {
+                let slices = hits.slices(row.len());
+                let (index, _) =
+                    list.unfolded_hits_within(positions[i], row, &positions, slices, |_, _| {});
+                let indices: Vec<u32> = expected.iter().map(|hit| hit.0).collect();
+                assert_eq!(index, indices.as_slice(), "row {i} without separations");
+            }
+        }
+        assert!(
+            lengths.iter().all(|&seen| seen),
+            "rows of every length mod 4"
+        );
+        if periodic.contains(&true) {
+            assert!(folded_rows > 0, "rows across a periodic face");
+        }
+    }
+
+    #[test]
+    fn the_compaction_in_lanes_keeps_the_bits_of_one_candidate_at_a_time() {
+        check_compaction([false, false], 21);
+        check_compaction([true, false], 22);
+        check_compaction([true, true], 23);
+        check_compaction([true, false, true], 24);
+        check_compaction([false, false, false], 25);
     }
 
     #[test]

@@ -130,11 +130,11 @@ pub(crate) fn extrapolate_wall_values<const D: usize, K: Kernel<D>>(
                     let (index, offsets, _, weights) =
                         list.candidates_within(i, candidates, positions, slices, map);
                     let mut sums = WallSums::default();
-                    for ((&j, offset), &weight) in index.iter().zip(offsets).zip(weights) {
+                    for (k, (&j, &weight)) in index.iter().zip(weights).enumerate() {
                         let j = j as usize;
                         sums.add(
                             j,
-                            *offset,
+                            offsets.at(k),
                             weight,
                             fields,
                             state.velocity,

@@ -46,6 +46,19 @@ impl Lanes {
         self.0.as_array_ref()[l]
     }
 
+    /// Lanes 0–3 are `values[0..4]` (one vector load).
+    #[inline(always)]
+    pub(crate) fn from_slice(values: &[f64]) -> Self {
+        let values: [f64; PAIR_LANES] = std::array::from_fn(|l| values[l]);
+        Self(f64x4::new(values))
+    }
+
+    /// The four lanes.
+    #[inline(always)]
+    pub(crate) fn to_array(self) -> [f64; PAIR_LANES] {
+        self.0.to_array()
+    }
+
     /// Sets lane l to `value`.
     #[inline(always)]
     pub fn set_lane(&mut self, l: usize, value: f64) {
@@ -87,6 +100,12 @@ impl Mask {
     pub fn new(values: [bool; PAIR_LANES]) -> Self {
         let all = f64::from_bits(u64::MAX);
         Self(f64x4::new(values.map(|yes| if yes { all } else { 0.0 })))
+    }
+
+    /// Bit l set where lane l is yes.
+    #[inline(always)]
+    pub(crate) fn bits(self) -> u32 {
+        self.0.move_mask() as u32
     }
 }
 
