@@ -9,6 +9,7 @@
 
 use crate::dimension::Vector;
 use crate::error::ConfigError;
+use crate::terms::lanes::{Compressed, Lanes, PAIR_LANES, VectorLanes, dot};
 
 /// The box particles live in, and which of its axes are periodic.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -435,15 +436,7 @@ impl<const D: usize> NeighborGrid<D> {
         let support_squared = self.support_radius * self.support_radius;
         let sorted = &self.sorted[..];
         // Phase 1: the candidate ranges of every stencil row.
-        let mut ranges = [(0u32, 0u32); MAX_RANGES];
-        let mut images = [Vector::<D>::zeros(); MAX_RANGES];
-        let mut range_count = 0usize;
-        self.for_each_candidate_range(i, positions, |start, end, image| {
-            let slot = range_count & (MAX_RANGES - 1);
-            ranges[slot] = (start, end);
-            images[slot] = image;
-            range_count += 1;
-        });
+        let (ranges, images, range_count) = self.candidate_ranges(i, positions);
         // Phase 2: test the candidates without a branch each (a hit advances the cursor).
         let mut count = 0usize;
         for r in 0..range_count.min(MAX_RANGES) {
@@ -479,6 +472,86 @@ impl<const D: usize> NeighborGrid<D> {
                 &buffer.offset[..count],
                 &buffer.distance_squared[..count],
             );
+        }
+    }
+}
+
+/// The candidate ranges of a particle's stencil rows (start, end into the sorted indices)
+/// with the image of its position each is seen from, and how many (at most `MAX_RANGES`
+/// are kept).
+type CandidateRanges<const D: usize> = ([(u32, u32); MAX_RANGES], [Vector<D>; MAX_RANGES], usize);
+
+impl<const D: usize> NeighborGrid<D> {
+    /// [`CandidateRanges`] of particle i.
+    #[inline(always)]
+    fn candidate_ranges(&self, i: usize, positions: &[Vector<D>]) -> CandidateRanges<D> {
+        let mut ranges = [(0u32, 0u32); MAX_RANGES];
+        let mut images = [Vector::<D>::zeros(); MAX_RANGES];
+        let mut range_count = 0usize;
+        self.for_each_candidate_range(i, positions, |start, end, image| {
+            let slot = range_count & (MAX_RANGES - 1);
+            ranges[slot] = (start, end);
+            images[slot] = image;
+            range_count += 1;
+        });
+        (ranges, images, range_count)
+    }
+
+    /// The indices of [`NeighborGrid::for_each_neighbor_buffered`] alone (what a neighbour
+    /// list keeps), in its order, handed to `visit` in batches of up to `CAPACITY`: the
+    /// candidates of a stencil row four at a time, their squared distances in lanes and the
+    /// hits among them moved to the front of the group ([`Compressed`]) and written at the
+    /// cursor together, the rest of the row one at a time.
+    pub(crate) fn for_each_neighbor_index_buffered<const CAPACITY: usize, F>(
+        &self,
+        i: usize,
+        positions: &[Vector<D>],
+        buffer: &mut NeighborBuffer<D, CAPACITY>,
+        mut visit: F,
+    ) where
+        F: FnMut(&[u32]),
+    {
+        const { assert!(CAPACITY.is_power_of_two() && CAPACITY >= PAIR_LANES) };
+        let support_squared = self.support_radius * self.support_radius;
+        let sorted = &self.sorted[..];
+        let (ranges, images, range_count) = self.candidate_ranges(i, positions);
+        let index = &mut buffer.index;
+        let mut count = 0usize;
+        for r in 0..range_count.min(MAX_RANGES) {
+            let (start, end) = ranges[r];
+            let image = images[r];
+            let mut k = start as usize;
+            let end = end as usize;
+            while k < end {
+                if count + (end - k).min(CAPACITY) > CAPACITY {
+                    visit(&index[..count]);
+                    count = 0;
+                }
+                // At most CAPACITY - count candidates: every group's four stay in bounds.
+                let stop = end.min(k + CAPACITY - count);
+                let candidates = &sorted[k..stop];
+                let groups = candidates.chunks_exact(PAIR_LANES);
+                let rest = groups.remainder();
+                for group in groups {
+                    let j: [u32; PAIR_LANES] = std::array::from_fn(|l| group[l]);
+                    let offset: VectorLanes<D> = std::array::from_fn(|axis| {
+                        image[axis] - Lanes::from_fn(|l| positions[j[l] as usize][axis])
+                    });
+                    let hits = dot(&offset, &offset).less_than(support_squared).bits();
+                    let kept = Compressed::new(hits).indices(j);
+                    index[count..count + PAIR_LANES].copy_from_slice(&kept);
+                    count += hits.count_ones() as usize;
+                }
+                for &j in rest {
+                    let offset = image - positions[j as usize];
+                    index[count] = j;
+                    count += (offset.norm_squared() < support_squared) as usize;
+                }
+                k = stop;
+            }
+        }
+        if count > 0 {
+            visit(&index[..count]);
         }
     }
 }
@@ -646,6 +719,14 @@ mod tests {
                 found.push(j);
             });
             let unsorted = found.clone();
+            // The index-only query finds the same, in the same order (batches of 8 here, so
+            // that rows flush mid-range).
+            let mut indices = Vec::new();
+            let mut buffer = NeighborBuffer::<D, 8>::new();
+            grid.for_each_neighbor_index_buffered(i, &positions, &mut buffer, |batch| {
+                indices.extend(batch.iter().map(|&j| j as usize));
+            });
+            assert_eq!(indices, unsorted, "particle {i}: the index-only query");
             found.sort_unstable();
             found.dedup();
             assert_eq!(

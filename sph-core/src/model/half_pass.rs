@@ -669,7 +669,7 @@ where
     let mut lanes = R::lanes_identity();
     let mut base = 0;
     while base < full {
-        let pairs = items.lanes(std::array::from_fn(|l| base + l));
+        let pairs = items.lanes(base);
         let mut others = R::lanes_identity();
         R::accumulate_lanes(items.terms, &pairs, &mut lanes, &mut others);
         for (l, &j) in pairs.j.iter().enumerate() {
@@ -806,18 +806,21 @@ struct HalfPairItems<'a, const D: usize, T, S> {
 }
 
 impl<'a, const D: usize, T, S: Separations<D>> HalfPairItems<'a, D, T, S> {
-    /// Hits `hits` (hit `hits[l]` in lane l) as the terms' lanes.
+    /// Hits `first..first + 4` (hit `first + l` in lane l) as the terms' lanes.
     #[inline(always)]
-    fn lanes(&self, hits: [usize; PAIR_LANES]) -> PairLanes<'a, D> {
+    fn lanes(&self, first: usize) -> PairLanes<'a, D> {
         let operands = &self.operands;
-        let j: [usize; PAIR_LANES] = hits.map(|k| self.indices[k] as usize);
+        let hits: [usize; PAIR_LANES] = std::array::from_fn(|l| first + l);
+        // One bounds check for the four.
+        let indices = &self.indices[first..first + PAIR_LANES];
+        let j: [usize; PAIR_LANES] = std::array::from_fn(|l| indices[l] as usize);
         let (offset, distance_squared) = self.separations.lanes(&hits, &j);
         PairLanes {
             i: self.i,
             j,
             offset,
             distance_squared,
-            gradient_factor: Lanes::from_fn(|l| self.gradient_factors[hits[l]]),
+            gradient_factor: Lanes::from_slice(&self.gradient_factors[first..first + PAIR_LANES]),
             velocity_i: self.velocity_i,
             velocity: operands.velocity,
             mass_j: Lanes::from_fn(|l| operands.mass[j[l]]),

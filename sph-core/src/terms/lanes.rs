@@ -305,3 +305,90 @@ impl<const D: usize> RateLanes<D> {
         self.energy_rate.set_lane(l, rate.energy_rate);
     }
 }
+
+/// For each set of hits among four lanes (bit l: lane l), the lanes of the hits in ascending
+/// order: where lane k of a compressed group is read from (lanes past the hits read lane 0).
+const COMPRESSED_LANES: [[u32; PAIR_LANES]; 1 << PAIR_LANES] = {
+    let mut table = [[0; PAIR_LANES]; 1 << PAIR_LANES];
+    let mut hits = 0;
+    while hits < table.len() {
+        let (mut lane, mut kept) = (0, 0);
+        while lane < PAIR_LANES {
+            if hits & (1 << lane) != 0 {
+                table[hits][kept] = lane as u32;
+                kept += 1;
+            }
+            lane += 1;
+        }
+        hits += 1;
+    }
+    table
+};
+
+/// [`COMPRESSED_LANES`] with each f64 lane as its two f32 lanes, for an eight-lane permute.
+const COMPRESSED_WORDS: [[i32; 2 * PAIR_LANES]; 1 << PAIR_LANES] = {
+    let mut words = [[0; 2 * PAIR_LANES]; 1 << PAIR_LANES];
+    let mut hits = 0;
+    while hits < words.len() {
+        let mut k = 0;
+        while k < PAIR_LANES {
+            words[hits][2 * k] = 2 * COMPRESSED_LANES[hits][k] as i32;
+            words[hits][2 * k + 1] = 2 * COMPRESSED_LANES[hits][k] as i32 + 1;
+            k += 1;
+        }
+        hits += 1;
+    }
+    words
+};
+
+/// Moves the lanes of a group's hits to its front, in ascending order (the lanes after them
+/// are unspecified): with AVX2, a permute by a table; without, lane by lane.
+#[derive(Clone, Copy)]
+pub(crate) struct Compressed {
+    hits: usize,
+}
+
+impl Compressed {
+    /// For the hits `hits` (bit l: lane l).
+    #[inline(always)]
+    pub(crate) fn new(hits: u32) -> Self {
+        Self {
+            hits: hits as usize & ((1 << PAIR_LANES) - 1),
+        }
+    }
+
+    /// The hits' indices, moved to the front.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
+    #[inline(always)]
+    pub(crate) fn indices(self, index: [u32; PAIR_LANES]) -> [u32; PAIR_LANES] {
+        use safe_arch::{m128, m128i, shuffle_av_f32_all_m128};
+        let lanes = m128i::from(COMPRESSED_LANES[self.hits].map(|lane| lane as i32));
+        shuffle_av_f32_all_m128(m128::from_bits(index), lanes).to_bits()
+    }
+
+    /// The hits' values, moved to the front.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
+    #[inline(always)]
+    pub(crate) fn values(self, values: [f64; PAIR_LANES]) -> [f64; PAIR_LANES] {
+        use safe_arch::{
+            cast_to_m256_from_m256d, cast_to_m256d_from_m256, m256d, m256i, shuffle_av_i32_all_m256,
+        };
+        let words = m256i::from(COMPRESSED_WORDS[self.hits]);
+        let values = cast_to_m256_from_m256d(m256d::from_array(values));
+        cast_to_m256d_from_m256(shuffle_av_i32_all_m256(values, words)).to_array()
+    }
+
+    /// The hits' indices, moved to the front.
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx2")))]
+    #[inline(always)]
+    pub(crate) fn indices(self, index: [u32; PAIR_LANES]) -> [u32; PAIR_LANES] {
+        COMPRESSED_LANES[self.hits].map(|lane| index[lane as usize])
+    }
+
+    /// The hits' values, moved to the front.
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx2")))]
+    #[inline(always)]
+    pub(crate) fn values(self, values: [f64; PAIR_LANES]) -> [f64; PAIR_LANES] {
+        COMPRESSED_LANES[self.hits].map(|lane| values[lane as usize])
+    }
+}
