@@ -82,7 +82,7 @@ pub struct Model<const D: usize, K: Kernel<D>, T: PairTerm<D>> {
     shared: SharedRates<D>,
     /// The interacting pairs the density pass found, which the force pass that follows at
     /// the same positions replays.
-    recorded: RecordedHits,
+    recorded: RecordedHits<D>,
     /// Each thread's buffer for a row's hits (kept, so that a warm step allocates nothing).
     hit_buffers: PerThread<HitBuffer<D>>,
     /// Set by the density pass after its neighbour search, taken by the force pass that

@@ -325,12 +325,26 @@ pub(crate) struct PassInputs<'a, const D: usize, K, T> {
 }
 
 /// The interacting pairs of one block's rows as a pass found them, row after row: per row the
-/// count, then the partners j and their mapped kernel values (gradient factors).
-#[derive(Debug, Default, Clone)]
-struct BlockHits {
+/// count, then the partners j and their mapped kernel values (gradient factors); for a row
+/// that folds to the minimum image also the separations, axis by axis (a replay reads them
+/// where it would otherwise fold again; left unwritten for the other rows).
+#[derive(Debug, Clone)]
+struct BlockHits<const D: usize> {
     counts: Vec<u32>,
     index: Vec<u32>,
     mapped: Vec<f64>,
+    offset: [Vec<f64>; D],
+}
+
+impl<const D: usize> Default for BlockHits<D> {
+    fn default() -> Self {
+        Self {
+            counts: Vec::new(),
+            index: Vec::new(),
+            mapped: Vec::new(),
+            offset: std::array::from_fn(|_| Vec::new()),
+        }
+    }
 }
 
 /// The interacting pairs a pass found, block by block, for a later pass at the same positions
@@ -339,11 +353,11 @@ struct BlockHits {
 /// pass (uncontended: a block is run by one task), which lets the blocks of a colour write
 /// their own records in safe Rust.
 #[derive(Debug, Default)]
-pub(crate) struct RecordedHits {
-    blocks: Vec<Mutex<BlockHits>>,
+pub(crate) struct RecordedHits<const D: usize> {
+    blocks: Vec<Mutex<BlockHits<D>>>,
 }
 
-impl Clone for RecordedHits {
+impl<const D: usize> Clone for RecordedHits<D> {
     /// A copy of the record (a model cloned between its density and force passes replays
     /// the same pairs as the original).
     fn clone(&self) -> Self {
@@ -359,7 +373,7 @@ impl Clone for RecordedHits {
     }
 }
 
-impl RecordedHits {
+impl<const D: usize> RecordedHits<D> {
     /// Makes room for the records of `blocks` blocks (before a recording pass).
     fn prepare(&mut self, blocks: usize) {
         self.blocks.resize_with(blocks, Default::default);
@@ -426,7 +440,7 @@ struct PairInputs<'a, const D: usize, T> {
 pub(crate) fn half_pass<const D: usize, K, T, R>(
     inputs: &PassInputs<'_, D, K, T>,
     shared: &mut SharedRates<D>,
-    recorded: &mut RecordedHits,
+    recorded: &mut RecordedHits<D>,
     hit_buffers: &mut PerThread<HitBuffer<D>>,
     source: Hits,
 ) where
@@ -504,6 +518,7 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                 counts,
                 index,
                 mapped,
+                offset,
             } = &mut *block_hits;
             if source == Hits::Record {
                 let mut hits = hit_buffers.lock();
@@ -513,13 +528,17 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                 if index.len() < room {
                     index.resize(room, 0);
                     mapped.resize(room, 0.0);
+                    for axis in offset.iter_mut() {
+                        axis.resize(room, 0.0);
+                    }
                 }
                 counts.clear();
                 let mut first = 0;
                 for i in block_rows {
                     let candidates = inputs.pairs.row(i);
                     let kept = (&mut index[first..], &mut mapped[first..]);
-                    let slices = hits.slices_with(candidates.len(), kept.0, kept.1);
+                    let kept_offsets = offset.each_mut().map(|axis| &mut axis[first..]);
+                    let slices = hits.slices_with(candidates.len(), kept.0, kept.1, kept_offsets);
                     let list = inputs.list;
                     let (sum, count): (R, usize) = if list.needs_fold(&positions[i]) {
                         let row =
@@ -551,7 +570,14 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                 for (i, &count) in block_rows.zip(counts.iter()) {
                     let last = first + count as usize;
                     let (indices, mapped) = (&index[first..last], &mapped[first..last]);
-                    let sum: R = recomputed_pair_sum(&pair_inputs, operands, i, indices, mapped);
+                    let sum: R = if inputs.list.needs_fold(&positions[i]) {
+                        // The recording pass kept this row's folded separations.
+                        let offsets = Offsets(offset.each_ref().map(|axis| &axis[first..last]));
+                        let separations = Recorded { offsets };
+                        pair_sum_with(&pair_inputs, operands, i, indices, mapped, separations)
+                    } else {
+                        unfolded_pair_sum(&pair_inputs, operands, i, indices, mapped)
+                    };
                     sum.add_to(&operands.sums, i, writes);
                     first = last;
                 }
@@ -593,29 +619,6 @@ where
 {
     let separations = Recomputed::<D, false>::new(inputs.list, operands.positions, i);
     pair_sum_with(inputs, operands, i, indices, factors, separations)
-}
-
-/// [`pair_sum_with`] over hits `indices` (with their kernel gradient factors `factors`), the
-/// separations recomputed from the positions at each pair.
-#[inline(always)]
-fn recomputed_pair_sum<const D: usize, T, R>(
-    inputs: &PairInputs<'_, D, T>,
-    operands: Operands<'_, D>,
-    i: usize,
-    indices: &[u32],
-    factors: &[f64],
-) -> R
-where
-    T: PairTerm<D>,
-    R: PairSum<D, T> + Shared<D>,
-{
-    let (list, positions) = (inputs.list, operands.positions);
-    if list.needs_fold(&positions[i]) {
-        let separations = Recomputed::<D, true>::new(list, positions, i);
-        pair_sum_with(inputs, operands, i, indices, factors, separations)
-    } else {
-        unfolded_pair_sum(inputs, operands, i, indices, factors)
-    }
 }
 
 /// Σ over row i's hits `indices` of the i halves (returned) while the j halves go to the
@@ -737,6 +740,34 @@ impl<const D: usize> Separations<D> for Stored<'_, D> {
             self.offsets.lanes(first),
             Lanes::from_slice(&self.squared[first..first + PAIR_LANES]),
         )
+    }
+}
+
+/// As a recording pass kept them for a row that folds (axis by axis); the squared distances
+/// recomputed from them, as the compaction computed them ([`Periodic::separation`]: r² of the
+/// folded separation), so they are its bits.
+struct Recorded<'a, const D: usize> {
+    offsets: Offsets<'a, D>,
+}
+
+impl<const D: usize> Separations<D> for Recorded<'_, D> {
+    #[inline(always)]
+    fn at(&self, k: usize, _j: usize) -> (Vector<D>, f64) {
+        let offset = self.offsets.at(k);
+        (offset, offset.norm_squared())
+    }
+
+    /// Consecutive hits (the pair loop's groups): one vector load per axis.
+    #[inline(always)]
+    fn lanes(
+        &self,
+        hits: &[usize; PAIR_LANES],
+        _j: &[usize; PAIR_LANES],
+    ) -> (VectorLanes<D>, Lanes) {
+        debug_assert!((0..PAIR_LANES).all(|l| hits[l] == hits[0] + l));
+        let offset = self.offsets.lanes(hits[0]);
+        let squared = crate::terms::lanes::dot(&offset, &offset);
+        (offset, squared)
     }
 }
 

@@ -631,19 +631,20 @@ impl<const D: usize> HitBuffer<D> {
     }
 
     /// Slices for [`NeighborList::candidates_within`] of up to `length` candidates: the
-    /// given `index` and `mapped` (a record), this buffer's separations and squared distances.
+    /// given `index`, `mapped` and `offset` (a record), this buffer's squared distances.
     #[inline(always)]
     pub(crate) fn slices_with<'a>(
         &'a mut self,
         length: usize,
         index: &'a mut [u32],
         mapped: &'a mut [f64],
+        offset: [&'a mut [f64]; D],
     ) -> HitSlices<'a, D> {
         self.reserve(length);
         HitSlices {
             index,
             mapped,
-            offset: self.offset.each_mut().map(|axis| &mut axis[..length]),
+            offset,
             distance_squared: &mut self.distance_squared[..length],
         }
     }
