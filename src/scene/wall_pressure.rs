@@ -115,6 +115,10 @@ impl WallPressureObserver {
     /// Every point's Shepard pressure and reference at `time` as rows.
     pub fn record(&self, particles: &Particles<2>, time: f64, rows: &mut Vec<ProfileRow>) {
         let support = self.kernel.support_radius();
+        // Beyond this squared distance a particle is out of the support whatever the rounding
+        // of its distance: it is skipped before the distance is taken (`hypot` is ≈ 10 × the
+        // cost of the square, and most particles are far from a probe point).
+        let surely_beyond = support * support * (1.0 + 1e-9);
         let fluid: Vec<usize> = (0..particles.len())
             .filter(|&k| particles.kind[k] == ParticleKind::Fluid)
             .collect();
@@ -123,7 +127,11 @@ impl WallPressureObserver {
                 let (mut weights, mut pressure, mut reference) = (0.0, 0.0, 0.0);
                 for &j in &fluid {
                     let position = &particles.position[j];
-                    let r = (position[0] - point[0]).hypot(position[1] - point[1]);
+                    let (dx, dy) = (position[0] - point[0], position[1] - point[1]);
+                    if dx * dx + dy * dy > surely_beyond {
+                        continue;
+                    }
+                    let r = dx.hypot(dy);
                     if r >= support {
                         continue;
                     }

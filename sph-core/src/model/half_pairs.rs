@@ -62,6 +62,9 @@ pub(crate) struct HalfPairs<const D: usize> {
     block_writes: Vec<Vec<u32>>,
     /// Colouring scratch: `claimed[c][w]` when a block of colour c writes block w.
     claimed: Vec<Vec<bool>>,
+    /// Per row: whether it may need the fold to the minimum image
+    /// ([`NeighborList::may_need_fold`]), so that a pass tests a flag, not the position.
+    may_fold: Vec<bool>,
 }
 
 impl<const D: usize> HalfPairs<D> {
@@ -79,10 +82,20 @@ impl<const D: usize> HalfPairs<D> {
             return false;
         }
         self.build(list, key.len(), keep);
+        self.may_fold.clear();
+        self.may_fold
+            .extend((0..key.len()).map(|i| list.may_need_fold(i)));
         self.generation = list.generation();
         self.key.clear();
         self.key.extend_from_slice(key);
         true
+    }
+
+    /// Whether row i may need the fold ([`NeighborList::may_need_fold`] of the list the
+    /// pairs were made from).
+    #[inline(always)]
+    pub(crate) fn may_need_fold(&self, i: usize) -> bool {
+        self.may_fold[i]
     }
 
     /// Candidates j > i of row i, ascending.

@@ -494,8 +494,9 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                     let candidates = inputs.pairs.row(i);
                     let slices = hits.slices(candidates.len());
                     let list = inputs.list;
-                    let sum: R = if list.needs_fold(&positions[i]) {
-                        let row = list.candidates_within(i, candidates, positions, slices, map);
+                    let sum: R = if inputs.pairs.may_need_fold(i) {
+                        let row = list
+                            .candidates_folded_or_not(true, i, candidates, positions, slices, map);
                         pair_sum(&pair_inputs, operands, i, row)
                     } else {
                         let (indices, mapped) = list.unfolded_hits_within(
@@ -540,9 +541,9 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                     let kept_offsets = offset.each_mut().map(|axis| &mut axis[first..]);
                     let slices = hits.slices_with(candidates.len(), kept.0, kept.1, kept_offsets);
                     let list = inputs.list;
-                    let (sum, count): (R, usize) = if list.needs_fold(&positions[i]) {
-                        let row =
-                            list.candidates_within_call(i, candidates, positions, slices, map);
+                    let (sum, count): (R, usize) = if inputs.pairs.may_need_fold(i) {
+                        let row = list
+                            .folded_candidates_within_call(i, candidates, positions, slices, map);
                         let count = row.0.len();
                         (pair_sum(&pair_inputs, operands, i, row), count)
                     } else {
@@ -570,7 +571,7 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                 for (i, &count) in block_rows.zip(counts.iter()) {
                     let last = first + count as usize;
                     let (indices, mapped) = (&index[first..last], &mapped[first..last]);
-                    let sum: R = if inputs.list.needs_fold(&positions[i]) {
+                    let sum: R = if inputs.pairs.may_need_fold(i) {
                         // The recording pass kept this row's folded separations.
                         let offsets = Offsets(offset.each_ref().map(|axis| &axis[first..last]));
                         let separations = Recorded { offsets };

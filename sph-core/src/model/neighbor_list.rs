@@ -170,6 +170,23 @@ impl<const D: usize> NeighborList<D> {
         near
     }
 
+    /// Whether particle i may need the fold ([`NeighborList::needs_fold`]) at any positions
+    /// the list is current for: its position at the build was within the support plus half
+    /// the skin of a periodic face (it has moved less than half the skin since, so farther
+    /// than that it is still farther than the support). A function of the list alone, so a
+    /// pass and its replay decide alike; a row it names that needs no fold after all folds
+    /// nothing (a separation within half a period is left as it is, exactly).
+    pub(crate) fn may_need_fold(&self, i: usize) -> bool {
+        let position = &self.built_positions[i];
+        let mut near = false;
+        for axis in 0..D {
+            let reach = self.fold_reach[axis] + 0.5 * self.skin * (1.0 + 1e-9);
+            near |= position[axis] - self.lower[axis] < reach
+                || self.upper[axis] - position[axis] < reach;
+        }
+        near
+    }
+
     /// Makes the list valid for `positions`: rebuilds it unless it was built for as many
     /// particles and none moved more than skin/2 since (minimum image, so a periodic wrap
     /// counts as the short move it is).
@@ -352,8 +369,9 @@ impl<const D: usize> NeighborList<D> {
     /// density pass runs faster so (its pair loop then has the registers to itself; measured
     /// ≈ 20 % off `sph run poiseuille --resolution 20`), the searching pass of the
     /// one-evaluation integrators slower (the LAMMPS deck ≈ 10 %), which inlines it.
+    /// (Folds every separation: for a row [`NeighborList::may_need_fold`] names.)
     #[inline(never)]
-    pub(crate) fn candidates_within_call<'a>(
+    pub(crate) fn folded_candidates_within_call<'a>(
         &self,
         i: usize,
         candidates: &[u32],
@@ -361,7 +379,7 @@ impl<const D: usize> NeighborList<D> {
         slices: HitSlices<'a, D>,
         map: impl Fn(&[f64], &mut [f64]),
     ) -> RowHits<'a, D> {
-        self.candidates_within(i, candidates, positions, slices, map)
+        self.candidates_folded_or_not(true, i, candidates, positions, slices, map)
     }
 
     #[inline(always)]
@@ -373,9 +391,26 @@ impl<const D: usize> NeighborList<D> {
         slices: HitSlices<'a, D>,
         map: impl Fn(&[f64], &mut [f64]),
     ) -> RowHits<'a, D> {
+        let fold = self.needs_fold(&positions[i]);
+        self.candidates_folded_or_not(fold, i, candidates, positions, slices, map)
+    }
+
+    /// [`NeighborList::candidates_within`] with the fold decided by the caller (`fold`
+    /// true: every separation folded to the minimum image, which leaves one that needs no
+    /// fold as it is; false: the caller's guarantee that none needs it).
+    #[inline(always)]
+    pub(crate) fn candidates_folded_or_not<'a>(
+        &self,
+        fold: bool,
+        i: usize,
+        candidates: &[u32],
+        positions: &[Vector<D>],
+        slices: HitSlices<'a, D>,
+        map: impl Fn(&[f64], &mut [f64]),
+    ) -> RowHits<'a, D> {
         let position = positions[i];
         let mut slices = slices;
-        let count = if self.needs_fold(&position) {
+        let count = if fold {
             self.compact::<true, true>(position, candidates, positions, &mut slices)
         } else {
             self.compact::<false, true>(position, candidates, positions, &mut slices)
@@ -423,7 +458,7 @@ impl<const D: usize> NeighborList<D> {
     }
 
     /// [`NeighborList::unfolded_hits_within`] as a call of its own, not inlined (for the
-    /// recording density pass, as [`NeighborList::candidates_within_call`]).
+    /// recording density pass, as [`NeighborList::folded_candidates_within_call`]).
     #[inline(never)]
     pub(crate) fn unfolded_hits_within_call<'a>(
         &self,
