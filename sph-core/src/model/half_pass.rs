@@ -618,7 +618,7 @@ where
     T: PairTerm<D>,
     R: PairSum<D, T> + Shared<D>,
 {
-    let separations = Recomputed::<D, false>::new(inputs.list, operands.positions, i);
+    let separations = Recomputed::new(inputs.list, operands.positions, i);
     pair_sum_with(inputs, operands, i, indices, factors, separations)
 }
 
@@ -772,9 +772,10 @@ impl<const D: usize> Separations<D> for Recorded<'_, D> {
     }
 }
 
-/// Recomputed from the positions at each pair (a replay of an earlier pass's hits), by the
-/// compaction's own [`Periodic::separation`], so they are its bits.
-struct Recomputed<'a, const D: usize, const FOLD: bool> {
+/// Recomputed from the positions at each pair of a row that needs no fold (a replay of an
+/// earlier pass's hits, or a search that kept no separations), by the compaction's own
+/// [`Periodic::separation`], so they are its bits.
+struct Recomputed<'a, const D: usize> {
     /// The list's periods, copied (kept in registers across the row).
     periodic: Periodic<D>,
     support_radius: f64,
@@ -782,7 +783,7 @@ struct Recomputed<'a, const D: usize, const FOLD: bool> {
     positions: &'a [Vector<D>],
 }
 
-impl<'a, const D: usize, const FOLD: bool> Recomputed<'a, D, FOLD> {
+impl<'a, const D: usize> Recomputed<'a, D> {
     /// Row i's separations: rᵢⱼ = `positions[i]` − `positions[j]`.
     #[inline(always)]
     fn new(list: &'a NeighborList<D>, positions: &'a [Vector<D>], i: usize) -> Self {
@@ -795,12 +796,12 @@ impl<'a, const D: usize, const FOLD: bool> Recomputed<'a, D, FOLD> {
     }
 }
 
-impl<const D: usize, const FOLD: bool> Separations<D> for Recomputed<'_, D, FOLD> {
+impl<const D: usize> Separations<D> for Recomputed<'_, D> {
     #[inline(always)]
     fn at(&self, _k: usize, j: usize) -> (Vector<D>, f64) {
         let separation = self
             .periodic
-            .separation::<FOLD>(self.position, self.positions[j]);
+            .separation::<false>(self.position, self.positions[j]);
         debug_assert!(
             separation.1 < self.support_radius * self.support_radius,
             "replayed hits of other positions"
@@ -817,7 +818,7 @@ impl<const D: usize, const FOLD: bool> Separations<D> for Recomputed<'_, D, FOLD
     ) -> (VectorLanes<D>, Lanes) {
         let others: [Vector<D>; PAIR_LANES] = std::array::from_fn(|l| self.positions[j[l]]);
         self.periodic
-            .separation_lanes::<FOLD>(&self.position, &others)
+            .separation_lanes::<false>(&self.position, &others)
     }
 }
 

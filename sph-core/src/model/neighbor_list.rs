@@ -479,7 +479,7 @@ impl<const D: usize> NeighborList<D> {
     ///
     /// Four candidates at a time: their separations in lanes ([`Periodic::separation_lanes`],
     /// the operations of [`Periodic::separation`] lane by lane), the hits among them moved to
-    /// the front of the group ([`compress`]) and the whole group written at the cursor, which
+    /// the front of the group ([`Compressed`]) and the whole group written at the cursor, which
     /// then advances by the number of hits; the rest of the row (fewer than four) one at a
     /// time, without a branch. Same hits, same order, same bits as one candidate at a time.
     #[inline(always)]
