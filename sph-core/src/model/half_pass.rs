@@ -37,7 +37,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use rayon::prelude::*;
 
 use super::half_pairs::HalfPairs;
-use super::neighbor_list::{HitBuffer, NeighborList, Offsets, Periodic, RowHits};
+use super::neighbor_list::{HitBuffer, HitSlices, NeighborList, Offsets, Periodic, RowHits};
 use super::per_thread::PerThread;
 use super::{ForceRate, LaneItem, PairSum};
 use crate::dimension::Vector;
@@ -486,28 +486,22 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
             let map = |squared: &[f64], out: &mut [f64]| {
                 kernel.gradient_factors_of_squared(squared, out);
             };
-            let positions = operands.positions;
             let block_rows = inputs.pairs.block_rows(block, n);
             if source == Hits::Search {
                 let mut hits = hit_buffers.lock();
                 for i in block_rows {
                     let candidates = inputs.pairs.row(i);
                     let slices = hits.slices(candidates.len());
-                    let list = inputs.list;
-                    let sum: R = if inputs.pairs.may_need_fold(i) {
-                        let row = list
-                            .candidates_folded_or_not(true, i, candidates, positions, slices, map);
-                        pair_sum(&pair_inputs, operands, i, row)
-                    } else {
-                        let (indices, mapped) = list.unfolded_hits_within(
-                            positions[i],
-                            candidates,
-                            positions,
-                            slices,
-                            map,
-                        );
-                        unfolded_pair_sum(&pair_inputs, operands, i, indices, mapped)
-                    };
+                    let fold = inputs.pairs.may_need_fold(i);
+                    let (sum, _): (R, usize) = searched_row::<D, T, R, false>(
+                        &pair_inputs,
+                        operands,
+                        fold,
+                        i,
+                        candidates,
+                        slices,
+                        map,
+                    );
                     sum.add_to(&operands.sums, i, writes);
                 }
                 return;
@@ -540,23 +534,16 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                     let kept = (&mut index[first..], &mut mapped[first..]);
                     let kept_offsets = offset.each_mut().map(|axis| &mut axis[first..]);
                     let slices = hits.slices_with(candidates.len(), kept.0, kept.1, kept_offsets);
-                    let list = inputs.list;
-                    let (sum, count): (R, usize) = if inputs.pairs.may_need_fold(i) {
-                        let row = list
-                            .folded_candidates_within_call(i, candidates, positions, slices, map);
-                        let count = row.0.len();
-                        (pair_sum(&pair_inputs, operands, i, row), count)
-                    } else {
-                        let (indices, mapped) = list.unfolded_hits_within_call(
-                            positions[i],
-                            candidates,
-                            positions,
-                            slices,
-                            map,
-                        );
-                        let sum = unfolded_pair_sum(&pair_inputs, operands, i, indices, mapped);
-                        (sum, indices.len())
-                    };
+                    let fold = inputs.pairs.may_need_fold(i);
+                    let (sum, count): (R, usize) = searched_row::<D, T, R, true>(
+                        &pair_inputs,
+                        operands,
+                        fold,
+                        i,
+                        candidates,
+                        slices,
+                        map,
+                    );
                     sum.add_to(&operands.sums, i, writes);
                     counts.push(count as u32);
                     first += count;
@@ -584,6 +571,47 @@ pub(crate) fn half_pass<const D: usize, K, T, R>(
                 }
             }
         });
+    }
+}
+
+/// Row i of a searching pass: its hits compacted from `candidates` into `slices` (every
+/// separation folded when `fold`, the half list's [`HalfPairs::may_need_fold`]; kept only
+/// then), the sum of their i halves while the j halves go to the sums, and how many hits.
+/// `CALL`: the compaction as a call of its own (the recording pass), else inlined (the
+/// one-evaluation pass): a measured choice, see
+/// [`NeighborList::folded_candidates_within_call`].
+#[inline(always)]
+fn searched_row<const D: usize, T, R, const CALL: bool>(
+    inputs: &PairInputs<'_, D, T>,
+    operands: Operands<'_, D>,
+    fold: bool,
+    i: usize,
+    candidates: &[u32],
+    slices: HitSlices<'_, D>,
+    map: impl Fn(&[f64], &mut [f64]),
+) -> (R, usize)
+where
+    T: PairTerm<D>,
+    R: PairSum<D, T> + Shared<D>,
+{
+    let (list, positions) = (inputs.list, operands.positions);
+    if fold {
+        let row = if CALL {
+            list.folded_candidates_within_call(i, candidates, positions, slices, map)
+        } else {
+            list.folded_candidates_within(i, candidates, positions, slices, map)
+        };
+        let count = row.0.len();
+        (pair_sum(inputs, operands, i, row), count)
+    } else {
+        let position = positions[i];
+        let (indices, mapped) = if CALL {
+            list.unfolded_hits_within_call(position, candidates, positions, slices, map)
+        } else {
+            list.unfolded_hits_within(position, candidates, positions, slices, map)
+        };
+        let sum = unfolded_pair_sum(inputs, operands, i, indices, mapped);
+        (sum, indices.len())
     }
 }
 

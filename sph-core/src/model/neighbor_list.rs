@@ -369,9 +369,24 @@ impl<const D: usize> NeighborList<D> {
     /// density pass runs faster so (its pair loop then has the registers to itself; measured
     /// ≈ 20 % off `sph run poiseuille --resolution 20`), the searching pass of the
     /// one-evaluation integrators slower (the LAMMPS deck ≈ 10 %), which inlines it.
-    /// (Folds every separation: for a row [`NeighborList::may_need_fold`] names.)
+    /// (Folds every separation: [`NeighborList::folded_candidates_within`].)
     #[inline(never)]
     pub(crate) fn folded_candidates_within_call<'a>(
+        &self,
+        i: usize,
+        candidates: &[u32],
+        positions: &[Vector<D>],
+        slices: HitSlices<'a, D>,
+        map: impl Fn(&[f64], &mut [f64]),
+    ) -> RowHits<'a, D> {
+        self.folded_candidates_within(i, candidates, positions, slices, map)
+    }
+
+    /// [`NeighborList::candidates_within`] with every separation folded to the minimum image
+    /// (for a row [`NeighborList::may_need_fold`] names; one that needs no fold is left as it
+    /// is).
+    #[inline(always)]
+    pub(crate) fn folded_candidates_within<'a>(
         &self,
         i: usize,
         candidates: &[u32],
