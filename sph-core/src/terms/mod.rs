@@ -151,6 +151,7 @@ impl<const D: usize> ParticleFields<D> {
     /// The fields of the first `n` particles as slices of exactly `n` entries (every field
     /// must hold at least `n`; see [`ParticleFields::resize`]). Indexing all of them with one
     /// `j < n` check lets the compiler drop the other bounds checks of a pair loop.
+    #[inline(always)]
     pub fn view(&self, n: usize) -> FieldsView<'_, D> {
         FieldsView {
             density: &self.density[..n],
