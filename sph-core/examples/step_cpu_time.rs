@@ -13,21 +13,6 @@ use sph_core::integrator::{RateModel, view};
 use sph_core::model::DensityMethod;
 use sph_core::terms::ParticleRate;
 
-/// This thread's user + system CPU time, s (Linux: /proc/thread-self/stat, clock ticks).
-fn thread_cpu_seconds() -> f64 {
-    let stat = std::fs::read_to_string("/proc/thread-self/stat").unwrap_or_default();
-    // Fields after the command name in parentheses; utime and stime are fields 14 and 15.
-    let after = stat.rsplit(')').next().unwrap_or("");
-    let fields: Vec<&str> = after.split_whitespace().collect();
-    let ticks = |k: usize| {
-        fields
-            .get(k)
-            .and_then(|v| v.parse::<f64>().ok())
-            .unwrap_or(0.0)
-    };
-    (ticks(11) + ticks(12)) / 100.0
-}
-
 fn main() {
     let mut args = std::env::args().skip(1);
     let target: usize = args.next().and_then(|v| v.parse().ok()).unwrap_or(100_000);
@@ -55,12 +40,12 @@ fn run<const D: usize>(target: usize, steps: usize, threads: usize, reorder: Opt
         }
         let n = scene.particles.len();
         // Rayon runs the one-thread pool's work on its worker thread: time it there.
-        let cpu_start = thread_cpu_seconds();
+        let cpu_start = common::thread_cpu_seconds();
         let wall = std::time::Instant::now();
         for _ in 0..steps {
             scene.step_until(f64::INFINITY).expect("box stays sane");
         }
-        let cpu = thread_cpu_seconds() - cpu_start;
+        let cpu = common::thread_cpu_seconds() - cpu_start;
         let wall = wall.elapsed().as_secs_f64();
         let builds = scene.model.neighbour_list_builds();
         println!(
@@ -73,11 +58,11 @@ fn run<const D: usize>(target: usize, steps: usize, threads: usize, reorder: Opt
         let repeats = steps.max(10);
         let per_particle = |seconds: f64| 1e9 * seconds / (n * repeats) as f64;
         let timed = |work: &mut dyn FnMut()| {
-            let cpu = thread_cpu_seconds();
+            let cpu = common::thread_cpu_seconds();
             let wall = std::time::Instant::now();
             work();
             let wall = wall.elapsed().as_secs_f64();
-            let cpu = thread_cpu_seconds() - cpu;
+            let cpu = common::thread_cpu_seconds() - cpu;
             format!("{:.1} CPU / {:.1} wall", per_particle(cpu), per_particle(wall))
         };
         let mut density_rates = Vec::new();

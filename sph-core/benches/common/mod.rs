@@ -165,3 +165,19 @@ pub fn pool(threads: usize) -> rayon::ThreadPool {
 pub fn large() -> bool {
     std::env::var("SPH_BENCH_LARGE").is_ok_and(|v| v == "1")
 }
+
+/// This thread's user + system CPU time, s (Linux: /proc/thread-self/stat, clock ticks): a
+/// steadier number than wall time on a shared machine.
+pub fn thread_cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/thread-self/stat").unwrap_or_default();
+    // Fields after the command name in parentheses; utime and stime are fields 14 and 15.
+    let after = stat.rsplit(')').next().unwrap_or("");
+    let fields: Vec<&str> = after.split_whitespace().collect();
+    let ticks = |k: usize| {
+        fields
+            .get(k)
+            .and_then(|v| v.parse::<f64>().ok())
+            .unwrap_or(0.0)
+    };
+    (ticks(11) + ticks(12)) / 100.0
+}

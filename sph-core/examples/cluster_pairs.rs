@@ -1,0 +1,468 @@
+//! A measurement for the pair passes' layout: the benches' 2D periodic box (continuity,
+//! pressure gradient, Morris viscosity; Wendland C2, h = 1.3 Δx) evaluated over cluster pairs
+//! (GROMACS nbnxm style: clusters of four particles, each pair of nearby clusters once, all
+//! sixteen pairs of a cluster pair in lanes, the ones out of the support masked by a zero
+//! kernel gradient), against the model's row passes at the same state, in one process.
+//!
+//! It checks the cluster-pair rates against the model's (to rounding: the summation order
+//! differs) and prints the CPU time per particle of each, alternating, one thread:
+//! `cargo run --release -p sph-core --example cluster_pairs [-- particles repeats mode]`
+//! (`mode`: `both` (default), `rows` or `clusters`: only that layout's passes, for counting
+//! its instructions with cachegrind).
+//!
+//! The cluster passes here cover this box only (no walls, no other terms, one thread): they
+//! are the yardstick for a design, not a solver path.
+
+#[path = "../benches/common/mod.rs"]
+mod common;
+
+use sph_core::Vector;
+use sph_core::integrator::{RateModel, view};
+use sph_core::kernel::{Kernel, WendlandC2};
+use sph_core::model::DensityMethod;
+use sph_core::terms::ParticleRate;
+use wide::{CmpGt, f64x4};
+
+/// Particles per cluster (the lanes).
+const CLUSTER: usize = 4;
+
+/// The box's particles in cluster order, structure of arrays; slots past the particles of a
+/// column's last cluster are padding far outside every support.
+struct Clusters {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    vx: Vec<f64>,
+    vy: Vec<f64>,
+    mass: Vec<f64>,
+    pressure_over_density_squared: Vec<f64>,
+    inverse_density: Vec<f64>,
+    /// Slot of each particle.
+    slot: Vec<usize>,
+    /// Per i-cluster: the j-clusters (itself first) within the support of its bounding box,
+    /// each pair once, with the periodic shift of the j-cluster's image.
+    pairs: Vec<Vec<(usize, [f64; 2])>>,
+}
+
+/// Far away: a padding slot's coordinate (its distances are beyond any support, finite).
+const FAR: f64 = 1e150;
+
+impl Clusters {
+    /// Columns of width `width` along x, each sorted along y and cut into clusters of four;
+    /// the cluster pairs within `reach` (bounding box to bounding box, minimum image).
+    fn new<const D: usize>(
+        particles: &sph_core::Particles<D>,
+        fields: (&[f64], &[f64]),
+        length: f64,
+        width: f64,
+        reach: f64,
+    ) -> Self {
+        assert_eq!(D, 2);
+        let n = particles.len();
+        let columns = (length / width).floor() as usize;
+        let width = length / columns as f64;
+        let mut by_column: Vec<Vec<usize>> = vec![Vec::new(); columns];
+        for (p, position) in particles.position.iter().enumerate() {
+            let c = ((position[0] / width) as usize).min(columns - 1);
+            by_column[c].push(p);
+        }
+        let mut order: Vec<Option<usize>> = Vec::new();
+        // Per cluster: column and bounding box.
+        let mut column_of = Vec::new();
+        let mut first_cluster = vec![0usize; columns + 1];
+        for (c, members) in by_column.iter_mut().enumerate() {
+            members.sort_by(|&a, &b| particles.position[a][1].total_cmp(&particles.position[b][1]));
+            first_cluster[c] = order.len() / CLUSTER;
+            for chunk in members.chunks(CLUSTER) {
+                for k in 0..CLUSTER {
+                    order.push(chunk.get(k).copied());
+                }
+                column_of.push(c);
+            }
+        }
+        first_cluster[columns] = order.len() / CLUSTER;
+        let slots = order.len();
+        let mut clusters = Self {
+            x: vec![FAR; slots],
+            y: vec![FAR; slots],
+            vx: vec![0.0; slots],
+            vy: vec![0.0; slots],
+            mass: vec![0.0; slots],
+            pressure_over_density_squared: vec![0.0; slots],
+            inverse_density: vec![0.0; slots],
+            slot: vec![0; n],
+            pairs: Vec::new(),
+        };
+        for (s, p) in order.iter().enumerate() {
+            if let Some(p) = *p {
+                clusters.x[s] = particles.position[p][0];
+                clusters.y[s] = particles.position[p][1];
+                clusters.vx[s] = particles.velocity[p][0];
+                clusters.vy[s] = particles.velocity[p][1];
+                clusters.mass[s] = particles.mass[p];
+                clusters.pressure_over_density_squared[s] = fields.0[p];
+                clusters.inverse_density[s] = fields.1[p];
+                clusters.slot[p] = s;
+            }
+        }
+        // Bounding boxes of the real members.
+        let count = slots / CLUSTER;
+        let boxes: Vec<[f64; 4]> = (0..count)
+            .map(|k| {
+                let mut b = [f64::INFINITY, f64::INFINITY, -f64::INFINITY, -f64::INFINITY];
+                for s in k * CLUSTER..(k + 1) * CLUSTER {
+                    if order[s].is_some() {
+                        b[0] = b[0].min(clusters.x[s]);
+                        b[1] = b[1].min(clusters.y[s]);
+                        b[2] = b[2].max(clusters.x[s]);
+                        b[3] = b[3].max(clusters.y[s]);
+                    }
+                }
+                b
+            })
+            .collect();
+        // The image shift bringing b's box nearest to a's, and the gap between them.
+        let gap = |a: &[f64; 4], b: &[f64; 4]| {
+            let mut shift = [0.0; 2];
+            let mut squared = 0.0;
+            for axis in 0..2 {
+                let centre_a = 0.5 * (a[axis] + a[axis + 2]);
+                let centre_b = 0.5 * (b[axis] + b[axis + 2]);
+                let s = -((centre_b - centre_a) / length).round() * length;
+                shift[axis] = s;
+                let low = b[axis] + s - a[axis + 2];
+                let high = a[axis] - (b[axis + 2] + s);
+                let d = low.max(high).max(0.0);
+                squared += d * d;
+            }
+            (shift, squared)
+        };
+        let reach_columns = (reach / width).ceil() as isize + 1;
+        for a in 0..count {
+            let mut list = Vec::new();
+            let column = column_of[a] as isize;
+            for dc in -reach_columns..=reach_columns {
+                let c = (column + dc).rem_euclid(columns as isize) as usize;
+                for b in first_cluster[c]..first_cluster[c + 1] {
+                    if b < a {
+                        continue;
+                    }
+                    let (shift, squared) = gap(&boxes[a], &boxes[b]);
+                    if squared < reach * reach && !list.iter().any(|&(k, _)| k == b) {
+                        list.push((b, shift));
+                    }
+                }
+            }
+            list.sort_by_key(|&(b, _)| b);
+            clusters.pairs.push(list);
+        }
+        clusters
+    }
+
+    fn cluster_pairs(&self) -> usize {
+        self.pairs.iter().map(Vec::len).sum()
+    }
+}
+
+/// One cluster's operands, lane l its slot l.
+#[derive(Clone, Copy)]
+struct Operands {
+    x: f64x4,
+    y: f64x4,
+    vx: f64x4,
+    vy: f64x4,
+    mass: f64x4,
+    pressure_over_density_squared: f64x4,
+    inverse_density: f64x4,
+}
+
+impl Clusters {
+    /// The operands cluster by cluster (one load per operand per cluster pair).
+    fn operands(&self) -> Vec<Operands> {
+        let lanes = |v: &[f64], k: usize| {
+            f64x4::from(<[f64; 4]>::try_from(&v[k * CLUSTER..(k + 1) * CLUSTER]).unwrap())
+        };
+        (0..self.x.len() / CLUSTER)
+            .map(|k| Operands {
+                x: lanes(&self.x, k),
+                y: lanes(&self.y, k),
+                vx: lanes(&self.vx, k),
+                vy: lanes(&self.vy, k),
+                mass: lanes(&self.mass, k),
+                pressure_over_density_squared: lanes(&self.pressure_over_density_squared, k),
+                inverse_density: lanes(&self.inverse_density, k),
+            })
+            .collect()
+    }
+}
+
+/// The box's passes over cluster pairs: dρ/dt (continuity) and the acceleration (pressure
+/// gradient, Morris viscosity), each pass on its own, as kick-drift-kick runs them.
+struct ClusterPasses {
+    /// F(0) = ∇W/r at r = 0; F(r) = F(0) t³, t = max(1 − r/2h, 0) (Wendland C2).
+    gradient_at_zero: f64,
+    inverse_length: f64,
+    eta_squared: f64,
+    two_viscosity: f64,
+}
+
+/// Lane l of `v`, in every lane.
+#[inline(always)]
+fn broadcast(v: f64x4, l: usize) -> f64x4 {
+    f64x4::splat(v.as_array_ref()[l])
+}
+
+impl ClusterPasses {
+    #[inline(always)]
+    fn gradient_factor(&self, squared: f64x4) -> f64x4 {
+        let q = squared.sqrt() * self.inverse_length;
+        let t = (f64x4::splat(1.0) - f64x4::splat(0.5) * q).max(f64x4::splat(0.0));
+        f64x4::splat(self.gradient_at_zero) * t * t * t
+    }
+
+    /// The kernel gradient factor of i = lane k of a against the lanes of b, the pairs a
+    /// half list leaves out (j ≤ i within one cluster) zeroed.
+    #[inline(always)]
+    fn factor<const DIAGONAL: bool>(&self, squared: f64x4, k: usize) -> f64x4 {
+        let factor = self.gradient_factor(squared);
+        if DIAGONAL {
+            let lanes = f64x4::from([0.0, 1.0, 2.0, 3.0]);
+            lanes
+                .cmp_gt(f64x4::splat(k as f64))
+                .blend(factor, f64x4::splat(0.0))
+        } else {
+            factor
+        }
+    }
+
+    /// dρ/dt of every slot, cluster by cluster.
+    fn density(&self, c: &Clusters, operands: &[Operands], out: &mut [f64x4]) {
+        out.iter_mut().for_each(|v| *v = f64x4::splat(0.0));
+        for (a, list) in c.pairs.iter().enumerate() {
+            let oi = operands[a];
+            let mut sum_i = [f64x4::splat(0.0); CLUSTER];
+            // The cluster with itself first (its list starts with it), then the others.
+            let ((_, shift), others) = list.split_first().expect("a cluster pairs with itself");
+            out[a] += self.density_pair::<true>(&oi, &operands[a], *shift, &mut sum_i);
+            for &(b, shift) in others {
+                out[b] += self.density_pair::<false>(&oi, &operands[b], shift, &mut sum_i);
+            }
+            out[a] += f64x4::from(sum_i.map(|sum| sum.reduce_add()));
+        }
+    }
+
+    /// One cluster pair's dρ/dt: the i halves added to `sum_i`, the j halves returned.
+    #[inline(always)]
+    fn density_pair<const DIAGONAL: bool>(
+        &self,
+        oi: &Operands,
+        oj: &Operands,
+        shift: [f64; 2],
+        sum_i: &mut [f64x4; CLUSTER],
+    ) -> f64x4 {
+        let (xj, yj) = (oj.x + f64x4::splat(shift[0]), oj.y + f64x4::splat(shift[1]));
+        let mut sum_j = f64x4::splat(0.0);
+        for (k, sum) in sum_i.iter_mut().enumerate() {
+            let dx = broadcast(oi.x, k) - xj;
+            let dy = broadcast(oi.y, k) - yj;
+            let factor = self.factor::<DIAGONAL>(dx * dx + dy * dy, k);
+            let dvx = broadcast(oi.vx, k) - oj.vx;
+            let dvy = broadcast(oi.vy, k) - oj.vy;
+            let projection = factor * (dvx * dx + dvy * dy);
+            *sum += oj.mass * projection;
+            sum_j += broadcast(oi.mass, k) * projection;
+        }
+        sum_j
+    }
+
+    /// The acceleration of every slot, cluster by cluster.
+    fn forces(&self, c: &Clusters, operands: &[Operands], ax: &mut [f64x4], ay: &mut [f64x4]) {
+        ax.iter_mut().for_each(|v| *v = f64x4::splat(0.0));
+        ay.iter_mut().for_each(|v| *v = f64x4::splat(0.0));
+        for (a, list) in c.pairs.iter().enumerate() {
+            let oi = operands[a];
+            let mut sum = [[f64x4::splat(0.0); CLUSTER]; 2];
+            let ((_, shift), others) = list.split_first().expect("a cluster pairs with itself");
+            let [jx, jy] = self.force_pair::<true>(&oi, &operands[a], *shift, &mut sum);
+            ax[a] += jx;
+            ay[a] += jy;
+            for &(b, shift) in others {
+                let [jx, jy] = self.force_pair::<false>(&oi, &operands[b], shift, &mut sum);
+                ax[b] += jx;
+                ay[b] += jy;
+            }
+            ax[a] += f64x4::from(sum[0].map(|sum| sum.reduce_add()));
+            ay[a] += f64x4::from(sum[1].map(|sum| sum.reduce_add()));
+        }
+    }
+
+    /// One cluster pair's accelerations: the i halves added to `sum`, the j halves returned.
+    #[inline(always)]
+    fn force_pair<const DIAGONAL: bool>(
+        &self,
+        oi: &Operands,
+        oj: &Operands,
+        shift: [f64; 2],
+        sum: &mut [[f64x4; CLUSTER]; 2],
+    ) -> [f64x4; 2] {
+        let eta_squared = f64x4::splat(self.eta_squared);
+        let two_viscosity = f64x4::splat(self.two_viscosity);
+        let (xj, yj) = (oj.x + f64x4::splat(shift[0]), oj.y + f64x4::splat(shift[1]));
+        let (mj, pj, rj) = (
+            oj.mass,
+            oj.pressure_over_density_squared,
+            oj.inverse_density,
+        );
+        let (mut jx, mut jy) = (f64x4::splat(0.0), f64x4::splat(0.0));
+        for k in 0..CLUSTER {
+            let dx = broadcast(oi.x, k) - xj;
+            let dy = broadcast(oi.y, k) - yj;
+            let squared = dx * dx + dy * dy;
+            let factor = self.factor::<DIAGONAL>(squared, k);
+            let mi = broadcast(oi.mass, k);
+            let pressure = (broadcast(oi.pressure_over_density_squared, k) + pj) * factor;
+            let weight = factor * squared / (squared + eta_squared);
+            let viscous = two_viscosity * weight * (broadcast(oi.inverse_density, k) * rj);
+            let dvx = broadcast(oi.vx, k) - oj.vx;
+            let dvy = broadcast(oi.vy, k) - oj.vy;
+            sum[0][k] += dvx * (mj * viscous) - dx * (mj * pressure);
+            sum[1][k] += dvy * (mj * viscous) - dy * (mj * pressure);
+            jx += dx * (mi * pressure) - dvx * (mi * viscous);
+            jy += dy * (mi * pressure) - dvy * (mi * viscous);
+        }
+        [jx, jy]
+    }
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let target: usize = args.next().and_then(|v| v.parse().ok()).unwrap_or(100_000);
+    let repeats: usize = args.next().and_then(|v| v.parse().ok()).unwrap_or(20);
+    let mode = args.next().unwrap_or_else(|| "both".to_string());
+    let pool = common::pool(1);
+    pool.install(|| run(target, repeats, &mode));
+}
+
+fn run(target: usize, repeats: usize, mode: &str) {
+    let mut scene = common::periodic_box::<2, _>(
+        common::per_axis::<2>(target),
+        common::standard_terms(),
+        DensityMethod::Continuity,
+    );
+    let particles = scene.particles.clone();
+    let n = particles.len();
+    let length = common::per_axis::<2>(target) as f64 * common::SPACING;
+    let smoothing_length = common::H_OVER_DX * common::SPACING;
+    let kernel = WendlandC2::<2>::new(smoothing_length);
+    let support = kernel.support_radius();
+    let tait = sph_core::equation_of_state::Tait {
+        reference_density: common::DENSITY,
+        sound_speed: common::SOUND_SPEED,
+    };
+    let pressure_over_density_squared: Vec<f64> = particles
+        .density
+        .iter()
+        .map(|&rho| tait.pressure(rho) / (rho * rho))
+        .collect();
+    let inverse_density: Vec<f64> = particles.density.iter().map(|&rho| 1.0 / rho).collect();
+    let morris = common::morris();
+    let passes = ClusterPasses {
+        gradient_at_zero: kernel.gradient_factor(0.0),
+        inverse_length: 1.0 / smoothing_length,
+        eta_squared: morris.regularisation * smoothing_length * smoothing_length,
+        two_viscosity: 2.0 * morris.dynamic_viscosity,
+    };
+    // The cluster pairs within the support plus the skin the model's list keeps, as a list
+    // kept over several steps would hold them (and, for the record, within the support alone).
+    let skin = scene.model.neighbour_list_skin();
+    let build = |reach: f64| {
+        Clusters::new(
+            &particles,
+            (&pressure_over_density_squared, &inverse_density),
+            length,
+            2.0 * common::SPACING,
+            reach,
+        )
+    };
+    let clusters = build(support + skin);
+    let tight = build(support).cluster_pairs();
+    let slots = clusters.x.len();
+    let half_pairs = {
+        let model = &mut scene.model;
+        (model.mean_neighbour_count(&particles.position, &particles.kind) * n as f64 / 2.0).round()
+    };
+    let lane_pairs = |cluster_pairs: usize| (cluster_pairs * CLUSTER * CLUSTER) as f64 / half_pairs;
+    println!(
+        "particles {n}, slots {slots} ({:.3} per particle), cluster pairs {} ({:.1} per cluster); \
+         lane pairs per half pair within the support: {:.2} (within the support alone {:.2})",
+        slots as f64 / n as f64,
+        clusters.cluster_pairs(),
+        clusters.cluster_pairs() as f64 / (slots / CLUSTER) as f64,
+        lane_pairs(clusters.cluster_pairs()),
+        lane_pairs(tight),
+    );
+
+    // The model's rates at this state, and the cluster passes' (checked to rounding).
+    let mut density_rates = Vec::new();
+    let mut rates: Vec<ParticleRate<2>> = Vec::new();
+    let model = &mut scene.model;
+    model.density_rates(view(&particles), &mut density_rates);
+    model.rates_at_same_positions(view(&particles), &mut rates);
+    let operands = clusters.operands();
+    let groups = slots / CLUSTER;
+    let zero = f64x4::splat(0.0);
+    let mut cluster_density = vec![zero; groups];
+    let (mut ax, mut ay) = (vec![zero; groups], vec![zero; groups]);
+    passes.density(&clusters, &operands, &mut cluster_density);
+    passes.forces(&clusters, &operands, &mut ax, &mut ay);
+    let slot_value = |v: &[f64x4], s: usize| v[s / CLUSTER].as_array_ref()[s % CLUSTER];
+    let scale_density = density_rates.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let scale_force = rates
+        .iter()
+        .fold(0.0f64, |m, r| m.max(r.acceleration.norm()));
+    let mut worst = (0.0f64, 0.0f64);
+    for p in 0..n {
+        let s = clusters.slot[p];
+        worst.0 = worst
+            .0
+            .max((slot_value(&cluster_density, s) - density_rates[p]).abs() / scale_density);
+        let a = Vector::<2>::new(slot_value(&ax, s), slot_value(&ay, s));
+        worst.1 = worst
+            .1
+            .max((a - rates[p].acceleration).norm() / scale_force);
+    }
+    println!(
+        "largest difference from the model's rates, over the largest rate: dρ/dt {:.1e}, \
+         acceleration {:.1e}",
+        worst.0, worst.1
+    );
+    assert!(
+        worst.0 < 1e-10 && worst.1 < 1e-10,
+        "the cluster passes disagree with the model"
+    );
+
+    let per_particle = |seconds: f64| 1e9 * seconds / (n * repeats) as f64;
+    let mut row_times = Vec::new();
+    let mut cluster_times = Vec::new();
+    for _ in 0..3 {
+        if mode != "clusters" {
+            let cpu = common::thread_cpu_seconds();
+            for _ in 0..repeats {
+                model.density_rates(view(&particles), &mut density_rates);
+                model.rates_at_same_positions(view(&particles), &mut rates);
+            }
+            row_times.push(per_particle(common::thread_cpu_seconds() - cpu));
+        }
+        if mode != "rows" {
+            let cpu = common::thread_cpu_seconds();
+            for _ in 0..repeats {
+                passes.density(&clusters, &operands, &mut cluster_density);
+                passes.forces(&clusters, &operands, &mut ax, &mut ay);
+            }
+            cluster_times.push(per_particle(common::thread_cpu_seconds() - cpu));
+        }
+    }
+    println!(
+        "ns per particle, density then force pass, three rounds alternating: rows {row_times:.1?}, \
+         clusters {cluster_times:.1?}"
+    );
+}
