@@ -683,11 +683,12 @@ where
 }
 
 /// Σ over a row's hits of the i halves, the j halves scattered: each full group of
-/// [`PAIR_LANES`] hits evaluated at once by the terms' lane forms, hit k in lane k mod 4; the
-/// rest (fewer than four) into lanes 0, 1, 2, three of them in lanes too (the fourth lane
-/// repeats the last and is dropped), one or two one by one; the lanes then summed as
+/// [`PAIR_LANES`] hits evaluated at once by the terms' lane forms, hit k in lane k mod 4, the
+/// rest (fewer than four) one by one into lanes 0, 1, 2; the lanes then summed as
 /// [`lane_sum`](super::lane_sum) sums them. The same sums, in the same order, as `lane_sum` over
-/// the items. (Counted in instructions, a rest of two costs more in lanes than one by one.)
+/// the items.
+/// (Padding the last group to four lanes and masking the extra ones out instead was measured
+/// slower: the rest is 1.5 hits per row on average.)
 #[inline(always)]
 fn lane_pair_sum<const D: usize, T, R, S>(items: &HalfPairItems<'_, D, T, S>) -> R
 where
@@ -708,21 +709,8 @@ where
         }
         base += PAIR_LANES;
     }
-    let rest = count - full;
-    if rest >= TAIL_IN_LANES {
-        // The rest in lanes too: lane l < rest adds what `items.add` would add to it.
-        let pairs = items.tail_lanes(full, rest);
-        let mut tail = lanes;
-        let mut others = R::lanes_identity();
-        R::accumulate_lanes(items.terms, &pairs, &mut tail, &mut others);
-        for (l, &j) in pairs.j.iter().enumerate().take(rest) {
-            R::lane(&others, l).add_to(&items.operands.sums, j, items.writes);
-        }
-        let [l0, l1, l2, l3] =
-            std::array::from_fn(|l| R::lane(if l < rest { &tail } else { &lanes }, l));
-        return l0.plus(l1).plus(l2.plus(l3));
-    }
     let [mut l0, mut l1, mut l2, l3] = std::array::from_fn(|l| R::lane(&lanes, l));
+    let rest = count - full;
     if rest > 0 {
         items.add(full, &mut l0);
     }
@@ -735,28 +723,14 @@ where
     l0.plus(l1).plus(l2.plus(l3))
 }
 
-/// The fewest hits left after a row's full groups that [`lane_pair_sum`] evaluates in lanes
-/// (the lanes after them repeat the last hit and are dropped); fewer go one at a time. Two
-/// took more instructions than one by one (the 2D box 1.02 ×), three fewer (0.98 ×).
-const TAIL_IN_LANES: usize = 3;
-
 /// Where a row's pair separations rᵢⱼ and squared distances come from.
 trait Separations<const D: usize> {
     /// Hit k's (partner j's) separation and its square.
     fn at(&self, k: usize, j: usize) -> (Vector<D>, f64);
-    /// Consecutive hits `hits` (partners `j`) at once, component by component: lane l is
-    /// what [`Separations::at`] gives hit `hits[l]`.
+    /// Hits `hits` (partners `j`) at once, component by component: lane l is what
+    /// [`Separations::at`] gives hit `hits[l]`.
     #[inline(always)]
     fn lanes(
-        &self,
-        hits: &[usize; PAIR_LANES],
-        j: &[usize; PAIR_LANES],
-    ) -> (VectorLanes<D>, Lanes) {
-        self.any_lanes(hits, j)
-    }
-    /// [`Separations::lanes`] of any hits, not only consecutive ones.
-    #[inline(always)]
-    fn any_lanes(
         &self,
         hits: &[usize; PAIR_LANES],
         j: &[usize; PAIR_LANES],
@@ -867,15 +841,6 @@ impl<const D: usize> Separations<D> for Recomputed<'_, D> {
     #[inline(always)]
     fn lanes(
         &self,
-        hits: &[usize; PAIR_LANES],
-        j: &[usize; PAIR_LANES],
-    ) -> (VectorLanes<D>, Lanes) {
-        self.any_lanes(hits, j)
-    }
-    /// As [`Separations::lanes`]: from the partners' positions, whichever the hits.
-    #[inline(always)]
-    fn any_lanes(
-        &self,
         _hits: &[usize; PAIR_LANES],
         j: &[usize; PAIR_LANES],
     ) -> (VectorLanes<D>, Lanes) {
@@ -905,42 +870,18 @@ impl<'a, const D: usize, T, S: Separations<D>> HalfPairItems<'a, D, T, S> {
     /// Hits `first..first + 4` (hit `first + l` in lane l) as the terms' lanes.
     #[inline(always)]
     fn lanes(&self, first: usize) -> PairLanes<'a, D> {
+        let operands = &self.operands;
         let hits: [usize; PAIR_LANES] = std::array::from_fn(|l| first + l);
         // One bounds check for the four.
         let indices = &self.indices[first..first + PAIR_LANES];
         let j: [usize; PAIR_LANES] = std::array::from_fn(|l| indices[l] as usize);
-        let gradient_factor = Lanes::from_slice(&self.gradient_factors[first..first + PAIR_LANES]);
-        let separations = self.separations.lanes(&hits, &j);
-        self.lanes_of(j, separations, gradient_factor)
-    }
-
-    /// The last `rest` hits of the row (1 to 3, from `first`) in lanes 0 to `rest - 1`; the
-    /// lanes after them repeat the last hit, and what they sum is to be dropped.
-    #[inline(always)]
-    fn tail_lanes(&self, first: usize, rest: usize) -> PairLanes<'a, D> {
-        let hits: [usize; PAIR_LANES] = std::array::from_fn(|l| first + l.min(rest - 1));
-        let j = hits.map(|k| self.indices[k] as usize);
-        let gradient_factor = Lanes::from_fn(|l| self.gradient_factors[hits[l]]);
-        let separations = self.separations.any_lanes(&hits, &j);
-        self.lanes_of(j, separations, gradient_factor)
-    }
-
-    /// Hits of partners `j` (their separations and squared distances, kernel gradient
-    /// factors) as the terms' lanes.
-    #[inline(always)]
-    fn lanes_of(
-        &self,
-        j: [usize; PAIR_LANES],
-        (offset, distance_squared): (VectorLanes<D>, Lanes),
-        gradient_factor: Lanes,
-    ) -> PairLanes<'a, D> {
-        let operands = &self.operands;
+        let (offset, distance_squared) = self.separations.lanes(&hits, &j);
         PairLanes {
             i: self.i,
             j,
             offset,
             distance_squared,
-            gradient_factor,
+            gradient_factor: Lanes::from_slice(&self.gradient_factors[first..first + PAIR_LANES]),
             velocity_i: self.velocity_i,
             velocity: operands.velocity,
             mass_j: Lanes::from_fn(|l| operands.mass[j[l]]),
