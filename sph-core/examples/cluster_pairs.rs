@@ -1,14 +1,15 @@
 //! A measurement for the pair passes' layout: the benches' 2D periodic box (continuity,
 //! pressure gradient, Morris viscosity; Wendland C2, h = 1.3 Δx) evaluated over cluster pairs
-//! (GROMACS nbnxm style: clusters of four particles, each pair of nearby clusters once, all
-//! sixteen pairs of a cluster pair in lanes, the ones out of the support masked by a zero
-//! kernel gradient), against the model's row passes at the same state, in one process.
+//! (GROMACS nbnxm style: clusters of four or eight particles, each pair of nearby clusters
+//! once, all the particle pairs of a cluster pair in lanes, the ones out of the support masked
+//! by a zero kernel gradient), against the model's row passes at the same state, in one
+//! process.
 //!
 //! It checks the cluster-pair rates against the model's (to rounding: the summation order
 //! differs) and prints the CPU time per particle of each, alternating, one thread:
-//! `cargo run --release -p sph-core --example cluster_pairs [-- particles repeats mode]`
+//! `cargo run --release -p sph-core --example cluster_pairs [-- particles repeats mode lanes]`
 //! (`mode`: `both` (default), `rows` or `clusters`: only that layout's passes, for counting
-//! its instructions with cachegrind).
+//! its instructions with cachegrind; `lanes`: 4 (default) or 8 particles per cluster).
 //!
 //! The cluster passes here cover this box only (no walls, no other terms, one thread): they
 //! are the yardstick for a design, not a solver path.
@@ -21,14 +22,76 @@ use sph_core::integrator::{RateModel, view};
 use sph_core::kernel::{Kernel, WendlandC2};
 use sph_core::model::DensityMethod;
 use sph_core::terms::ParticleRate;
-use wide::{CmpGt, f64x4};
+use std::ops::{Add, AddAssign, Div, Mul, Sub};
 
-/// Particles per cluster (the lanes).
-const CLUSTER: usize = 4;
+/// W f64 lanes, element by element (the compiler vectorises them: AVX2 registers for four,
+/// AVX-512 for eight where the build targets it).
+#[derive(Clone, Copy)]
+struct Lanes<const W: usize>([f64; W]);
 
-/// The box's particles in cluster order, structure of arrays; slots past the particles of a
-/// column's last cluster are padding far outside every support.
-struct Clusters {
+impl<const W: usize> Lanes<W> {
+    #[inline(always)]
+    fn splat(value: f64) -> Self {
+        Self([value; W])
+    }
+    #[inline(always)]
+    fn map(self, f: impl Fn(f64) -> f64) -> Self {
+        Self(self.0.map(f))
+    }
+    #[inline(always)]
+    fn zip(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        Self(std::array::from_fn(|l| f(self.0[l], other.0[l])))
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        self.map(f64::sqrt)
+    }
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        self.zip(other, f64::max)
+    }
+    /// Lane l kept where l > k, zero elsewhere.
+    #[inline(always)]
+    fn after(self, k: usize) -> Self {
+        Self(std::array::from_fn(|l| if l > k { self.0[l] } else { 0.0 }))
+    }
+    #[inline(always)]
+    fn sum(self) -> f64 {
+        self.0.iter().sum()
+    }
+    /// Lane l, in every lane.
+    #[inline(always)]
+    fn broadcast(self, l: usize) -> Self {
+        Self::splat(self.0[l])
+    }
+}
+
+macro_rules! lane_op {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl<const W: usize> $trait for Lanes<W> {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, other: Self) -> Self {
+                self.zip(other, |a, b| a $op b)
+            }
+        }
+    };
+}
+lane_op!(Add, add, +);
+lane_op!(Sub, sub, -);
+lane_op!(Mul, mul, *);
+lane_op!(Div, div, /);
+
+impl<const W: usize> AddAssign for Lanes<W> {
+    #[inline(always)]
+    fn add_assign(&mut self, other: Self) {
+        *self = *self + other;
+    }
+}
+
+/// The box's particles in cluster order (clusters of W), structure of arrays; slots past the
+/// particles of a column's last cluster are padding far outside every support.
+struct Clusters<const W: usize> {
     x: Vec<f64>,
     y: Vec<f64>,
     vx: Vec<f64>,
@@ -46,8 +109,8 @@ struct Clusters {
 /// Far away: a padding slot's coordinate (its distances are beyond any support, finite).
 const FAR: f64 = 1e150;
 
-impl Clusters {
-    /// Columns of width `width` along x, each sorted along y and cut into clusters of four;
+impl<const W: usize> Clusters<W> {
+    /// Columns of width `width` along x, each sorted along y and cut into clusters of W;
     /// the cluster pairs within `reach` (bounding box to bounding box, minimum image).
     fn new<const D: usize>(
         particles: &sph_core::Particles<D>,
@@ -71,15 +134,15 @@ impl Clusters {
         let mut first_cluster = vec![0usize; columns + 1];
         for (c, members) in by_column.iter_mut().enumerate() {
             members.sort_by(|&a, &b| particles.position[a][1].total_cmp(&particles.position[b][1]));
-            first_cluster[c] = order.len() / CLUSTER;
-            for chunk in members.chunks(CLUSTER) {
-                for k in 0..CLUSTER {
+            first_cluster[c] = order.len() / W;
+            for chunk in members.chunks(W) {
+                for k in 0..W {
                     order.push(chunk.get(k).copied());
                 }
                 column_of.push(c);
             }
         }
-        first_cluster[columns] = order.len() / CLUSTER;
+        first_cluster[columns] = order.len() / W;
         let slots = order.len();
         let mut clusters = Self {
             x: vec![FAR; slots],
@@ -105,11 +168,11 @@ impl Clusters {
             }
         }
         // Bounding boxes of the real members.
-        let count = slots / CLUSTER;
+        let count = slots / W;
         let boxes: Vec<[f64; 4]> = (0..count)
             .map(|k| {
                 let mut b = [f64::INFINITY, f64::INFINITY, -f64::INFINITY, -f64::INFINITY];
-                for s in k * CLUSTER..(k + 1) * CLUSTER {
+                for s in k * W..(k + 1) * W {
                     if order[s].is_some() {
                         b[0] = b[0].min(clusters.x[s]);
                         b[1] = b[1].min(clusters.y[s]);
@@ -165,23 +228,21 @@ impl Clusters {
 
 /// One cluster's operands, lane l its slot l.
 #[derive(Clone, Copy)]
-struct Operands {
-    x: f64x4,
-    y: f64x4,
-    vx: f64x4,
-    vy: f64x4,
-    mass: f64x4,
-    pressure_over_density_squared: f64x4,
-    inverse_density: f64x4,
+struct Operands<const W: usize> {
+    x: Lanes<W>,
+    y: Lanes<W>,
+    vx: Lanes<W>,
+    vy: Lanes<W>,
+    mass: Lanes<W>,
+    pressure_over_density_squared: Lanes<W>,
+    inverse_density: Lanes<W>,
 }
 
-impl Clusters {
+impl<const W: usize> Clusters<W> {
     /// The operands cluster by cluster (one load per operand per cluster pair).
-    fn operands(&self) -> Vec<Operands> {
-        let lanes = |v: &[f64], k: usize| {
-            f64x4::from(<[f64; 4]>::try_from(&v[k * CLUSTER..(k + 1) * CLUSTER]).unwrap())
-        };
-        (0..self.x.len() / CLUSTER)
+    fn operands(&self) -> Vec<Operands<W>> {
+        let lanes = |v: &[f64], k: usize| Lanes(std::array::from_fn(|l| v[k * W + l]));
+        (0..self.x.len() / W)
             .map(|k| Operands {
                 x: lanes(&self.x, k),
                 y: lanes(&self.y, k),
@@ -205,125 +266,127 @@ struct ClusterPasses {
     two_viscosity: f64,
 }
 
-/// Lane l of `v`, in every lane.
-#[inline(always)]
-fn broadcast(v: f64x4, l: usize) -> f64x4 {
-    f64x4::splat(v.as_array_ref()[l])
-}
-
 impl ClusterPasses {
     #[inline(always)]
-    fn gradient_factor(&self, squared: f64x4) -> f64x4 {
-        let q = squared.sqrt() * self.inverse_length;
-        let t = (f64x4::splat(1.0) - f64x4::splat(0.5) * q).max(f64x4::splat(0.0));
-        f64x4::splat(self.gradient_at_zero) * t * t * t
+    fn gradient_factor<const W: usize>(&self, squared: Lanes<W>) -> Lanes<W> {
+        let q = squared.sqrt() * Lanes::splat(self.inverse_length);
+        let t = (Lanes::splat(1.0) - Lanes::splat(0.5) * q).max(Lanes::splat(0.0));
+        Lanes::splat(self.gradient_at_zero) * t * t * t
     }
 
     /// The kernel gradient factor of i = lane k of a against the lanes of b, the pairs a
     /// half list leaves out (j ≤ i within one cluster) zeroed.
     #[inline(always)]
-    fn factor<const DIAGONAL: bool>(&self, squared: f64x4, k: usize) -> f64x4 {
+    fn factor<const W: usize, const DIAGONAL: bool>(
+        &self,
+        squared: Lanes<W>,
+        k: usize,
+    ) -> Lanes<W> {
         let factor = self.gradient_factor(squared);
-        if DIAGONAL {
-            let lanes = f64x4::from([0.0, 1.0, 2.0, 3.0]);
-            lanes
-                .cmp_gt(f64x4::splat(k as f64))
-                .blend(factor, f64x4::splat(0.0))
-        } else {
-            factor
-        }
+        if DIAGONAL { factor.after(k) } else { factor }
     }
 
     /// dρ/dt of every slot, cluster by cluster.
-    fn density(&self, c: &Clusters, operands: &[Operands], out: &mut [f64x4]) {
-        out.iter_mut().for_each(|v| *v = f64x4::splat(0.0));
+    fn density<const W: usize>(
+        &self,
+        c: &Clusters<W>,
+        operands: &[Operands<W>],
+        out: &mut [Lanes<W>],
+    ) {
+        out.iter_mut().for_each(|v| *v = Lanes::splat(0.0));
         for (a, list) in c.pairs.iter().enumerate() {
             let oi = operands[a];
-            let mut sum_i = [f64x4::splat(0.0); CLUSTER];
+            let mut sum_i = [Lanes::splat(0.0); W];
             // The cluster with itself first (its list starts with it), then the others.
             let ((_, shift), others) = list.split_first().expect("a cluster pairs with itself");
-            out[a] += self.density_pair::<true>(&oi, &operands[a], *shift, &mut sum_i);
+            out[a] += self.density_pair::<W, true>(&oi, &operands[a], *shift, &mut sum_i);
             for &(b, shift) in others {
-                out[b] += self.density_pair::<false>(&oi, &operands[b], shift, &mut sum_i);
+                out[b] += self.density_pair::<W, false>(&oi, &operands[b], shift, &mut sum_i);
             }
-            out[a] += f64x4::from(sum_i.map(|sum| sum.reduce_add()));
+            out[a] += Lanes(sum_i.map(Lanes::sum));
         }
     }
 
     /// One cluster pair's dρ/dt: the i halves added to `sum_i`, the j halves returned.
     #[inline(always)]
-    fn density_pair<const DIAGONAL: bool>(
+    fn density_pair<const W: usize, const DIAGONAL: bool>(
         &self,
-        oi: &Operands,
-        oj: &Operands,
+        oi: &Operands<W>,
+        oj: &Operands<W>,
         shift: [f64; 2],
-        sum_i: &mut [f64x4; CLUSTER],
-    ) -> f64x4 {
-        let (xj, yj) = (oj.x + f64x4::splat(shift[0]), oj.y + f64x4::splat(shift[1]));
-        let mut sum_j = f64x4::splat(0.0);
+        sum_i: &mut [Lanes<W>; W],
+    ) -> Lanes<W> {
+        let (xj, yj) = (oj.x + Lanes::splat(shift[0]), oj.y + Lanes::splat(shift[1]));
+        let mut sum_j = Lanes::splat(0.0);
         for (k, sum) in sum_i.iter_mut().enumerate() {
-            let dx = broadcast(oi.x, k) - xj;
-            let dy = broadcast(oi.y, k) - yj;
-            let factor = self.factor::<DIAGONAL>(dx * dx + dy * dy, k);
-            let dvx = broadcast(oi.vx, k) - oj.vx;
-            let dvy = broadcast(oi.vy, k) - oj.vy;
+            let dx = oi.x.broadcast(k) - xj;
+            let dy = oi.y.broadcast(k) - yj;
+            let factor = self.factor::<W, DIAGONAL>(dx * dx + dy * dy, k);
+            let dvx = oi.vx.broadcast(k) - oj.vx;
+            let dvy = oi.vy.broadcast(k) - oj.vy;
             let projection = factor * (dvx * dx + dvy * dy);
             *sum += oj.mass * projection;
-            sum_j += broadcast(oi.mass, k) * projection;
+            sum_j += oi.mass.broadcast(k) * projection;
         }
         sum_j
     }
 
     /// The acceleration of every slot, cluster by cluster.
-    fn forces(&self, c: &Clusters, operands: &[Operands], ax: &mut [f64x4], ay: &mut [f64x4]) {
-        ax.iter_mut().for_each(|v| *v = f64x4::splat(0.0));
-        ay.iter_mut().for_each(|v| *v = f64x4::splat(0.0));
+    fn forces<const W: usize>(
+        &self,
+        c: &Clusters<W>,
+        operands: &[Operands<W>],
+        ax: &mut [Lanes<W>],
+        ay: &mut [Lanes<W>],
+    ) {
+        ax.iter_mut().for_each(|v| *v = Lanes::splat(0.0));
+        ay.iter_mut().for_each(|v| *v = Lanes::splat(0.0));
         for (a, list) in c.pairs.iter().enumerate() {
             let oi = operands[a];
-            let mut sum = [[f64x4::splat(0.0); CLUSTER]; 2];
+            let mut sum = [[Lanes::splat(0.0); W]; 2];
             let ((_, shift), others) = list.split_first().expect("a cluster pairs with itself");
-            let [jx, jy] = self.force_pair::<true>(&oi, &operands[a], *shift, &mut sum);
+            let [jx, jy] = self.force_pair::<W, true>(&oi, &operands[a], *shift, &mut sum);
             ax[a] += jx;
             ay[a] += jy;
             for &(b, shift) in others {
-                let [jx, jy] = self.force_pair::<false>(&oi, &operands[b], shift, &mut sum);
+                let [jx, jy] = self.force_pair::<W, false>(&oi, &operands[b], shift, &mut sum);
                 ax[b] += jx;
                 ay[b] += jy;
             }
-            ax[a] += f64x4::from(sum[0].map(|sum| sum.reduce_add()));
-            ay[a] += f64x4::from(sum[1].map(|sum| sum.reduce_add()));
+            ax[a] += Lanes(sum[0].map(Lanes::sum));
+            ay[a] += Lanes(sum[1].map(Lanes::sum));
         }
     }
 
     /// One cluster pair's accelerations: the i halves added to `sum`, the j halves returned.
     #[inline(always)]
-    fn force_pair<const DIAGONAL: bool>(
+    fn force_pair<const W: usize, const DIAGONAL: bool>(
         &self,
-        oi: &Operands,
-        oj: &Operands,
+        oi: &Operands<W>,
+        oj: &Operands<W>,
         shift: [f64; 2],
-        sum: &mut [[f64x4; CLUSTER]; 2],
-    ) -> [f64x4; 2] {
-        let eta_squared = f64x4::splat(self.eta_squared);
-        let two_viscosity = f64x4::splat(self.two_viscosity);
-        let (xj, yj) = (oj.x + f64x4::splat(shift[0]), oj.y + f64x4::splat(shift[1]));
+        sum: &mut [[Lanes<W>; W]; 2],
+    ) -> [Lanes<W>; 2] {
+        let eta_squared = Lanes::splat(self.eta_squared);
+        let two_viscosity = Lanes::splat(self.two_viscosity);
+        let (xj, yj) = (oj.x + Lanes::splat(shift[0]), oj.y + Lanes::splat(shift[1]));
         let (mj, pj, rj) = (
             oj.mass,
             oj.pressure_over_density_squared,
             oj.inverse_density,
         );
-        let (mut jx, mut jy) = (f64x4::splat(0.0), f64x4::splat(0.0));
-        for k in 0..CLUSTER {
-            let dx = broadcast(oi.x, k) - xj;
-            let dy = broadcast(oi.y, k) - yj;
+        let (mut jx, mut jy) = (Lanes::splat(0.0), Lanes::splat(0.0));
+        for k in 0..W {
+            let dx = oi.x.broadcast(k) - xj;
+            let dy = oi.y.broadcast(k) - yj;
             let squared = dx * dx + dy * dy;
-            let factor = self.factor::<DIAGONAL>(squared, k);
-            let mi = broadcast(oi.mass, k);
-            let pressure = (broadcast(oi.pressure_over_density_squared, k) + pj) * factor;
+            let factor = self.factor::<W, DIAGONAL>(squared, k);
+            let mi = oi.mass.broadcast(k);
+            let pressure = (oi.pressure_over_density_squared.broadcast(k) + pj) * factor;
             let weight = factor * squared / (squared + eta_squared);
-            let viscous = two_viscosity * weight * (broadcast(oi.inverse_density, k) * rj);
-            let dvx = broadcast(oi.vx, k) - oj.vx;
-            let dvy = broadcast(oi.vy, k) - oj.vy;
+            let viscous = two_viscosity * weight * (oi.inverse_density.broadcast(k) * rj);
+            let dvx = oi.vx.broadcast(k) - oj.vx;
+            let dvy = oi.vy.broadcast(k) - oj.vy;
             sum[0][k] += dvx * (mj * viscous) - dx * (mj * pressure);
             sum[1][k] += dvy * (mj * viscous) - dy * (mj * pressure);
             jx += dx * (mi * pressure) - dvx * (mi * viscous);
@@ -338,11 +401,16 @@ fn main() {
     let target: usize = args.next().and_then(|v| v.parse().ok()).unwrap_or(100_000);
     let repeats: usize = args.next().and_then(|v| v.parse().ok()).unwrap_or(20);
     let mode = args.next().unwrap_or_else(|| "both".to_string());
+    let lanes: usize = args.next().and_then(|v| v.parse().ok()).unwrap_or(4);
     let pool = common::pool(1);
-    pool.install(|| run(target, repeats, &mode));
+    pool.install(|| match lanes {
+        4 => run::<4>(target, repeats, &mode),
+        8 => run::<8>(target, repeats, &mode),
+        other => eprintln!("lanes {other}: accepted 4 or 8"),
+    });
 }
 
-fn run(target: usize, repeats: usize, mode: &str) {
+fn run<const W: usize>(target: usize, repeats: usize, mode: &str) {
     let mut scene = common::periodic_box::<2, _>(
         common::per_axis::<2>(target),
         common::standard_terms(),
@@ -390,13 +458,13 @@ fn run(target: usize, repeats: usize, mode: &str) {
         let model = &mut scene.model;
         (model.mean_neighbour_count(&particles.position, &particles.kind) * n as f64 / 2.0).round()
     };
-    let lane_pairs = |cluster_pairs: usize| (cluster_pairs * CLUSTER * CLUSTER) as f64 / half_pairs;
+    let lane_pairs = |cluster_pairs: usize| (cluster_pairs * W * W) as f64 / half_pairs;
     println!(
         "particles {n}, slots {slots} ({:.3} per particle), cluster pairs {} ({:.1} per cluster); \
          lane pairs per half pair within the support: {:.2} (within the support alone {:.2})",
         slots as f64 / n as f64,
         clusters.cluster_pairs(),
-        clusters.cluster_pairs() as f64 / (slots / CLUSTER) as f64,
+        clusters.cluster_pairs() as f64 / (slots / W) as f64,
         lane_pairs(clusters.cluster_pairs()),
         lane_pairs(tight),
     );
@@ -408,13 +476,13 @@ fn run(target: usize, repeats: usize, mode: &str) {
     model.density_rates(view(&particles), &mut density_rates);
     model.rates_at_same_positions(view(&particles), &mut rates);
     let operands = clusters.operands();
-    let groups = slots / CLUSTER;
-    let zero = f64x4::splat(0.0);
+    let groups = slots / W;
+    let zero = Lanes::splat(0.0);
     let mut cluster_density = vec![zero; groups];
     let (mut ax, mut ay) = (vec![zero; groups], vec![zero; groups]);
     passes.density(&clusters, &operands, &mut cluster_density);
     passes.forces(&clusters, &operands, &mut ax, &mut ay);
-    let slot_value = |v: &[f64x4], s: usize| v[s / CLUSTER].as_array_ref()[s % CLUSTER];
+    let slot_value = |v: &[Lanes<W>], s: usize| v[s / W].0[s % W];
     let scale_density = density_rates.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let scale_force = rates
         .iter()
