@@ -129,7 +129,7 @@ impl<const W: usize> Clusters<W> {
             by_column[c].push(p);
         }
         let mut order: Vec<Option<usize>> = Vec::new();
-        // Per cluster: column and bounding box.
+        // Per cluster: its column; per column: its first cluster.
         let mut column_of = Vec::new();
         let mut first_cluster = vec![0usize; columns + 1];
         for (c, members) in by_column.iter_mut().enumerate() {

@@ -150,7 +150,9 @@ impl<const D: usize> ParticleFields<D> {
 
     /// The fields of the first `n` particles as slices of exactly `n` entries (every field
     /// must hold at least `n`; see [`ParticleFields::resize`]). Indexing all of them with one
-    /// `j < n` check lets the compiler drop the other bounds checks of a pair loop.
+    /// `j < n` check lets the compiler drop the other bounds checks of a pair loop. Always
+    /// inlined: the pair pass is too large for the compiler to inline it on its own, and a
+    /// length returned through memory is, to it, unrelated to n (a check per field per pair).
     #[inline(always)]
     pub fn view(&self, n: usize) -> FieldsView<'_, D> {
         FieldsView {
