@@ -1,15 +1,16 @@
 //! A measurement for the pair passes' layout: the benches' 2D periodic box (continuity,
 //! pressure gradient, Morris viscosity; Wendland C2, h = 1.3 Δx) evaluated over cluster pairs
 //! (GROMACS nbnxm style: clusters of four or eight particles, each pair of nearby clusters
-//! once, all the particle pairs of a cluster pair in lanes, the ones out of the support masked
-//! by a zero kernel gradient), against the model's row passes at the same state, in one
-//! process.
+//! once, every particle of the i cluster against the lanes of the j cluster, the pairs out of
+//! the support masked by a zero kernel gradient), against the model's row passes at the same
+//! state, in one process.
 //!
 //! It checks the cluster-pair rates against the model's (to rounding: the summation order
 //! differs) and prints the CPU time per particle of each, alternating, one thread:
 //! `cargo run --release -p sph-core --example cluster_pairs [-- particles repeats mode lanes]`
 //! (`mode`: `both` (default), `rows` or `clusters`: only that layout's passes, for counting
-//! its instructions with cachegrind; `lanes`: 4 (default) or 8 particles per cluster).
+//! its instructions with cachegrind; `lanes`: 4 (default) or 8 particles per cluster, or
+//! `4x8`: i clusters of four against j clusters of eight).
 //!
 //! The cluster passes here cover this box only (no walls, no other terms, one thread): they
 //! are the yardstick for a design, not a solver path.
@@ -110,14 +111,16 @@ struct Clusters<const W: usize> {
 const FAR: f64 = 1e150;
 
 impl<const W: usize> Clusters<W> {
-    /// Columns of width `width` along x, each sorted along y and cut into clusters of W;
-    /// the cluster pairs within `reach` (bounding box to bounding box, minimum image).
+    /// Columns of width `width` along x, each sorted along y and cut into clusters of W; for
+    /// each i cluster (`i_size` slots, a part of a j cluster of W), the j clusters within
+    /// `reach` (bounding box to bounding box, minimum image), its own first.
     fn new<const D: usize>(
         particles: &sph_core::Particles<D>,
         fields: (&[f64], &[f64]),
         length: f64,
         width: f64,
         reach: f64,
+        i_size: usize,
     ) -> Self {
         assert_eq!(D, 2);
         let n = particles.len();
@@ -167,22 +170,24 @@ impl<const W: usize> Clusters<W> {
                 clusters.slot[p] = s;
             }
         }
-        // Bounding boxes of the real members.
-        let count = slots / W;
-        let boxes: Vec<[f64; 4]> = (0..count)
-            .map(|k| {
-                let mut b = [f64::INFINITY, f64::INFINITY, -f64::INFINITY, -f64::INFINITY];
-                for s in k * W..(k + 1) * W {
-                    if order[s].is_some() {
-                        b[0] = b[0].min(clusters.x[s]);
-                        b[1] = b[1].min(clusters.y[s]);
-                        b[2] = b[2].max(clusters.x[s]);
-                        b[3] = b[3].max(clusters.y[s]);
+        // Bounding boxes of the real members of every group of `size` slots.
+        let boxes = |size: usize| -> Vec<[f64; 4]> {
+            (0..slots / size)
+                .map(|k| {
+                    let mut b = [f64::INFINITY, f64::INFINITY, -f64::INFINITY, -f64::INFINITY];
+                    for s in k * size..(k + 1) * size {
+                        if order[s].is_some() {
+                            b[0] = b[0].min(clusters.x[s]);
+                            b[1] = b[1].min(clusters.y[s]);
+                            b[2] = b[2].max(clusters.x[s]);
+                            b[3] = b[3].max(clusters.y[s]);
+                        }
                     }
-                }
-                b
-            })
-            .collect();
+                    b
+                })
+                .collect()
+        };
+        let (j_boxes, i_boxes) = (boxes(W), boxes(i_size));
         // The image shift bringing b's box nearest to a's, and the gap between them.
         let gap = |a: &[f64; 4], b: &[f64; 4]| {
             let mut shift = [0.0; 2];
@@ -200,16 +205,23 @@ impl<const W: usize> Clusters<W> {
             (shift, squared)
         };
         let reach_columns = (reach / width).ceil() as isize + 1;
-        for a in 0..count {
-            let mut list = Vec::new();
+        for (h, i_box) in i_boxes.iter().enumerate() {
+            let a = h * i_size / W;
+            // Its own j cluster always (all padding, it adds nothing).
+            let mut list = vec![(
+                a,
+                gap(i_box, &j_boxes[a])
+                    .0
+                    .map(|s| if s.is_finite() { s } else { 0.0 }),
+            )];
             let column = column_of[a] as isize;
             for dc in -reach_columns..=reach_columns {
                 let c = (column + dc).rem_euclid(columns as isize) as usize;
                 for b in first_cluster[c]..first_cluster[c + 1] {
-                    if b < a {
+                    if b <= a {
                         continue;
                     }
-                    let (shift, squared) = gap(&boxes[a], &boxes[b]);
+                    let (shift, squared) = gap(i_box, &j_boxes[b]);
                     if squared < reach * reach && !list.iter().any(|&(k, _)| k == b) {
                         list.push((b, shift));
                     }
@@ -286,39 +298,46 @@ impl ClusterPasses {
         if DIAGONAL { factor.after(k) } else { factor }
     }
 
-    /// dρ/dt of every slot, cluster by cluster.
-    fn density<const W: usize>(
+    /// dρ/dt of every slot, i cluster by i cluster (I particles: the part `first..first + I`
+    /// of a j cluster).
+    fn density<const W: usize, const I: usize>(
         &self,
         c: &Clusters<W>,
         operands: &[Operands<W>],
         out: &mut [Lanes<W>],
     ) {
         out.iter_mut().for_each(|v| *v = Lanes::splat(0.0));
-        for (a, list) in c.pairs.iter().enumerate() {
+        for (h, list) in c.pairs.iter().enumerate() {
+            let (a, first) = (h * I / W, h * I % W);
             let oi = operands[a];
-            let mut sum_i = [Lanes::splat(0.0); W];
-            // The cluster with itself first (its list starts with it), then the others.
+            let mut sum_i = [Lanes::splat(0.0); I];
+            // Its own j cluster first (the list starts with it), then the others.
             let ((_, shift), others) = list.split_first().expect("a cluster pairs with itself");
-            out[a] += self.density_pair::<W, true>(&oi, &operands[a], *shift, &mut sum_i);
+            out[a] += self.density_pair::<W, I, true>(&oi, first, &operands[a], *shift, &mut sum_i);
             for &(b, shift) in others {
-                out[b] += self.density_pair::<W, false>(&oi, &operands[b], shift, &mut sum_i);
+                out[b] +=
+                    self.density_pair::<W, I, false>(&oi, first, &operands[b], shift, &mut sum_i);
             }
-            out[a] += Lanes(sum_i.map(Lanes::sum));
+            for (k, sum) in sum_i.iter().enumerate() {
+                out[a].0[first + k] += sum.sum();
+            }
         }
     }
 
     /// One cluster pair's dρ/dt: the i halves added to `sum_i`, the j halves returned.
     #[inline(always)]
-    fn density_pair<const W: usize, const DIAGONAL: bool>(
+    fn density_pair<const W: usize, const I: usize, const DIAGONAL: bool>(
         &self,
         oi: &Operands<W>,
+        first: usize,
         oj: &Operands<W>,
         shift: [f64; 2],
-        sum_i: &mut [Lanes<W>; W],
+        sum_i: &mut [Lanes<W>; I],
     ) -> Lanes<W> {
         let (xj, yj) = (oj.x + Lanes::splat(shift[0]), oj.y + Lanes::splat(shift[1]));
         let mut sum_j = Lanes::splat(0.0);
         for (k, sum) in sum_i.iter_mut().enumerate() {
+            let k = first + k;
             let dx = oi.x.broadcast(k) - xj;
             let dy = oi.y.broadcast(k) - yj;
             let factor = self.factor::<W, DIAGONAL>(dx * dx + dy * dy, k);
@@ -331,8 +350,8 @@ impl ClusterPasses {
         sum_j
     }
 
-    /// The acceleration of every slot, cluster by cluster.
-    fn forces<const W: usize>(
+    /// The acceleration of every slot, i cluster by i cluster (as [`ClusterPasses::density`]).
+    fn forces<const W: usize, const I: usize>(
         &self,
         c: &Clusters<W>,
         operands: &[Operands<W>],
@@ -341,31 +360,37 @@ impl ClusterPasses {
     ) {
         ax.iter_mut().for_each(|v| *v = Lanes::splat(0.0));
         ay.iter_mut().for_each(|v| *v = Lanes::splat(0.0));
-        for (a, list) in c.pairs.iter().enumerate() {
+        for (h, list) in c.pairs.iter().enumerate() {
+            let (a, first) = (h * I / W, h * I % W);
             let oi = operands[a];
-            let mut sum = [[Lanes::splat(0.0); W]; 2];
+            let mut sum = [[Lanes::splat(0.0); I]; 2];
             let ((_, shift), others) = list.split_first().expect("a cluster pairs with itself");
-            let [jx, jy] = self.force_pair::<W, true>(&oi, &operands[a], *shift, &mut sum);
+            let [jx, jy] =
+                self.force_pair::<W, I, true>(&oi, first, &operands[a], *shift, &mut sum);
             ax[a] += jx;
             ay[a] += jy;
             for &(b, shift) in others {
-                let [jx, jy] = self.force_pair::<W, false>(&oi, &operands[b], shift, &mut sum);
+                let [jx, jy] =
+                    self.force_pair::<W, I, false>(&oi, first, &operands[b], shift, &mut sum);
                 ax[b] += jx;
                 ay[b] += jy;
             }
-            ax[a] += Lanes(sum[0].map(Lanes::sum));
-            ay[a] += Lanes(sum[1].map(Lanes::sum));
+            for k in 0..I {
+                ax[a].0[first + k] += sum[0][k].sum();
+                ay[a].0[first + k] += sum[1][k].sum();
+            }
         }
     }
 
     /// One cluster pair's accelerations: the i halves added to `sum`, the j halves returned.
     #[inline(always)]
-    fn force_pair<const W: usize, const DIAGONAL: bool>(
+    fn force_pair<const W: usize, const I: usize, const DIAGONAL: bool>(
         &self,
         oi: &Operands<W>,
+        first: usize,
         oj: &Operands<W>,
         shift: [f64; 2],
-        sum: &mut [[Lanes<W>; W]; 2],
+        sum: &mut [[Lanes<W>; I]; 2],
     ) -> [Lanes<W>; 2] {
         let eta_squared = Lanes::splat(self.eta_squared);
         let two_viscosity = Lanes::splat(self.two_viscosity);
@@ -376,7 +401,7 @@ impl ClusterPasses {
             oj.inverse_density,
         );
         let (mut jx, mut jy) = (Lanes::splat(0.0), Lanes::splat(0.0));
-        for k in 0..W {
+        for (m, k) in (first..first + I).enumerate() {
             let dx = oi.x.broadcast(k) - xj;
             let dy = oi.y.broadcast(k) - yj;
             let squared = dx * dx + dy * dy;
@@ -387,8 +412,8 @@ impl ClusterPasses {
             let viscous = two_viscosity * weight * (oi.inverse_density.broadcast(k) * rj);
             let dvx = oi.vx.broadcast(k) - oj.vx;
             let dvy = oi.vy.broadcast(k) - oj.vy;
-            sum[0][k] += dvx * (mj * viscous) - dx * (mj * pressure);
-            sum[1][k] += dvy * (mj * viscous) - dy * (mj * pressure);
+            sum[0][m] += dvx * (mj * viscous) - dx * (mj * pressure);
+            sum[1][m] += dvy * (mj * viscous) - dy * (mj * pressure);
             jx += dx * (mi * pressure) - dvx * (mi * viscous);
             jy += dy * (mi * pressure) - dvy * (mi * viscous);
         }
@@ -401,16 +426,17 @@ fn main() {
     let target: usize = args.next().and_then(|v| v.parse().ok()).unwrap_or(100_000);
     let repeats: usize = args.next().and_then(|v| v.parse().ok()).unwrap_or(20);
     let mode = args.next().unwrap_or_else(|| "both".to_string());
-    let lanes: usize = args.next().and_then(|v| v.parse().ok()).unwrap_or(4);
+    let lanes = args.next().unwrap_or_else(|| "4".to_string());
     let pool = common::pool(1);
-    pool.install(|| match lanes {
-        4 => run::<4>(target, repeats, &mode),
-        8 => run::<8>(target, repeats, &mode),
-        other => eprintln!("lanes {other}: accepted 4 or 8"),
+    pool.install(|| match lanes.as_str() {
+        "4" => run::<4, 4>(target, repeats, &mode),
+        "8" => run::<8, 8>(target, repeats, &mode),
+        "4x8" => run::<8, 4>(target, repeats, &mode),
+        other => eprintln!("lanes {other}: accepted 4, 8 or 4x8"),
     });
 }
 
-fn run<const W: usize>(target: usize, repeats: usize, mode: &str) {
+fn run<const W: usize, const I: usize>(target: usize, repeats: usize, mode: &str) {
     let mut scene = common::periodic_box::<2, _>(
         common::per_axis::<2>(target),
         common::standard_terms(),
@@ -449,6 +475,7 @@ fn run<const W: usize>(target: usize, repeats: usize, mode: &str) {
             length,
             2.0 * common::SPACING,
             reach,
+            I,
         )
     };
     let clusters = build(support + skin);
@@ -458,13 +485,13 @@ fn run<const W: usize>(target: usize, repeats: usize, mode: &str) {
         let model = &mut scene.model;
         (model.mean_neighbour_count(&particles.position, &particles.kind) * n as f64 / 2.0).round()
     };
-    let lane_pairs = |cluster_pairs: usize| (cluster_pairs * W * W) as f64 / half_pairs;
+    let lane_pairs = |cluster_pairs: usize| (cluster_pairs * I * W) as f64 / half_pairs;
     println!(
-        "particles {n}, slots {slots} ({:.3} per particle), cluster pairs {} ({:.1} per cluster); \
+        "particles {n}, slots {slots} ({:.3} per particle), cluster pairs {} ({:.1} per i cluster); \
          lane pairs per half pair within the support: {:.2} (within the support alone {:.2})",
         slots as f64 / n as f64,
         clusters.cluster_pairs(),
-        clusters.cluster_pairs() as f64 / (slots / W) as f64,
+        clusters.cluster_pairs() as f64 / (slots / I) as f64,
         lane_pairs(clusters.cluster_pairs()),
         lane_pairs(tight),
     );
@@ -480,8 +507,8 @@ fn run<const W: usize>(target: usize, repeats: usize, mode: &str) {
     let zero = Lanes::splat(0.0);
     let mut cluster_density = vec![zero; groups];
     let (mut ax, mut ay) = (vec![zero; groups], vec![zero; groups]);
-    passes.density(&clusters, &operands, &mut cluster_density);
-    passes.forces(&clusters, &operands, &mut ax, &mut ay);
+    passes.density::<W, I>(&clusters, &operands, &mut cluster_density);
+    passes.forces::<W, I>(&clusters, &operands, &mut ax, &mut ay);
     let slot_value = |v: &[Lanes<W>], s: usize| v[s / W].0[s % W];
     let scale_density = density_rates.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let scale_force = rates
@@ -523,8 +550,8 @@ fn run<const W: usize>(target: usize, repeats: usize, mode: &str) {
         if mode != "rows" {
             let cpu = common::thread_cpu_seconds();
             for _ in 0..repeats {
-                passes.density(&clusters, &operands, &mut cluster_density);
-                passes.forces(&clusters, &operands, &mut ax, &mut ay);
+                passes.density::<W, I>(&clusters, &operands, &mut cluster_density);
+                passes.forces::<W, I>(&clusters, &operands, &mut ax, &mut ay);
             }
             cluster_times.push(per_particle(common::thread_cpu_seconds() - cpu));
         }
