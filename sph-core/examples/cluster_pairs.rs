@@ -7,10 +7,11 @@
 //!
 //! It checks the cluster-pair rates against the model's (to rounding: the summation order
 //! differs) and prints the CPU time per particle of each, alternating, one thread:
-//! `cargo run --release -p sph-core --example cluster_pairs [-- particles repeats mode lanes]`
+//! `cargo run --release -p sph-core --example cluster_pairs [-- particles repeats mode lanes jitter]`
 //! (`mode`: `both` (default), `rows` or `clusters`: only that layout's passes, for counting
 //! its instructions with cachegrind; `lanes`: 4 (default) or 8 particles per cluster, or
-//! `4x8`: i clusters of four against j clusters of eight).
+//! `4x8`: i clusters of four against j clusters of eight; `jitter`: every particle moved by up
+//! to ± that many Δx along each axis first, default 0: the benches' lattice).
 //!
 //! The cluster passes here cover this box only (no walls, no other terms, one thread): they
 //! are the yardstick for a design, not a solver path.
@@ -18,6 +19,8 @@
 #[path = "../benches/common/mod.rs"]
 mod common;
 
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use sph_core::Vector;
 use sph_core::integrator::{RateModel, view};
 use sph_core::kernel::{Kernel, WendlandC2};
@@ -427,23 +430,34 @@ fn main() {
     let repeats: usize = args.next().and_then(|v| v.parse().ok()).unwrap_or(20);
     let mode = args.next().unwrap_or_else(|| "both".to_string());
     let lanes = args.next().unwrap_or_else(|| "4".to_string());
+    let jitter: f64 = args.next().and_then(|v| v.parse().ok()).unwrap_or(0.0);
     let pool = common::pool(1);
     pool.install(|| match lanes.as_str() {
-        "4" => run::<4, 4>(target, repeats, &mode),
-        "8" => run::<8, 8>(target, repeats, &mode),
-        "4x8" => run::<8, 4>(target, repeats, &mode),
+        "4" => run::<4, 4>(target, repeats, &mode, jitter),
+        "8" => run::<8, 8>(target, repeats, &mode, jitter),
+        "4x8" => run::<8, 4>(target, repeats, &mode, jitter),
         other => eprintln!("lanes {other}: accepted 4, 8 or 4x8"),
     });
 }
 
-fn run<const W: usize, const I: usize>(target: usize, repeats: usize, mode: &str) {
+fn run<const W: usize, const I: usize>(target: usize, repeats: usize, mode: &str, jitter: f64) {
     let mut scene = common::periodic_box::<2, _>(
         common::per_axis::<2>(target),
         common::standard_terms(),
         DensityMethod::Continuity,
     );
-    let particles = scene.particles.clone();
+    let mut particles = scene.particles.clone();
     let n = particles.len();
+    if jitter > 0.0 {
+        // Every particle moved by up to ± jitter Δx along each axis: a disordered state.
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        for position in &mut particles.position {
+            for axis in 0..2 {
+                position[axis] += rng.random_range(-jitter..jitter) * common::SPACING;
+            }
+            scene.model.domain().wrap(position);
+        }
+    }
     let length = common::per_axis::<2>(target) as f64 * common::SPACING;
     let smoothing_length = common::H_OVER_DX * common::SPACING;
     let kernel = WendlandC2::<2>::new(smoothing_length);
