@@ -292,17 +292,12 @@ impl ClusterPasses {
     /// The kernel gradient factor of i = lane k of a against the lanes of b, the pairs a
     /// half list leaves out (j ≤ i within one cluster) zeroed.
     #[inline(always)]
-    fn factor<const W: usize, const DIAGONAL: bool>(
-        &self,
-        squared: Lanes<W>,
-        k: usize,
-    ) -> Lanes<W> {
+    fn factor<const W: usize>(&self, squared: Lanes<W>, diagonal: bool, k: usize) -> Lanes<W> {
         let factor = self.gradient_factor(squared);
-        if DIAGONAL { factor.after(k) } else { factor }
+        if diagonal { factor.after(k) } else { factor }
     }
 
-    /// dρ/dt of every slot, i cluster by i cluster (I particles: the part `first..first + I`
-    /// of a j cluster).
+    /// dρ/dt of every slot.
     fn density<const W: usize, const I: usize>(
         &self,
         c: &Clusters<W>,
@@ -310,31 +305,29 @@ impl ClusterPasses {
         out: &mut [Lanes<W>],
     ) {
         out.iter_mut().for_each(|v| *v = Lanes::splat(0.0));
-        for (h, list) in c.pairs.iter().enumerate() {
-            let (a, first) = (h * I / W, h * I % W);
-            let oi = operands[a];
-            let mut sum_i = [Lanes::splat(0.0); I];
-            // Its own j cluster first (the list starts with it), then the others.
-            let ((_, shift), others) = list.split_first().expect("a cluster pairs with itself");
-            out[a] += self.density_pair::<W, I, true>(&oi, first, &operands[a], *shift, &mut sum_i);
-            for &(b, shift) in others {
-                out[b] +=
-                    self.density_pair::<W, I, false>(&oi, first, &operands[b], shift, &mut sum_i);
-            }
-            for (k, sum) in sum_i.iter().enumerate() {
-                out[a].0[first + k] += sum.sum();
-            }
-        }
+        over_cluster_pairs::<W, I, _, _, _>(
+            c,
+            operands,
+            out,
+            [Lanes::splat(0.0); I],
+            #[inline(always)]
+            |oi, first, oj, shift, diagonal, sum_i| {
+                self.density_pair(oi, first, oj, shift, diagonal, sum_i)
+            },
+            |out, b, sum_j| out[b] += sum_j,
+            |out, a, k, sum_i| out[a].0[k] += sum_i.sum(),
+        );
     }
 
     /// One cluster pair's dρ/dt: the i halves added to `sum_i`, the j halves returned.
     #[inline(always)]
-    fn density_pair<const W: usize, const I: usize, const DIAGONAL: bool>(
+    fn density_pair<const W: usize, const I: usize>(
         &self,
         oi: &Operands<W>,
         first: usize,
         oj: &Operands<W>,
         shift: [f64; 2],
+        diagonal: bool,
         sum_i: &mut [Lanes<W>; I],
     ) -> Lanes<W> {
         let (xj, yj) = (oj.x + Lanes::splat(shift[0]), oj.y + Lanes::splat(shift[1]));
@@ -343,7 +336,7 @@ impl ClusterPasses {
             let k = first + k;
             let dx = oi.x.broadcast(k) - xj;
             let dy = oi.y.broadcast(k) - yj;
-            let factor = self.factor::<W, DIAGONAL>(dx * dx + dy * dy, k);
+            let factor = self.factor(dx * dx + dy * dy, diagonal, k);
             let dvx = oi.vx.broadcast(k) - oj.vx;
             let dvy = oi.vy.broadcast(k) - oj.vy;
             let projection = factor * (dvx * dx + dvy * dy);
@@ -353,7 +346,7 @@ impl ClusterPasses {
         sum_j
     }
 
-    /// The acceleration of every slot, i cluster by i cluster (as [`ClusterPasses::density`]).
+    /// The acceleration of every slot.
     fn forces<const W: usize, const I: usize>(
         &self,
         c: &Clusters<W>,
@@ -363,37 +356,36 @@ impl ClusterPasses {
     ) {
         ax.iter_mut().for_each(|v| *v = Lanes::splat(0.0));
         ay.iter_mut().for_each(|v| *v = Lanes::splat(0.0));
-        for (h, list) in c.pairs.iter().enumerate() {
-            let (a, first) = (h * I / W, h * I % W);
-            let oi = operands[a];
-            let mut sum = [[Lanes::splat(0.0); I]; 2];
-            let ((_, shift), others) = list.split_first().expect("a cluster pairs with itself");
-            let [jx, jy] =
-                self.force_pair::<W, I, true>(&oi, first, &operands[a], *shift, &mut sum);
-            ax[a] += jx;
-            ay[a] += jy;
-            for &(b, shift) in others {
-                let [jx, jy] =
-                    self.force_pair::<W, I, false>(&oi, first, &operands[b], shift, &mut sum);
+        over_cluster_pairs::<W, I, _, _, _>(
+            c,
+            operands,
+            &mut (ax, ay),
+            [[Lanes::splat(0.0); 2]; I],
+            #[inline(always)]
+            |oi, first, oj, shift, diagonal, sum_i| {
+                self.force_pair(oi, first, oj, shift, diagonal, sum_i)
+            },
+            |(ax, ay), b, [jx, jy]| {
                 ax[b] += jx;
                 ay[b] += jy;
-            }
-            for k in 0..I {
-                ax[a].0[first + k] += sum[0][k].sum();
-                ay[a].0[first + k] += sum[1][k].sum();
-            }
-        }
+            },
+            |(ax, ay), a, k, [sx, sy]| {
+                ax[a].0[k] += sx.sum();
+                ay[a].0[k] += sy.sum();
+            },
+        );
     }
 
     /// One cluster pair's accelerations: the i halves added to `sum`, the j halves returned.
     #[inline(always)]
-    fn force_pair<const W: usize, const I: usize, const DIAGONAL: bool>(
+    fn force_pair<const W: usize, const I: usize>(
         &self,
         oi: &Operands<W>,
         first: usize,
         oj: &Operands<W>,
         shift: [f64; 2],
-        sum: &mut [[Lanes<W>; I]; 2],
+        diagonal: bool,
+        sum: &mut [[Lanes<W>; 2]; I],
     ) -> [Lanes<W>; 2] {
         let eta_squared = Lanes::splat(self.eta_squared);
         let two_viscosity = Lanes::splat(self.two_viscosity);
@@ -408,19 +400,57 @@ impl ClusterPasses {
             let dx = oi.x.broadcast(k) - xj;
             let dy = oi.y.broadcast(k) - yj;
             let squared = dx * dx + dy * dy;
-            let factor = self.factor::<W, DIAGONAL>(squared, k);
+            let factor = self.factor(squared, diagonal, k);
             let mi = oi.mass.broadcast(k);
             let pressure = (oi.pressure_over_density_squared.broadcast(k) + pj) * factor;
             let weight = factor * squared / (squared + eta_squared);
             let viscous = two_viscosity * weight * (oi.inverse_density.broadcast(k) * rj);
             let dvx = oi.vx.broadcast(k) - oj.vx;
             let dvy = oi.vy.broadcast(k) - oj.vy;
-            sum[0][m] += dvx * (mj * viscous) - dx * (mj * pressure);
-            sum[1][m] += dvy * (mj * viscous) - dy * (mj * pressure);
+            sum[m][0] += dvx * (mj * viscous) - dx * (mj * pressure);
+            sum[m][1] += dvy * (mj * viscous) - dy * (mj * pressure);
             jx += dx * (mi * pressure) - dvx * (mi * viscous);
             jy += dy * (mi * pressure) - dvy * (mi * viscous);
         }
         [jx, jy]
+    }
+}
+
+/// A pass over every i cluster's list: `pair` of the i cluster against its own j cluster
+/// (`diagonal`: j ≤ i masked) and then the others, its i halves summed in lanes (`zero` to
+/// start), its j halves added by `add_j`; then `add_i` adds the i halves of each of the I
+/// particles (j cluster a, slot k). Inlined, so `diagonal` is a constant at each call.
+#[inline(always)]
+fn over_cluster_pairs<const W: usize, const I: usize, S: Copy, J, O: ?Sized>(
+    c: &Clusters<W>,
+    operands: &[Operands<W>],
+    out: &mut O,
+    zero: [S; I],
+    pair: impl Fn(&Operands<W>, usize, &Operands<W>, [f64; 2], bool, &mut [S; I]) -> J,
+    add_j: impl Fn(&mut O, usize, J),
+    add_i: impl Fn(&mut O, usize, usize, S),
+) {
+    for (h, list) in c.pairs.iter().enumerate() {
+        let (a, first) = (h * I / W, h * I % W);
+        let oi = operands[a];
+        let mut sum_i = zero;
+        // Its own j cluster first (the list starts with it), then the others.
+        let ((_, shift), others) = list.split_first().expect("a cluster pairs with itself");
+        add_j(
+            out,
+            a,
+            pair(&oi, first, &operands[a], *shift, true, &mut sum_i),
+        );
+        for &(b, shift) in others {
+            add_j(
+                out,
+                b,
+                pair(&oi, first, &operands[b], shift, false, &mut sum_i),
+            );
+        }
+        for (k, sum) in sum_i.into_iter().enumerate() {
+            add_i(out, a, first + k, sum);
+        }
     }
 }
 
