@@ -488,7 +488,8 @@ fn run<const W: usize, const I: usize>(target: usize, repeats: usize, mode: &str
             scene.model.domain().wrap(position);
         }
     }
-    let length = common::per_axis::<2>(target) as f64 * common::SPACING;
+    let domain = scene.model.domain();
+    let length = domain.upper[0] - domain.lower[0];
     let smoothing_length = common::H_OVER_DX * common::SPACING;
     let kernel = WendlandC2::<2>::new(smoothing_length);
     let support = kernel.support_radius();
@@ -525,10 +526,10 @@ fn run<const W: usize, const I: usize>(target: usize, repeats: usize, mode: &str
     let clusters = build(support + skin);
     let tight = build(support).cluster_pairs();
     let slots = clusters.x.len();
-    let half_pairs = {
-        let model = &mut scene.model;
-        (model.mean_neighbour_count(&particles.position, &particles.kind) * n as f64 / 2.0).round()
-    };
+    let neighbours = scene
+        .model
+        .mean_neighbour_count(&particles.position, &particles.kind);
+    let half_pairs = (neighbours * n as f64 / 2.0).round();
     let lane_pairs = |cluster_pairs: usize| (cluster_pairs * I * W) as f64 / half_pairs;
     println!(
         "particles {n}, slots {slots} ({:.3} per particle), cluster pairs {} ({:.1} per i cluster); \
