@@ -10,8 +10,10 @@
 //! `cargo run --release -p sph-core --example cluster_pairs [-- particles repeats mode lanes jitter]`
 //! (`mode`: `both` (default), `rows` or `clusters`: only that layout's passes, for counting
 //! its instructions with cachegrind; `lanes`: 4 (default) or 8 particles per cluster, or
-//! `4x8`: i clusters of four against j clusters of eight; `jitter`: every particle moved by up
-//! to ± that many Δx along each axis first, default 0: the benches' lattice).
+//! `4x8`: i clusters of four against j clusters of eight; prefixed `f32:` (`f32:4`, `f32:8`,
+//! `f32:4x8`, `f32:4x16`, `f32:8x16`), the same passes in single precision, positions relative
+//! to each cluster's origin; `jitter`: every particle moved by up to ± that many Δx along each
+//! axis first, default 0: the benches' lattice).
 //!
 //! The cluster passes here cover this box only (no walls, no other terms, one thread): they
 //! are the yardstick for a design, not a solver path.
@@ -28,40 +30,83 @@ use sph_core::model::DensityMethod;
 use sph_core::terms::ParticleRate;
 use std::ops::{Add, AddAssign, Div, Mul, Sub};
 
-/// W f64 lanes, element by element (the compiler vectorises them: AVX2 registers for four,
-/// AVX-512 for eight where the build targets it).
-#[derive(Clone, Copy)]
-struct Lanes<const W: usize>([f64; W]);
+/// The lanes' element: f64, or f32 for the single-precision variant (positions relative to
+/// their cluster's origin, so the separations keep f32's relative precision).
+trait Real:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
+{
+    const ZERO: Self;
+    /// The machine epsilon, as f64.
+    const EPSILON: f64;
+    fn of(value: f64) -> Self;
+    fn to_f64(self) -> f64;
+    fn sqrt(self) -> Self;
+    fn max(self, other: Self) -> Self;
+}
 
-impl<const W: usize> Lanes<W> {
+macro_rules! real {
+    ($t:ty) => {
+        impl Real for $t {
+            const ZERO: Self = 0.0;
+            const EPSILON: f64 = <$t>::EPSILON as f64;
+            #[inline(always)]
+            fn of(value: f64) -> Self {
+                value as $t
+            }
+            #[inline(always)]
+            fn to_f64(self) -> f64 {
+                self as f64
+            }
+            #[inline(always)]
+            fn sqrt(self) -> Self {
+                <$t>::sqrt(self)
+            }
+            #[inline(always)]
+            fn max(self, other: Self) -> Self {
+                <$t>::max(self, other)
+            }
+        }
+    };
+}
+real!(f64);
+real!(f32);
+
+/// W lanes of T, element by element (the compiler vectorises them: AVX2 registers for four
+/// f64 or eight f32, AVX-512 for eight f64 or sixteen f32 where the build targets it).
+#[derive(Clone, Copy)]
+struct Lanes<T, const W: usize>([T; W]);
+
+impl<T: Real, const W: usize> Lanes<T, W> {
     #[inline(always)]
-    fn splat(value: f64) -> Self {
+    fn splat(value: T) -> Self {
         Self([value; W])
     }
     #[inline(always)]
-    fn map(self, f: impl Fn(f64) -> f64) -> Self {
-        Self(self.0.map(f))
+    fn of(value: f64) -> Self {
+        Self::splat(T::of(value))
     }
     #[inline(always)]
-    fn zip(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+    fn zip(self, other: Self, f: impl Fn(T, T) -> T) -> Self {
         Self(std::array::from_fn(|l| f(self.0[l], other.0[l])))
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
-        self.map(f64::sqrt)
+        Self(self.0.map(T::sqrt))
     }
     #[inline(always)]
     fn max(self, other: Self) -> Self {
-        self.zip(other, f64::max)
+        self.zip(other, T::max)
     }
     /// Lane l kept where l > k, zero elsewhere.
     #[inline(always)]
     fn after(self, k: usize) -> Self {
-        Self(std::array::from_fn(|l| if l > k { self.0[l] } else { 0.0 }))
+        Self(std::array::from_fn(
+            |l| if l > k { self.0[l] } else { T::ZERO },
+        ))
     }
     #[inline(always)]
-    fn sum(self) -> f64 {
-        self.0.iter().sum()
+    fn sum(self) -> T {
+        self.0.into_iter().fold(T::ZERO, |a, b| a + b)
     }
     /// Lane l, in every lane.
     #[inline(always)]
@@ -72,7 +117,7 @@ impl<const W: usize> Lanes<W> {
 
 macro_rules! lane_op {
     ($trait:ident, $method:ident, $op:tt) => {
-        impl<const W: usize> $trait for Lanes<W> {
+        impl<T: Real, const W: usize> $trait for Lanes<T, W> {
             type Output = Self;
             #[inline(always)]
             fn $method(self, other: Self) -> Self {
@@ -86,7 +131,7 @@ lane_op!(Sub, sub, -);
 lane_op!(Mul, mul, *);
 lane_op!(Div, div, /);
 
-impl<const W: usize> AddAssign for Lanes<W> {
+impl<T: Real, const W: usize> AddAssign for Lanes<T, W> {
     #[inline(always)]
     fn add_assign(&mut self, other: Self) {
         *self = *self + other;
@@ -105,13 +150,17 @@ struct Clusters<const W: usize> {
     inverse_density: Vec<f64>,
     /// Slot of each particle.
     slot: Vec<usize>,
+    /// Per cluster of W: its origin, the lower corner of its members' bounding box (the
+    /// operands are positions relative to it).
+    origin: Vec<[f64; 2]>,
     /// Per i-cluster: the j-clusters (itself first) within the support of its bounding box,
     /// each pair once, with the periodic shift of the j-cluster's image.
     pairs: Vec<Vec<(usize, [f64; 2])>>,
 }
 
-/// Far away: a padding slot's coordinate (its distances are beyond any support, finite).
-const FAR: f64 = 1e150;
+/// Far away: a padding slot's coordinate (its distances are beyond any support, and their
+/// squares finite in f32 too).
+const FAR: f64 = 1e15;
 
 impl<const W: usize> Clusters<W> {
     /// Columns of width `width` along x, each sorted along y and cut into clusters of W; for
@@ -159,6 +208,7 @@ impl<const W: usize> Clusters<W> {
             pressure_over_density_squared: vec![0.0; slots],
             inverse_density: vec![0.0; slots],
             slot: vec![0; n],
+            origin: Vec::new(),
             pairs: Vec::new(),
         };
         for (s, p) in order.iter().enumerate() {
@@ -191,6 +241,10 @@ impl<const W: usize> Clusters<W> {
                 .collect()
         };
         let (j_boxes, i_boxes) = (boxes(W), boxes(i_size));
+        clusters.origin = j_boxes
+            .iter()
+            .map(|b| [b[0], b[1]].map(|v| if v.is_finite() { v } else { 0.0 }))
+            .collect();
         // The image shift bringing b's box nearest to a's, and the gap between them.
         let gap = |a: &[f64; 4], b: &[f64; 4]| {
             let mut shift = [0.0; 2];
@@ -217,6 +271,11 @@ impl<const W: usize> Clusters<W> {
                     .0
                     .map(|s| if s.is_finite() { s } else { 0.0 }),
             )];
+            if !i_box[0].is_finite() {
+                // An i cluster of padding only: no other pair.
+                clusters.pairs.push(list);
+                continue;
+            }
             let column = column_of[a] as isize;
             for dc in -reach_columns..=reach_columns {
                 let c = (column + dc).rem_euclid(columns as isize) as usize;
@@ -241,58 +300,92 @@ impl<const W: usize> Clusters<W> {
     }
 }
 
-/// One cluster's operands, lane l its slot l.
+/// One cluster's operands, lane l its slot l, positions relative to the cluster's origin.
 #[derive(Clone, Copy)]
-struct Operands<const W: usize> {
-    x: Lanes<W>,
-    y: Lanes<W>,
-    vx: Lanes<W>,
-    vy: Lanes<W>,
-    mass: Lanes<W>,
-    pressure_over_density_squared: Lanes<W>,
-    inverse_density: Lanes<W>,
+struct Operands<T, const W: usize> {
+    x: Lanes<T, W>,
+    y: Lanes<T, W>,
+    vx: Lanes<T, W>,
+    vy: Lanes<T, W>,
+    mass: Lanes<T, W>,
+    pressure_over_density_squared: Lanes<T, W>,
+    inverse_density: Lanes<T, W>,
 }
 
+/// Per i cluster, its j clusters with the offset of each one's origin (periodic image
+/// included) from the i cluster's.
+type PairList<T> = Vec<Vec<(usize, [T; 2])>>;
+
 impl<const W: usize> Clusters<W> {
-    /// The operands cluster by cluster (one load per operand per cluster pair).
-    fn operands(&self) -> Vec<Operands<W>> {
-        let lanes = |v: &[f64], k: usize| Lanes(std::array::from_fn(|l| v[k * W + l]));
-        (0..self.x.len() / W)
-            .map(|k| Operands {
-                x: lanes(&self.x, k),
-                y: lanes(&self.y, k),
-                vx: lanes(&self.vx, k),
-                vy: lanes(&self.vy, k),
-                mass: lanes(&self.mass, k),
-                pressure_over_density_squared: lanes(&self.pressure_over_density_squared, k),
-                inverse_density: lanes(&self.inverse_density, k),
+    /// The operands cluster by cluster (one load per operand per cluster pair), and the pair
+    /// list with the origins' offsets (made in f64, then rounded to T).
+    fn operands<T: Real>(&self, i_size: usize) -> (Vec<Operands<T, W>>, PairList<T>) {
+        let lanes = |v: &[f64], k: usize, origin: f64| {
+            Lanes(std::array::from_fn(|l| T::of(v[k * W + l] - origin)))
+        };
+        let operands = (0..self.x.len() / W)
+            .map(|k| {
+                let o = self.origin[k];
+                Operands {
+                    x: lanes(&self.x, k, o[0]),
+                    y: lanes(&self.y, k, o[1]),
+                    vx: lanes(&self.vx, k, 0.0),
+                    vy: lanes(&self.vy, k, 0.0),
+                    mass: lanes(&self.mass, k, 0.0),
+                    pressure_over_density_squared: lanes(
+                        &self.pressure_over_density_squared,
+                        k,
+                        0.0,
+                    ),
+                    inverse_density: lanes(&self.inverse_density, k, 0.0),
+                }
             })
-            .collect()
+            .collect();
+        let pairs = self
+            .pairs
+            .iter()
+            .enumerate()
+            .map(|(h, list)| {
+                let a = self.origin[h * i_size / W];
+                list.iter()
+                    .map(|&(b, shift)| {
+                        let o = self.origin[b];
+                        (b, [0, 1].map(|axis| T::of(o[axis] + shift[axis] - a[axis])))
+                    })
+                    .collect()
+            })
+            .collect();
+        (operands, pairs)
     }
 }
 
 /// The box's passes over cluster pairs: dρ/dt (continuity) and the acceleration (pressure
 /// gradient, Morris viscosity), each pass on its own, as kick-drift-kick runs them.
-struct ClusterPasses {
+struct ClusterPasses<T> {
     /// F(0) = ∇W/r at r = 0; F(r) = F(0) t³, t = max(1 − r/2h, 0) (Wendland C2).
-    gradient_at_zero: f64,
-    inverse_length: f64,
-    eta_squared: f64,
-    two_viscosity: f64,
+    gradient_at_zero: T,
+    inverse_length: T,
+    eta_squared: T,
+    two_viscosity: T,
 }
 
-impl ClusterPasses {
+impl<T: Real> ClusterPasses<T> {
     #[inline(always)]
-    fn gradient_factor<const W: usize>(&self, squared: Lanes<W>) -> Lanes<W> {
+    fn gradient_factor<const W: usize>(&self, squared: Lanes<T, W>) -> Lanes<T, W> {
         let q = squared.sqrt() * Lanes::splat(self.inverse_length);
-        let t = (Lanes::splat(1.0) - Lanes::splat(0.5) * q).max(Lanes::splat(0.0));
+        let t = (Lanes::of(1.0) - Lanes::of(0.5) * q).max(Lanes::of(0.0));
         Lanes::splat(self.gradient_at_zero) * t * t * t
     }
 
     /// The kernel gradient factor of i = lane k of a against the lanes of b, the pairs a
     /// half list leaves out (j ≤ i within one cluster) zeroed.
     #[inline(always)]
-    fn factor<const W: usize>(&self, squared: Lanes<W>, diagonal: bool, k: usize) -> Lanes<W> {
+    fn factor<const W: usize>(
+        &self,
+        squared: Lanes<T, W>,
+        diagonal: bool,
+        k: usize,
+    ) -> Lanes<T, W> {
         let factor = self.gradient_factor(squared);
         if diagonal { factor.after(k) } else { factor }
     }
@@ -300,22 +393,21 @@ impl ClusterPasses {
     /// dρ/dt of every slot.
     fn density<const W: usize, const I: usize>(
         &self,
-        c: &Clusters<W>,
-        operands: &[Operands<W>],
-        out: &mut [Lanes<W>],
+        (operands, pairs): &(Vec<Operands<T, W>>, PairList<T>),
+        out: &mut [Lanes<T, W>],
     ) {
-        out.iter_mut().for_each(|v| *v = Lanes::splat(0.0));
-        over_cluster_pairs::<W, I, _, _, _>(
-            c,
+        out.iter_mut().for_each(|v| *v = Lanes::of(0.0));
+        over_cluster_pairs::<T, W, I, _, _, _>(
+            pairs,
             operands,
             out,
-            [Lanes::splat(0.0); I],
+            [Lanes::of(0.0); I],
             #[inline(always)]
-            |oi, first, oj, shift, diagonal, sum_i| {
-                self.density_pair(oi, first, oj, shift, diagonal, sum_i)
+            |oi, first, oj, offset, diagonal, sum_i| {
+                self.density_pair(oi, first, oj, offset, diagonal, sum_i)
             },
             |out, b, sum_j| out[b] += sum_j,
-            |out, a, k, sum_i| out[a].0[k] += sum_i.sum(),
+            |out, a, k, sum_i| out[a].0[k] = out[a].0[k] + sum_i.sum(),
         );
     }
 
@@ -323,15 +415,18 @@ impl ClusterPasses {
     #[inline(always)]
     fn density_pair<const W: usize, const I: usize>(
         &self,
-        oi: &Operands<W>,
+        oi: &Operands<T, W>,
         first: usize,
-        oj: &Operands<W>,
-        shift: [f64; 2],
+        oj: &Operands<T, W>,
+        offset: [T; 2],
         diagonal: bool,
-        sum_i: &mut [Lanes<W>; I],
-    ) -> Lanes<W> {
-        let (xj, yj) = (oj.x + Lanes::splat(shift[0]), oj.y + Lanes::splat(shift[1]));
-        let mut sum_j = Lanes::splat(0.0);
+        sum_i: &mut [Lanes<T, W>; I],
+    ) -> Lanes<T, W> {
+        let (xj, yj) = (
+            oj.x + Lanes::splat(offset[0]),
+            oj.y + Lanes::splat(offset[1]),
+        );
+        let mut sum_j = Lanes::of(0.0);
         for (k, sum) in sum_i.iter_mut().enumerate() {
             let k = first + k;
             let dx = oi.x.broadcast(k) - xj;
@@ -349,29 +444,28 @@ impl ClusterPasses {
     /// The acceleration of every slot.
     fn forces<const W: usize, const I: usize>(
         &self,
-        c: &Clusters<W>,
-        operands: &[Operands<W>],
-        ax: &mut [Lanes<W>],
-        ay: &mut [Lanes<W>],
+        (operands, pairs): &(Vec<Operands<T, W>>, PairList<T>),
+        ax: &mut [Lanes<T, W>],
+        ay: &mut [Lanes<T, W>],
     ) {
-        ax.iter_mut().for_each(|v| *v = Lanes::splat(0.0));
-        ay.iter_mut().for_each(|v| *v = Lanes::splat(0.0));
-        over_cluster_pairs::<W, I, _, _, _>(
-            c,
+        ax.iter_mut().for_each(|v| *v = Lanes::of(0.0));
+        ay.iter_mut().for_each(|v| *v = Lanes::of(0.0));
+        over_cluster_pairs::<T, W, I, _, _, _>(
+            pairs,
             operands,
             &mut (ax, ay),
-            [[Lanes::splat(0.0); 2]; I],
+            [[Lanes::of(0.0); 2]; I],
             #[inline(always)]
-            |oi, first, oj, shift, diagonal, sum_i| {
-                self.force_pair(oi, first, oj, shift, diagonal, sum_i)
+            |oi, first, oj, offset, diagonal, sum_i| {
+                self.force_pair(oi, first, oj, offset, diagonal, sum_i)
             },
             |(ax, ay), b, [jx, jy]| {
                 ax[b] += jx;
                 ay[b] += jy;
             },
             |(ax, ay), a, k, [sx, sy]| {
-                ax[a].0[k] += sx.sum();
-                ay[a].0[k] += sy.sum();
+                ax[a].0[k] = ax[a].0[k] + sx.sum();
+                ay[a].0[k] = ay[a].0[k] + sy.sum();
             },
         );
     }
@@ -380,22 +474,25 @@ impl ClusterPasses {
     #[inline(always)]
     fn force_pair<const W: usize, const I: usize>(
         &self,
-        oi: &Operands<W>,
+        oi: &Operands<T, W>,
         first: usize,
-        oj: &Operands<W>,
-        shift: [f64; 2],
+        oj: &Operands<T, W>,
+        offset: [T; 2],
         diagonal: bool,
-        sum: &mut [[Lanes<W>; 2]; I],
-    ) -> [Lanes<W>; 2] {
+        sum: &mut [[Lanes<T, W>; 2]; I],
+    ) -> [Lanes<T, W>; 2] {
         let eta_squared = Lanes::splat(self.eta_squared);
         let two_viscosity = Lanes::splat(self.two_viscosity);
-        let (xj, yj) = (oj.x + Lanes::splat(shift[0]), oj.y + Lanes::splat(shift[1]));
+        let (xj, yj) = (
+            oj.x + Lanes::splat(offset[0]),
+            oj.y + Lanes::splat(offset[1]),
+        );
         let (mj, pj, rj) = (
             oj.mass,
             oj.pressure_over_density_squared,
             oj.inverse_density,
         );
-        let (mut jx, mut jy) = (Lanes::splat(0.0), Lanes::splat(0.0));
+        let (mut jx, mut jy) = (Lanes::of(0.0), Lanes::of(0.0));
         for (m, k) in (first..first + I).enumerate() {
             let dx = oi.x.broadcast(k) - xj;
             let dy = oi.y.broadcast(k) - yj;
@@ -421,31 +518,31 @@ impl ClusterPasses {
 /// start), its j halves added by `add_j`; then `add_i` adds the i halves of each of the I
 /// particles (j cluster a, slot k). Inlined, so `diagonal` is a constant at each call.
 #[inline(always)]
-fn over_cluster_pairs<const W: usize, const I: usize, S: Copy, J, O: ?Sized>(
-    c: &Clusters<W>,
-    operands: &[Operands<W>],
+fn over_cluster_pairs<T: Real, const W: usize, const I: usize, S: Copy, J, O: ?Sized>(
+    pairs: &PairList<T>,
+    operands: &[Operands<T, W>],
     out: &mut O,
     zero: [S; I],
-    pair: impl Fn(&Operands<W>, usize, &Operands<W>, [f64; 2], bool, &mut [S; I]) -> J,
+    pair: impl Fn(&Operands<T, W>, usize, &Operands<T, W>, [T; 2], bool, &mut [S; I]) -> J,
     add_j: impl Fn(&mut O, usize, J),
     add_i: impl Fn(&mut O, usize, usize, S),
 ) {
-    for (h, list) in c.pairs.iter().enumerate() {
+    for (h, list) in pairs.iter().enumerate() {
         let (a, first) = (h * I / W, h * I % W);
         let oi = operands[a];
         let mut sum_i = zero;
         // Its own j cluster first (the list starts with it), then the others.
-        let ((_, shift), others) = list.split_first().expect("a cluster pairs with itself");
+        let ((_, offset), others) = list.split_first().expect("a cluster pairs with itself");
         add_j(
             out,
             a,
-            pair(&oi, first, &operands[a], *shift, true, &mut sum_i),
+            pair(&oi, first, &operands[a], *offset, true, &mut sum_i),
         );
-        for &(b, shift) in others {
+        for &(b, offset) in others {
             add_j(
                 out,
                 b,
-                pair(&oi, first, &operands[b], shift, false, &mut sum_i),
+                pair(&oi, first, &operands[b], offset, false, &mut sum_i),
             );
         }
         for (k, sum) in sum_i.into_iter().enumerate() {
@@ -463,14 +560,26 @@ fn main() {
     let jitter: f64 = args.next().and_then(|v| v.parse().ok()).unwrap_or(0.0);
     let pool = common::pool(1);
     pool.install(|| match lanes.as_str() {
-        "4" => run::<4, 4>(target, repeats, &mode, jitter),
-        "8" => run::<8, 8>(target, repeats, &mode, jitter),
-        "4x8" => run::<8, 4>(target, repeats, &mode, jitter),
-        other => eprintln!("lanes {other}: accepted 4, 8 or 4x8"),
+        "4" => run::<f64, 4, 4>(target, repeats, &mode, jitter),
+        "8" => run::<f64, 8, 8>(target, repeats, &mode, jitter),
+        "4x8" => run::<f64, 8, 4>(target, repeats, &mode, jitter),
+        "f32:4" => run::<f32, 4, 4>(target, repeats, &mode, jitter),
+        "f32:8" => run::<f32, 8, 8>(target, repeats, &mode, jitter),
+        "f32:4x8" => run::<f32, 8, 4>(target, repeats, &mode, jitter),
+        "f32:4x16" => run::<f32, 16, 4>(target, repeats, &mode, jitter),
+        "f32:8x16" => run::<f32, 16, 8>(target, repeats, &mode, jitter),
+        other => eprintln!(
+            "lanes {other}: accepted 4, 8 or 4x8 (f64), f32:4, f32:8, f32:4x8, f32:4x16 or f32:8x16"
+        ),
     });
 }
 
-fn run<const W: usize, const I: usize>(target: usize, repeats: usize, mode: &str, jitter: f64) {
+fn run<T: Real, const W: usize, const I: usize>(
+    target: usize,
+    repeats: usize,
+    mode: &str,
+    jitter: f64,
+) {
     let mut scene = common::periodic_box::<2, _>(
         common::per_axis::<2>(target),
         common::standard_terms(),
@@ -504,11 +613,11 @@ fn run<const W: usize, const I: usize>(target: usize, repeats: usize, mode: &str
         .collect();
     let inverse_density: Vec<f64> = particles.density.iter().map(|&rho| 1.0 / rho).collect();
     let morris = common::morris();
-    let passes = ClusterPasses {
-        gradient_at_zero: kernel.gradient_factor(0.0),
-        inverse_length: 1.0 / smoothing_length,
-        eta_squared: morris.regularisation * smoothing_length * smoothing_length,
-        two_viscosity: 2.0 * morris.dynamic_viscosity,
+    let passes = ClusterPasses::<T> {
+        gradient_at_zero: T::of(kernel.gradient_factor(0.0)),
+        inverse_length: T::of(1.0 / smoothing_length),
+        eta_squared: T::of(morris.regularisation * smoothing_length * smoothing_length),
+        two_viscosity: T::of(2.0 * morris.dynamic_viscosity),
     };
     // The cluster pairs within the support plus the skin the model's list keeps, as a list
     // kept over several steps would hold them (and, for the record, within the support alone).
@@ -547,37 +656,53 @@ fn run<const W: usize, const I: usize>(target: usize, repeats: usize, mode: &str
     let model = &mut scene.model;
     model.density_rates(view(&particles), &mut density_rates);
     model.rates_at_same_positions(view(&particles), &mut rates);
-    let operands = clusters.operands();
+    let operands = clusters.operands::<T>(I);
     let groups = slots / W;
-    let zero = Lanes::splat(0.0);
+    let zero = Lanes::<T, W>::of(0.0);
     let mut cluster_density = vec![zero; groups];
     let (mut ax, mut ay) = (vec![zero; groups], vec![zero; groups]);
-    passes.density::<W, I>(&clusters, &operands, &mut cluster_density);
-    passes.forces::<W, I>(&clusters, &operands, &mut ax, &mut ay);
-    let slot_value = |v: &[Lanes<W>], s: usize| v[s / W].0[s % W];
+    passes.density::<W, I>(&operands, &mut cluster_density);
+    passes.forces::<W, I>(&operands, &mut ax, &mut ay);
+    let slot_value = |v: &[Lanes<T, W>], s: usize| v[s / W].0[s % W].to_f64();
     let scale_density = density_rates.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let scale_force = rates
         .iter()
         .fold(0.0f64, |m, r| m.max(r.acceleration.norm()));
-    let mut worst = (0.0f64, 0.0f64);
+    // Largest difference over the largest rate, and root mean square difference over the
+    // root mean square rate.
+    let (mut worst, mut squares) = ([0.0f64; 2], [0.0f64; 4]);
     for p in 0..n {
         let s = clusters.slot[p];
-        worst.0 = worst
-            .0
-            .max((slot_value(&cluster_density, s) - density_rates[p]).abs() / scale_density);
+        let d = (slot_value(&cluster_density, s) - density_rates[p]).abs();
         let a = Vector::<2>::new(slot_value(&ax, s), slot_value(&ay, s));
-        worst.1 = worst
-            .1
-            .max((a - rates[p].acceleration).norm() / scale_force);
+        let e = (a - rates[p].acceleration).norm();
+        assert!(
+            d.is_finite() && e.is_finite(),
+            "particle {p}: a cluster rate is not finite"
+        );
+        worst = [
+            worst[0].max(d / scale_density),
+            worst[1].max(e / scale_force),
+        ];
+        squares[0] += d * d;
+        squares[1] += density_rates[p] * density_rates[p];
+        squares[2] += e * e;
+        squares[3] += rates[p].acceleration.norm_squared();
     }
+    let rms = [
+        (squares[0] / squares[1]).sqrt(),
+        (squares[2] / squares[3]).sqrt(),
+    ];
     println!(
-        "largest difference from the model's rates, over the largest rate: dρ/dt {:.1e}, \
-         acceleration {:.1e}",
-        worst.0, worst.1
+        "difference from the model's rates: largest over the largest rate dρ/dt {:.1e}, \
+         acceleration {:.1e}; root mean square over the rates' dρ/dt {:.1e}, acceleration {:.1e}",
+        worst[0], worst[1], rms[0], rms[1]
     );
+    // Rounding only: a few thousand of the lanes' epsilons (the model's sums are f64).
+    let bound = 1e4 * T::EPSILON;
     assert!(
-        worst.0 < 1e-10 && worst.1 < 1e-10,
-        "the cluster passes disagree with the model"
+        worst[0] < bound && worst[1] < bound,
+        "the cluster passes disagree with the model beyond rounding ({bound:.0e})"
     );
 
     let per_particle = |seconds: f64| 1e9 * seconds / (n * repeats) as f64;
@@ -595,8 +720,8 @@ fn run<const W: usize, const I: usize>(target: usize, repeats: usize, mode: &str
         if mode != "rows" {
             let cpu = common::thread_cpu_seconds();
             for _ in 0..repeats {
-                passes.density::<W, I>(&clusters, &operands, &mut cluster_density);
-                passes.forces::<W, I>(&clusters, &operands, &mut ax, &mut ay);
+                passes.density::<W, I>(&operands, &mut cluster_density);
+                passes.forces::<W, I>(&operands, &mut ax, &mut ay);
             }
             cluster_times.push(per_particle(common::thread_cpu_seconds() - cpu));
         }
