@@ -11,7 +11,7 @@ use anyhow::Result;
 use clap::Args;
 
 use crate::atomic_write::write_atomic;
-use crate::machine_info::MachineInfo;
+use crate::machine_info::{self, MachineInfo};
 use crate::overrides::Override;
 use crate::run_folder::{RunResult, find_run_folders};
 use crate::study::case_section::{file_label, write_case_section};
@@ -267,6 +267,9 @@ pub fn time_step_sweeps() -> Vec<CaseStudyConfig> {
 /// Runs (or collects) and writes the report.
 pub fn execute(args: ReportArgs) -> Result<ExitCode> {
     let started = Instant::now();
+    // The commit the runs are made with: read before they write their outputs (which may be
+    // tracked files), and those outputs never count as changes.
+    let commit = machine_info::commit(Some(&args.out));
     let size = if args.quick {
         ReportSize::Quick
     } else if args.full {
@@ -301,7 +304,7 @@ pub fn execute(args: ReportArgs) -> Result<ExitCode> {
         .collect
         .is_none()
         .then(|| started.elapsed().as_secs_f64());
-    let path = write_report(&groups, &args.out, &how, seconds)?;
+    let path = write_report(&groups, &args.out, &how, seconds, commit)?;
     forget_earlier_folders(&args.out, &groups)?;
     outln!(
         "wrote {} in {:.0} s",
@@ -428,14 +431,16 @@ pub fn collect(folder: &std::path::Path) -> Result<Vec<CaseGroup>> {
     Ok(groups)
 }
 
-/// Writes `out/report.md` and each case's files under `out/<case>/`.
+/// Writes `out/report.md` and each case's files under `out/<case>/`; `commit` is the one the
+/// runs were made with (`machine_info::commit`, read before they ran).
 pub fn write_report(
     groups: &[CaseGroup],
     out: &std::path::Path,
     how: &str,
     seconds: Option<f64>,
+    commit: String,
 ) -> Result<PathBuf> {
-    let machine = MachineInfo::current();
+    let machine = MachineInfo::current(commit);
     let total_runs: usize = groups.iter().map(|group| group.runs.len()).sum();
     let run_seconds: f64 = groups
         .iter()
