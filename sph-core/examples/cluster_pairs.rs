@@ -1,4 +1,4 @@
-//! A measurement for the pair passes' layout: the benches' 2D periodic box (continuity,
+//! A measurement for the pair passes' layout: the benches' periodic box, 2D or 3D (continuity,
 //! pressure gradient, Morris viscosity; Wendland C2, h = 1.3 Δx) evaluated over cluster pairs
 //! (GROMACS nbnxm style: clusters of four or eight particles, each pair of nearby clusters
 //! once, every particle of the i cluster against the lanes of the j cluster, the pairs out of
@@ -7,15 +7,18 @@
 //!
 //! It checks the cluster-pair rates against the model's (to rounding: the summation order
 //! differs) and prints the CPU time per particle of each, alternating, one thread:
-//! `cargo run --release -p sph-core --example cluster_pairs [-- particles repeats mode lanes jitter]`
+//! `cargo run --release -p sph-core --example cluster_pairs [-- particles repeats mode lanes jitter
+//! dimension]`
 //! (`mode`: `both` (default), `rows` or `clusters`: only that layout's passes, for counting
 //! its instructions with cachegrind; `lanes`: 4 (default) or 8 particles per cluster, or
 //! `4x8`: i clusters of four against j clusters of eight; prefixed `f32:` (`f32:4`, `f32:8`,
 //! `f32:4x8`, `f32:4x16`, `f32:8x16`), the same passes in single precision, positions relative
 //! to each cluster's origin; `jitter`: every particle moved by up to ± that many Δx along each
-//! axis first, default 0: the benches' lattice).
+//! axis first, default 0: the benches' lattice; `dimension`: 2 (default) or 3, the 3D box of the
+//! benches, columns over a grid in x and y sorted along z, with the lanes 4, 4x8, f32:4 and
+//! f32:4x8).
 //!
-//! The cluster passes here cover this box only (no walls, no other terms, one thread): they
+//! The cluster passes here cover these boxes only (no walls, no other terms, one thread): they
 //! are the yardstick for a design, not a solver path.
 
 #[path = "../benches/common/mod.rs"]
@@ -140,11 +143,9 @@ impl<T: Real, const W: usize> AddAssign for Lanes<T, W> {
 
 /// The box's particles in cluster order (clusters of W), structure of arrays; slots past the
 /// particles of a column's last cluster are padding far outside every support.
-struct Clusters<const W: usize> {
-    x: Vec<f64>,
-    y: Vec<f64>,
-    vx: Vec<f64>,
-    vy: Vec<f64>,
+struct Clusters<const W: usize, const D: usize> {
+    position: [Vec<f64>; D],
+    velocity: [Vec<f64>; D],
     mass: Vec<f64>,
     pressure_over_density_squared: Vec<f64>,
     inverse_density: Vec<f64>,
@@ -152,21 +153,22 @@ struct Clusters<const W: usize> {
     slot: Vec<usize>,
     /// Per cluster of W: its origin, the lower corner of its members' bounding box (the
     /// operands are positions relative to it).
-    origin: Vec<[f64; 2]>,
+    origin: Vec<[f64; D]>,
     /// Per i-cluster: the j-clusters (itself first) within the support of its bounding box,
     /// each pair once, with the periodic shift of the j-cluster's image.
-    pairs: Vec<Vec<(usize, [f64; 2])>>,
+    pairs: Vec<Vec<(usize, [f64; D])>>,
 }
 
 /// Far away: a padding slot's coordinate (its distances are beyond any support, and their
 /// squares finite in f32 too).
 const FAR: f64 = 1e15;
 
-impl<const W: usize> Clusters<W> {
-    /// Columns of width `width` along x, each sorted along y and cut into clusters of W; for
-    /// each i cluster (`i_size` slots, a part of a j cluster of W), the j clusters within
-    /// `reach` (bounding box to bounding box, minimum image), its own first.
-    fn new<const D: usize>(
+impl<const W: usize, const D: usize> Clusters<W, D> {
+    /// Columns `width` wide along every axis but the last (a row of them in 2D, a grid in
+    /// 3D), each sorted along the last axis and cut into clusters of W; for each i cluster
+    /// (`i_size` slots, a part of a j cluster of W), the j clusters within `reach` (bounding
+    /// box to bounding box, minimum image), its own first.
+    fn new(
         particles: &sph_core::Particles<D>,
         fields: (&[f64], &[f64]),
         length: f64,
@@ -174,21 +176,28 @@ impl<const W: usize> Clusters<W> {
         reach: f64,
         i_size: usize,
     ) -> Self {
-        assert_eq!(D, 2);
         let n = particles.len();
-        let columns = (length / width).floor() as usize;
-        let width = length / columns as f64;
+        let (grid_axes, last) = (D - 1, D - 1);
+        let per_axis = (length / width).floor() as usize;
+        let width = length / per_axis as f64;
+        let columns = per_axis.pow(grid_axes as u32);
+        let column_of_position = |position: &Vector<D>| {
+            (0..grid_axes).fold(0, |c, axis| {
+                c * per_axis + ((position[axis] / width) as usize).min(per_axis - 1)
+            })
+        };
         let mut by_column: Vec<Vec<usize>> = vec![Vec::new(); columns];
         for (p, position) in particles.position.iter().enumerate() {
-            let c = ((position[0] / width) as usize).min(columns - 1);
-            by_column[c].push(p);
+            by_column[column_of_position(position)].push(p);
         }
         let mut order: Vec<Option<usize>> = Vec::new();
         // Per cluster: its column; per column: its first cluster.
         let mut column_of = Vec::new();
         let mut first_cluster = vec![0usize; columns + 1];
         for (c, members) in by_column.iter_mut().enumerate() {
-            members.sort_by(|&a, &b| particles.position[a][1].total_cmp(&particles.position[b][1]));
+            members.sort_by(|&a, &b| {
+                particles.position[a][last].total_cmp(&particles.position[b][last])
+            });
             first_cluster[c] = order.len() / W;
             for chunk in members.chunks(W) {
                 for k in 0..W {
@@ -200,10 +209,8 @@ impl<const W: usize> Clusters<W> {
         first_cluster[columns] = order.len() / W;
         let slots = order.len();
         let mut clusters = Self {
-            x: vec![FAR; slots],
-            y: vec![FAR; slots],
-            vx: vec![0.0; slots],
-            vy: vec![0.0; slots],
+            position: std::array::from_fn(|_| vec![FAR; slots]),
+            velocity: std::array::from_fn(|_| vec![0.0; slots]),
             mass: vec![0.0; slots],
             pressure_over_density_squared: vec![0.0; slots],
             inverse_density: vec![0.0; slots],
@@ -213,55 +220,58 @@ impl<const W: usize> Clusters<W> {
         };
         for (s, p) in order.iter().enumerate() {
             if let Some(p) = *p {
-                clusters.x[s] = particles.position[p][0];
-                clusters.y[s] = particles.position[p][1];
-                clusters.vx[s] = particles.velocity[p][0];
-                clusters.vy[s] = particles.velocity[p][1];
+                for axis in 0..D {
+                    clusters.position[axis][s] = particles.position[p][axis];
+                    clusters.velocity[axis][s] = particles.velocity[p][axis];
+                }
                 clusters.mass[s] = particles.mass[p];
                 clusters.pressure_over_density_squared[s] = fields.0[p];
                 clusters.inverse_density[s] = fields.1[p];
                 clusters.slot[p] = s;
             }
         }
-        // Bounding boxes of the real members of every group of `size` slots.
-        let boxes = |size: usize| -> Vec<[f64; 4]> {
+        // Bounding boxes (lower and upper corners) of the real members of every group of
+        // `size` slots.
+        let boxes = |size: usize| -> Vec<([f64; D], [f64; D])> {
             (0..slots / size)
                 .map(|k| {
-                    let mut b = [f64::INFINITY, f64::INFINITY, -f64::INFINITY, -f64::INFINITY];
+                    let (mut lower, mut upper) = ([f64::INFINITY; D], [-f64::INFINITY; D]);
                     for s in k * size..(k + 1) * size {
                         if order[s].is_some() {
-                            b[0] = b[0].min(clusters.x[s]);
-                            b[1] = b[1].min(clusters.y[s]);
-                            b[2] = b[2].max(clusters.x[s]);
-                            b[3] = b[3].max(clusters.y[s]);
+                            for axis in 0..D {
+                                lower[axis] = lower[axis].min(clusters.position[axis][s]);
+                                upper[axis] = upper[axis].max(clusters.position[axis][s]);
+                            }
                         }
                     }
-                    b
+                    (lower, upper)
                 })
                 .collect()
         };
         let (j_boxes, i_boxes) = (boxes(W), boxes(i_size));
         clusters.origin = j_boxes
             .iter()
-            .map(|b| [b[0], b[1]].map(|v| if v.is_finite() { v } else { 0.0 }))
+            .map(|(lower, _)| lower.map(|v| if v.is_finite() { v } else { 0.0 }))
             .collect();
         // The image shift bringing b's box nearest to a's, and the gap between them.
-        let gap = |a: &[f64; 4], b: &[f64; 4]| {
-            let mut shift = [0.0; 2];
+        type Box<const D: usize> = ([f64; D], [f64; D]);
+        let gap = |a: &Box<D>, b: &Box<D>| {
+            let mut shift = [0.0; D];
             let mut squared = 0.0;
-            for axis in 0..2 {
-                let centre_a = 0.5 * (a[axis] + a[axis + 2]);
-                let centre_b = 0.5 * (b[axis] + b[axis + 2]);
+            for axis in 0..D {
+                let centre_a = 0.5 * (a.0[axis] + a.1[axis]);
+                let centre_b = 0.5 * (b.0[axis] + b.1[axis]);
                 let s = -((centre_b - centre_a) / length).round() * length;
                 shift[axis] = s;
-                let low = b[axis] + s - a[axis + 2];
-                let high = a[axis] - (b[axis + 2] + s);
+                let low = b.0[axis] + s - a.1[axis];
+                let high = a.0[axis] - (b.1[axis] + s);
                 let d = low.max(high).max(0.0);
                 squared += d * d;
             }
             (shift, squared)
         };
         let reach_columns = (reach / width).ceil() as isize + 1;
+        let span = (2 * reach_columns + 1) as usize;
         for (h, i_box) in i_boxes.iter().enumerate() {
             let a = h * i_size / W;
             // Its own j cluster always (all padding, it adds nothing).
@@ -271,14 +281,27 @@ impl<const W: usize> Clusters<W> {
                     .0
                     .map(|s| if s.is_finite() { s } else { 0.0 }),
             )];
-            if !i_box[0].is_finite() {
+            if !i_box.0[0].is_finite() {
                 // An i cluster of padding only: no other pair.
                 clusters.pairs.push(list);
                 continue;
             }
-            let column = column_of[a] as isize;
-            for dc in -reach_columns..=reach_columns {
-                let c = (column + dc).rem_euclid(columns as isize) as usize;
+            // The column's index along each grid axis, the last grid axis last.
+            let mut home = [0isize; D];
+            let mut rest = column_of[a];
+            for axis in (0..grid_axes).rev() {
+                home[axis] = (rest % per_axis) as isize;
+                rest /= per_axis;
+            }
+            for combination in 0..span.pow(grid_axes as u32) {
+                let mut rest = combination;
+                let mut c = 0;
+                for axis in 0..grid_axes {
+                    let offset = (rest % span) as isize - reach_columns;
+                    rest /= span;
+                    let index = (home[axis] + offset).rem_euclid(per_axis as isize) as usize;
+                    c = c * per_axis + index;
+                }
                 for b in first_cluster[c]..first_cluster[c + 1] {
                     if b <= a {
                         continue;
@@ -302,11 +325,9 @@ impl<const W: usize> Clusters<W> {
 
 /// One cluster's operands, lane l its slot l, positions relative to the cluster's origin.
 #[derive(Clone, Copy)]
-struct Operands<T, const W: usize> {
-    x: Lanes<T, W>,
-    y: Lanes<T, W>,
-    vx: Lanes<T, W>,
-    vy: Lanes<T, W>,
+struct Operands<T, const W: usize, const D: usize> {
+    position: [Lanes<T, W>; D],
+    velocity: [Lanes<T, W>; D],
     mass: Lanes<T, W>,
     pressure_over_density_squared: Lanes<T, W>,
     inverse_density: Lanes<T, W>,
@@ -314,23 +335,22 @@ struct Operands<T, const W: usize> {
 
 /// Per i cluster, its j clusters with the offset of each one's origin (periodic image
 /// included) from the i cluster's.
-type PairList<T> = Vec<Vec<(usize, [T; 2])>>;
+type PairList<T, const D: usize> = Vec<Vec<(usize, [T; D])>>;
 
-impl<const W: usize> Clusters<W> {
+impl<const W: usize, const D: usize> Clusters<W, D> {
     /// The operands cluster by cluster (one load per operand per cluster pair), and the pair
     /// list with the origins' offsets (made in f64, then rounded to T).
-    fn operands<T: Real>(&self, i_size: usize) -> (Vec<Operands<T, W>>, PairList<T>) {
+    #[allow(clippy::type_complexity)]
+    fn operands<T: Real>(&self, i_size: usize) -> (Vec<Operands<T, W, D>>, PairList<T, D>) {
         let lanes = |v: &[f64], k: usize, origin: f64| {
             Lanes(std::array::from_fn(|l| T::of(v[k * W + l] - origin)))
         };
-        let operands = (0..self.x.len() / W)
+        let operands = (0..self.mass.len() / W)
             .map(|k| {
                 let o = self.origin[k];
                 Operands {
-                    x: lanes(&self.x, k, o[0]),
-                    y: lanes(&self.y, k, o[1]),
-                    vx: lanes(&self.vx, k, 0.0),
-                    vy: lanes(&self.vy, k, 0.0),
+                    position: std::array::from_fn(|axis| lanes(&self.position[axis], k, o[axis])),
+                    velocity: std::array::from_fn(|axis| lanes(&self.velocity[axis], k, 0.0)),
                     mass: lanes(&self.mass, k, 0.0),
                     pressure_over_density_squared: lanes(
                         &self.pressure_over_density_squared,
@@ -350,7 +370,10 @@ impl<const W: usize> Clusters<W> {
                 list.iter()
                     .map(|&(b, shift)| {
                         let o = self.origin[b];
-                        (b, [0, 1].map(|axis| T::of(o[axis] + shift[axis] - a[axis])))
+                        (
+                            b,
+                            std::array::from_fn(|axis| T::of(o[axis] + shift[axis] - a[axis])),
+                        )
                     })
                     .collect()
             })
@@ -362,11 +385,24 @@ impl<const W: usize> Clusters<W> {
 /// The box's passes over cluster pairs: dρ/dt (continuity) and the acceleration (pressure
 /// gradient, Morris viscosity), each pass on its own, as kick-drift-kick runs them.
 struct ClusterPasses<T> {
-    /// F(0) = ∇W/r at r = 0; F(r) = F(0) t³, t = max(1 − r/2h, 0) (Wendland C2).
+    /// F(0) = ∇W/r at r = 0; F(r) = F(0) t³, t = max(1 − r/2h, 0) (Wendland C2, 2D and 3D).
     gradient_at_zero: T,
     inverse_length: T,
     eta_squared: T,
     two_viscosity: T,
+}
+
+/// a · b over the D axes.
+#[inline(always)]
+fn dot<T: Real, const W: usize, const D: usize>(
+    a: &[Lanes<T, W>; D],
+    b: &[Lanes<T, W>; D],
+) -> Lanes<T, W> {
+    let mut sum = a[0] * b[0];
+    for axis in 1..D {
+        sum += a[axis] * b[axis];
+    }
+    sum
 }
 
 impl<T: Real> ClusterPasses<T> {
@@ -391,13 +427,13 @@ impl<T: Real> ClusterPasses<T> {
     }
 
     /// dρ/dt of every slot.
-    fn density<const W: usize, const I: usize>(
+    fn density<const W: usize, const I: usize, const D: usize>(
         &self,
-        (operands, pairs): &(Vec<Operands<T, W>>, PairList<T>),
+        (operands, pairs): &(Vec<Operands<T, W, D>>, PairList<T, D>),
         out: &mut [Lanes<T, W>],
     ) {
         out.iter_mut().for_each(|v| *v = Lanes::of(0.0));
-        over_cluster_pairs::<T, W, I, _, _, _>(
+        over_cluster_pairs::<T, W, I, D, _, _, _>(
             pairs,
             operands,
             out,
@@ -413,103 +449,100 @@ impl<T: Real> ClusterPasses<T> {
 
     /// One cluster pair's dρ/dt: the i halves added to `sum_i`, the j halves returned.
     #[inline(always)]
-    fn density_pair<const W: usize, const I: usize>(
+    fn density_pair<const W: usize, const I: usize, const D: usize>(
         &self,
-        oi: &Operands<T, W>,
+        oi: &Operands<T, W, D>,
         first: usize,
-        oj: &Operands<T, W>,
-        offset: [T; 2],
+        oj: &Operands<T, W, D>,
+        offset: [T; D],
         diagonal: bool,
         sum_i: &mut [Lanes<T, W>; I],
     ) -> Lanes<T, W> {
-        let (xj, yj) = (
-            oj.x + Lanes::splat(offset[0]),
-            oj.y + Lanes::splat(offset[1]),
-        );
+        let xj: [Lanes<T, W>; D] =
+            std::array::from_fn(|axis| oj.position[axis] + Lanes::splat(offset[axis]));
         let mut sum_j = Lanes::of(0.0);
         for (k, sum) in sum_i.iter_mut().enumerate() {
             let k = first + k;
-            let dx = oi.x.broadcast(k) - xj;
-            let dy = oi.y.broadcast(k) - yj;
-            let factor = self.factor(dx * dx + dy * dy, diagonal, k);
-            let dvx = oi.vx.broadcast(k) - oj.vx;
-            let dvy = oi.vy.broadcast(k) - oj.vy;
-            let projection = factor * (dvx * dx + dvy * dy);
+            let dx: [Lanes<T, W>; D] =
+                std::array::from_fn(|axis| oi.position[axis].broadcast(k) - xj[axis]);
+            let factor = self.factor(dot(&dx, &dx), diagonal, k);
+            let dv: [Lanes<T, W>; D] =
+                std::array::from_fn(|axis| oi.velocity[axis].broadcast(k) - oj.velocity[axis]);
+            let projection = factor * dot(&dv, &dx);
             *sum += oj.mass * projection;
             sum_j += oi.mass.broadcast(k) * projection;
         }
         sum_j
     }
 
-    /// The acceleration of every slot.
-    fn forces<const W: usize, const I: usize>(
+    /// The acceleration of every slot, axis by axis.
+    fn forces<const W: usize, const I: usize, const D: usize>(
         &self,
-        (operands, pairs): &(Vec<Operands<T, W>>, PairList<T>),
-        ax: &mut [Lanes<T, W>],
-        ay: &mut [Lanes<T, W>],
+        (operands, pairs): &(Vec<Operands<T, W, D>>, PairList<T, D>),
+        acceleration: &mut [Vec<Lanes<T, W>>; D],
     ) {
-        ax.iter_mut().for_each(|v| *v = Lanes::of(0.0));
-        ay.iter_mut().for_each(|v| *v = Lanes::of(0.0));
-        over_cluster_pairs::<T, W, I, _, _, _>(
+        for axis in acceleration.iter_mut() {
+            axis.iter_mut().for_each(|v| *v = Lanes::of(0.0));
+        }
+        over_cluster_pairs::<T, W, I, D, _, _, _>(
             pairs,
             operands,
-            &mut (ax, ay),
-            [[Lanes::of(0.0); 2]; I],
+            acceleration,
+            [[Lanes::of(0.0); D]; I],
             #[inline(always)]
             |oi, first, oj, offset, diagonal, sum_i| {
                 self.force_pair(oi, first, oj, offset, diagonal, sum_i)
             },
-            |(ax, ay), b, [jx, jy]| {
-                ax[b] += jx;
-                ay[b] += jy;
+            |out, b, sum_j| {
+                for axis in 0..D {
+                    out[axis][b] += sum_j[axis];
+                }
             },
-            |(ax, ay), a, k, [sx, sy]| {
-                ax[a].0[k] = ax[a].0[k] + sx.sum();
-                ay[a].0[k] = ay[a].0[k] + sy.sum();
+            |out, a, k, sum_i| {
+                for axis in 0..D {
+                    out[axis][a].0[k] = out[axis][a].0[k] + sum_i[axis].sum();
+                }
             },
         );
     }
 
     /// One cluster pair's accelerations: the i halves added to `sum`, the j halves returned.
     #[inline(always)]
-    fn force_pair<const W: usize, const I: usize>(
+    fn force_pair<const W: usize, const I: usize, const D: usize>(
         &self,
-        oi: &Operands<T, W>,
+        oi: &Operands<T, W, D>,
         first: usize,
-        oj: &Operands<T, W>,
-        offset: [T; 2],
+        oj: &Operands<T, W, D>,
+        offset: [T; D],
         diagonal: bool,
-        sum: &mut [[Lanes<T, W>; 2]; I],
-    ) -> [Lanes<T, W>; 2] {
+        sum: &mut [[Lanes<T, W>; D]; I],
+    ) -> [Lanes<T, W>; D] {
         let eta_squared = Lanes::splat(self.eta_squared);
         let two_viscosity = Lanes::splat(self.two_viscosity);
-        let (xj, yj) = (
-            oj.x + Lanes::splat(offset[0]),
-            oj.y + Lanes::splat(offset[1]),
-        );
+        let xj: [Lanes<T, W>; D] =
+            std::array::from_fn(|axis| oj.position[axis] + Lanes::splat(offset[axis]));
         let (mj, pj, rj) = (
             oj.mass,
             oj.pressure_over_density_squared,
             oj.inverse_density,
         );
-        let (mut jx, mut jy) = (Lanes::of(0.0), Lanes::of(0.0));
+        let mut sum_j = [Lanes::of(0.0); D];
         for (m, k) in (first..first + I).enumerate() {
-            let dx = oi.x.broadcast(k) - xj;
-            let dy = oi.y.broadcast(k) - yj;
-            let squared = dx * dx + dy * dy;
+            let dx: [Lanes<T, W>; D] =
+                std::array::from_fn(|axis| oi.position[axis].broadcast(k) - xj[axis]);
+            let squared = dot(&dx, &dx);
             let factor = self.factor(squared, diagonal, k);
             let mi = oi.mass.broadcast(k);
             let pressure = (oi.pressure_over_density_squared.broadcast(k) + pj) * factor;
             let weight = factor * squared / (squared + eta_squared);
             let viscous = two_viscosity * weight * (oi.inverse_density.broadcast(k) * rj);
-            let dvx = oi.vx.broadcast(k) - oj.vx;
-            let dvy = oi.vy.broadcast(k) - oj.vy;
-            sum[m][0] += dvx * (mj * viscous) - dx * (mj * pressure);
-            sum[m][1] += dvy * (mj * viscous) - dy * (mj * pressure);
-            jx += dx * (mi * pressure) - dvx * (mi * viscous);
-            jy += dy * (mi * pressure) - dvy * (mi * viscous);
+            for axis in 0..D {
+                let dv = oi.velocity[axis].broadcast(k) - oj.velocity[axis];
+                sum[m][axis] += dv * (mj * viscous) - dx[axis] * (mj * pressure);
+                sum_j[axis] += dx[axis] * (mi * pressure) - dv * (mi * viscous);
+            }
         }
-        [jx, jy]
+        sum_j
     }
 }
 
@@ -518,12 +551,21 @@ impl<T: Real> ClusterPasses<T> {
 /// start), its j halves added by `add_j`; then `add_i` adds the i halves of each of the I
 /// particles (j cluster a, slot k). Inlined, so `diagonal` is a constant at each call.
 #[inline(always)]
-fn over_cluster_pairs<T: Real, const W: usize, const I: usize, S: Copy, J, O: ?Sized>(
-    pairs: &PairList<T>,
-    operands: &[Operands<T, W>],
+#[allow(clippy::type_complexity)]
+fn over_cluster_pairs<
+    T: Real,
+    const W: usize,
+    const I: usize,
+    const D: usize,
+    S: Copy,
+    J,
+    O: ?Sized,
+>(
+    pairs: &PairList<T, D>,
+    operands: &[Operands<T, W, D>],
     out: &mut O,
     zero: [S; I],
-    pair: impl Fn(&Operands<T, W>, usize, &Operands<T, W>, [T; 2], bool, &mut [S; I]) -> J,
+    pair: impl Fn(&Operands<T, W, D>, usize, &Operands<T, W, D>, [T; D], bool, &mut [S; I]) -> J,
     add_j: impl Fn(&mut O, usize, J),
     add_i: impl Fn(&mut O, usize, usize, S),
 ) {
@@ -558,30 +600,39 @@ fn main() {
     let mode = args.next().unwrap_or_else(|| "both".to_string());
     let lanes = args.next().unwrap_or_else(|| "4".to_string());
     let jitter: f64 = args.next().and_then(|v| v.parse().ok()).unwrap_or(0.0);
+    let dimension: usize = args.next().and_then(|v| v.parse().ok()).unwrap_or(2);
     let pool = common::pool(1);
-    pool.install(|| match lanes.as_str() {
-        "4" => run::<f64, 4, 4>(target, repeats, &mode, jitter),
-        "8" => run::<f64, 8, 8>(target, repeats, &mode, jitter),
-        "4x8" => run::<f64, 8, 4>(target, repeats, &mode, jitter),
-        "f32:4" => run::<f32, 4, 4>(target, repeats, &mode, jitter),
-        "f32:8" => run::<f32, 8, 8>(target, repeats, &mode, jitter),
-        "f32:4x8" => run::<f32, 8, 4>(target, repeats, &mode, jitter),
-        "f32:4x16" => run::<f32, 16, 4>(target, repeats, &mode, jitter),
-        "f32:8x16" => run::<f32, 16, 8>(target, repeats, &mode, jitter),
-        other => eprintln!(
-            "lanes {other}: accepted 4, 8 or 4x8 (f64), f32:4, f32:8, f32:4x8, f32:4x16 or f32:8x16"
+    let (target, mode) = (target, mode.as_str());
+    pool.install(|| match (lanes.as_str(), dimension) {
+        ("4", 2) => run::<f64, 4, 4, 2>(target, repeats, mode, jitter),
+        ("8", 2) => run::<f64, 8, 8, 2>(target, repeats, mode, jitter),
+        ("4x8", 2) => run::<f64, 8, 4, 2>(target, repeats, mode, jitter),
+        ("f32:4", 2) => run::<f32, 4, 4, 2>(target, repeats, mode, jitter),
+        ("f32:8", 2) => run::<f32, 8, 8, 2>(target, repeats, mode, jitter),
+        ("f32:4x8", 2) => run::<f32, 8, 4, 2>(target, repeats, mode, jitter),
+        ("f32:4x16", 2) => run::<f32, 16, 4, 2>(target, repeats, mode, jitter),
+        ("f32:8x16", 2) => run::<f32, 16, 8, 2>(target, repeats, mode, jitter),
+        ("4", 3) => run::<f64, 4, 4, 3>(target, repeats, mode, jitter),
+        ("4x8", 3) => run::<f64, 8, 4, 3>(target, repeats, mode, jitter),
+        ("f32:4", 3) => run::<f32, 4, 4, 3>(target, repeats, mode, jitter),
+        ("f32:4x8", 3) => run::<f32, 8, 4, 3>(target, repeats, mode, jitter),
+        (other, 2) => eprintln!(
+            "lanes {other}: accepted in 2D 4, 8 or 4x8 (f64), f32:4, f32:8, f32:4x8, f32:4x16 or \
+             f32:8x16"
         ),
+        (other, 3) => eprintln!("lanes {other}: accepted in 3D 4 or 4x8 (f64), f32:4 or f32:4x8"),
+        (_, other) => eprintln!("dimension {other}: accepted 2 or 3"),
     });
 }
 
-fn run<T: Real, const W: usize, const I: usize>(
+fn run<T: Real, const W: usize, const I: usize, const D: usize>(
     target: usize,
     repeats: usize,
     mode: &str,
     jitter: f64,
 ) {
-    let mut scene = common::periodic_box::<2, _>(
-        common::per_axis::<2>(target),
+    let mut scene = common::periodic_box::<D, _>(
+        common::per_axis::<D>(target),
         common::standard_terms(),
         DensityMethod::Continuity,
     );
@@ -591,7 +642,7 @@ fn run<T: Real, const W: usize, const I: usize>(
         // Every particle moved by up to ± jitter Δx along each axis: a disordered state.
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         for position in &mut particles.position {
-            for axis in 0..2 {
+            for axis in 0..D {
                 position[axis] += rng.random_range(-jitter..jitter) * common::SPACING;
             }
             scene.model.domain().wrap(position);
@@ -600,7 +651,7 @@ fn run<T: Real, const W: usize, const I: usize>(
     let domain = scene.model.domain();
     let length = domain.upper[0] - domain.lower[0];
     let smoothing_length = common::H_OVER_DX * common::SPACING;
-    let kernel = WendlandC2::<2>::new(smoothing_length);
+    let kernel = WendlandC2::<D>::new(smoothing_length);
     let support = kernel.support_radius();
     let tait = sph_core::equation_of_state::Tait {
         reference_density: common::DENSITY,
@@ -623,7 +674,7 @@ fn run<T: Real, const W: usize, const I: usize>(
     // kept over several steps would hold them (and, for the record, within the support alone).
     let skin = scene.model.neighbour_list_skin();
     let build = |reach: f64| {
-        Clusters::new(
+        Clusters::<W, D>::new(
             &particles,
             (&pressure_over_density_squared, &inverse_density),
             length,
@@ -634,7 +685,7 @@ fn run<T: Real, const W: usize, const I: usize>(
     };
     let clusters = build(support + skin);
     let tight = build(support).cluster_pairs();
-    let slots = clusters.x.len();
+    let slots = clusters.mass.len();
     let neighbours = scene
         .model
         .mean_neighbour_count(&particles.position, &particles.kind);
@@ -652,7 +703,7 @@ fn run<T: Real, const W: usize, const I: usize>(
 
     // The model's rates at this state, and the cluster passes' (checked to rounding).
     let mut density_rates = Vec::new();
-    let mut rates: Vec<ParticleRate<2>> = Vec::new();
+    let mut rates: Vec<ParticleRate<D>> = Vec::new();
     let model = &mut scene.model;
     model.density_rates(view(&particles), &mut density_rates);
     model.rates_at_same_positions(view(&particles), &mut rates);
@@ -660,9 +711,9 @@ fn run<T: Real, const W: usize, const I: usize>(
     let groups = slots / W;
     let zero = Lanes::<T, W>::of(0.0);
     let mut cluster_density = vec![zero; groups];
-    let (mut ax, mut ay) = (vec![zero; groups], vec![zero; groups]);
-    passes.density::<W, I>(&operands, &mut cluster_density);
-    passes.forces::<W, I>(&operands, &mut ax, &mut ay);
+    let mut acceleration: [Vec<Lanes<T, W>>; D] = std::array::from_fn(|_| vec![zero; groups]);
+    passes.density::<W, I, D>(&operands, &mut cluster_density);
+    passes.forces::<W, I, D>(&operands, &mut acceleration);
     let slot_value = |v: &[Lanes<T, W>], s: usize| v[s / W].0[s % W].to_f64();
     let scale_density = density_rates.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let scale_force = rates
@@ -674,7 +725,7 @@ fn run<T: Real, const W: usize, const I: usize>(
     for p in 0..n {
         let s = clusters.slot[p];
         let d = (slot_value(&cluster_density, s) - density_rates[p]).abs();
-        let a = Vector::<2>::new(slot_value(&ax, s), slot_value(&ay, s));
+        let a = Vector::<D>::from_fn(|axis, _| slot_value(&acceleration[axis], s));
         let e = (a - rates[p].acceleration).norm();
         assert!(
             d.is_finite() && e.is_finite(),
@@ -720,8 +771,8 @@ fn run<T: Real, const W: usize, const I: usize>(
         if mode != "rows" {
             let cpu = common::thread_cpu_seconds();
             for _ in 0..repeats {
-                passes.density::<W, I>(&operands, &mut cluster_density);
-                passes.forces::<W, I>(&operands, &mut ax, &mut ay);
+                passes.density::<W, I, D>(&operands, &mut cluster_density);
+                passes.forces::<W, I, D>(&operands, &mut acceleration);
             }
             cluster_times.push(per_particle(common::thread_cpu_seconds() - cpu));
         }
