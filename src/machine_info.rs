@@ -53,7 +53,8 @@ fn commit_of(directory: &Path, outputs: Option<&Path>) -> String {
     let changes = outputs
         .and_then(|outputs| {
             let exclude = format!(":(exclude){}", outputs.display());
-            git(&[plain.as_slice(), &["--", ".", &exclude]].concat())
+            // `:/` is the whole work tree, wherever in it the command runs.
+            git(&[plain.as_slice(), &["--", ":/", &exclude]].concat())
         })
         .or_else(|| git(&plain));
     if changes.is_some_and(|changes| !changes.is_empty()) {
@@ -135,6 +136,11 @@ mod tests {
         std::fs::write(dir.join("source.txt"), "b").expect("write");
         assert_eq!(
             commit_of(dir, Some(Path::new("reports"))),
+            format!("{clean}-dirty")
+        );
+        // Run from a folder of the tree, a change outside that folder still counts.
+        assert_eq!(
+            commit_of(&dir.join("reports"), Some(Path::new("."))),
             format!("{clean}-dirty")
         );
     }
