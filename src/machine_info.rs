@@ -18,13 +18,18 @@ pub struct MachineInfo {
     pub date: String,
 }
 
-fn command_output(program: &str, arguments: &[&str]) -> Option<String> {
-    let output = Command::new(program).args(arguments).output().ok()?;
+/// A command's trimmed standard output if it succeeded (possibly empty).
+fn command_stdout(command: &mut Command) -> Option<String> {
+    let output = command.output().ok()?;
     output
         .status
         .success()
         .then(|| String::from_utf8_lossy(&output.stdout).trim().to_string())
-        .filter(|text| !text.is_empty())
+}
+
+/// [`command_stdout`] of `program arguments`, `None` when it printed nothing.
+fn command_output(program: &str, arguments: &[&str]) -> Option<String> {
+    command_stdout(Command::new(program).args(arguments)).filter(|text| !text.is_empty())
 }
 
 /// `git rev-parse HEAD` (or "unknown"), with `-dirty` when a tracked file has changes;
@@ -36,14 +41,7 @@ pub fn commit(outputs: Option<&Path>) -> String {
 /// [`commit`] of the work tree at `directory`.
 fn commit_of(directory: &Path, outputs: Option<&Path>) -> String {
     let git = |arguments: &[&str]| {
-        Command::new("git")
-            .arg("-C")
-            .arg(directory)
-            .args(arguments)
-            .output()
-            .ok()
-            .filter(|output| output.status.success())
-            .map(|output| String::from_utf8_lossy(&output.stdout).trim().to_string())
+        command_stdout(Command::new("git").arg("-C").arg(directory).args(arguments))
     };
     let Some(hash) = git(&["rev-parse", "HEAD"]).filter(|hash| !hash.is_empty()) else {
         return "unknown".to_string();

@@ -333,6 +333,21 @@ struct Operands<T, const W: usize, const D: usize> {
     inverse_density: Lanes<T, W>,
 }
 
+impl<T: Real, const W: usize, const D: usize> Operands<T, W, D> {
+    /// The positions seen from another cluster's origin, `offset` being this origin's offset
+    /// from that one.
+    #[inline(always)]
+    fn positions_from(&self, offset: [T; D]) -> [Lanes<T, W>; D] {
+        std::array::from_fn(|axis| self.position[axis] + Lanes::splat(offset[axis]))
+    }
+
+    /// Lane k's separation from each of the positions `others`, axis by axis.
+    #[inline(always)]
+    fn separation(&self, k: usize, others: &[Lanes<T, W>; D]) -> [Lanes<T, W>; D] {
+        std::array::from_fn(|axis| self.position[axis].broadcast(k) - others[axis])
+    }
+}
+
 /// Per i cluster, its j clusters with the offset of each one's origin (periodic image
 /// included) from the i cluster's.
 type PairList<T, const D: usize> = Vec<Vec<(usize, [T; D])>>;
@@ -458,13 +473,11 @@ impl<T: Real> ClusterPasses<T> {
         diagonal: bool,
         sum_i: &mut [Lanes<T, W>; I],
     ) -> Lanes<T, W> {
-        let xj: [Lanes<T, W>; D] =
-            std::array::from_fn(|axis| oj.position[axis] + Lanes::splat(offset[axis]));
+        let xj = oj.positions_from(offset);
         let mut sum_j = Lanes::of(0.0);
         for (k, sum) in sum_i.iter_mut().enumerate() {
             let k = first + k;
-            let dx: [Lanes<T, W>; D] =
-                std::array::from_fn(|axis| oi.position[axis].broadcast(k) - xj[axis]);
+            let dx = oi.separation(k, &xj);
             let factor = self.factor(dot(&dx, &dx), diagonal, k);
             let dv: [Lanes<T, W>; D] =
                 std::array::from_fn(|axis| oi.velocity[axis].broadcast(k) - oj.velocity[axis]);
@@ -519,8 +532,7 @@ impl<T: Real> ClusterPasses<T> {
     ) -> [Lanes<T, W>; D] {
         let eta_squared = Lanes::splat(self.eta_squared);
         let two_viscosity = Lanes::splat(self.two_viscosity);
-        let xj: [Lanes<T, W>; D] =
-            std::array::from_fn(|axis| oj.position[axis] + Lanes::splat(offset[axis]));
+        let xj = oj.positions_from(offset);
         let (mj, pj, rj) = (
             oj.mass,
             oj.pressure_over_density_squared,
@@ -528,8 +540,7 @@ impl<T: Real> ClusterPasses<T> {
         );
         let mut sum_j = [Lanes::of(0.0); D];
         for (m, k) in (first..first + I).enumerate() {
-            let dx: [Lanes<T, W>; D] =
-                std::array::from_fn(|axis| oi.position[axis].broadcast(k) - xj[axis]);
+            let dx = oi.separation(k, &xj);
             let squared = dot(&dx, &dx);
             let factor = self.factor(squared, diagonal, k);
             let mi = oi.mass.broadcast(k);
