@@ -1,7 +1,8 @@
 //! Neighbour search: grid rebuild, a full query sweep of the grid (every particle's neighbours
 //! visited through the public `for_each_neighbor`), a rebuild of the model's neighbour list
 //! (support + skin), which the pair passes reuse until a particle moved skin/2, and the remap of
-//! that list which follows a sort of the particles by cell (every 25 steps).
+//! that list which follows a sort of the particles by cell (every 25 steps). The small boxes'
+//! lists are built by testing every pair (`NeighborList::rebuild`), the others from the grid.
 
 mod common;
 
@@ -73,6 +74,9 @@ fn bench_grid<const D: usize>(c: &mut Criterion, label: &str, target: usize) {
 }
 
 fn neighbours(c: &mut Criterion) {
+    // The size of most verification runs: the list built by testing every pair.
+    bench_grid::<2>(c, "2d/n256", 256);
+    bench_grid::<3>(c, "3d/n512", 512);
     bench_grid::<2>(c, "2d/n1e4", 10_000);
     bench_grid::<2>(c, "2d/n1e5", 100_000);
     bench_grid::<3>(c, "3d/n1e4", 10_000);

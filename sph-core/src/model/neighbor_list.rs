@@ -27,6 +27,15 @@ use crate::terms::lanes::{Compressed, Lanes, PAIR_LANES, VectorLanes};
 const SKIN_FRACTION: f64 = 0.1;
 /// Particles per task when building or remapping the list.
 const CHUNK: usize = 1024;
+/// Particles up to which the list of a `dimension`-D model is built by testing every pair
+/// instead of from the grid: there that is the faster build (a small periodic box's stencil
+/// of cells holds each cell as several images, and a row from all pairs comes out ascending,
+/// with nothing to sort). Measured on the benches' periodic boxes, one thread (criterion,
+/// `neighbours`, `list_rebuild`): 2D the two builds break even near 500 particles, 3D near
+/// 2 500.
+const fn all_pairs_up_to(dimension: usize) -> usize {
+    if dimension >= 3 { 2048 } else { 512 }
+}
 /// Candidates per batch of the grid query while building.
 const BUILD_BUFFER: usize = 256;
 
@@ -217,8 +226,22 @@ impl<const D: usize> NeighborList<D> {
             })
     }
 
-    /// Builds the list from the grid at `positions`.
+    /// Builds the list at `positions`: for a few particles (up to [`all_pairs_up_to`]) by
+    /// testing every pair, else from the grid. Both find the same candidates in the same
+    /// order (rounding aside: the grid measures a pair from a periodic image of i, the other
+    /// folds the separation).
     pub(crate) fn rebuild(&mut self, positions: &[Vector<D>]) {
+        if positions.len() <= all_pairs_up_to(D) {
+            self.rebuild_from_all_pairs(positions);
+        } else {
+            self.rebuild_from_grid(positions);
+        }
+        self.finish_build(positions);
+    }
+
+    /// [`NeighborList::rebuild`] from the grid: each particle's candidates from the cells
+    /// around it, in parallel tasks, each row then sorted.
+    fn rebuild_from_grid(&mut self, positions: &[Vector<D>]) {
         self.grid.rebuild(positions);
         let grid = &self.grid;
         assemble(
@@ -234,12 +257,65 @@ impl<const D: usize> NeighborList<D> {
                 });
             },
         );
+    }
+
+    /// What every build ends with: the longest row, the build positions, a new generation.
+    fn finish_build(&mut self, positions: &[Vector<D>]) {
         self.longest_row = longest_row(&self.start);
         self.built_positions.clear();
         self.built_positions.extend_from_slice(positions);
         self.valid = true;
         self.generation += 1;
         self.builds += 1;
+    }
+
+    /// [`NeighborList::rebuild`] for a few particles, on this thread: each particle's later
+    /// partners (j > i) by testing every later particle, then each row as its earlier
+    /// partners (the rows before it that hold it, in their order) followed by its later ones,
+    /// so every row comes out ascending.
+    fn rebuild_from_all_pairs(&mut self, positions: &[Vector<D>]) {
+        let n = positions.len();
+        let (radius, periodic) = (self.support_radius + self.skin, self.periodic);
+        let later = &mut self.scratch_candidates;
+        let later_start = &mut self.scratch_start;
+        let earlier_count = &mut self.new_index;
+        later.clear();
+        later_start.clear();
+        later_start.push(0);
+        earlier_count.clear();
+        earlier_count.resize(n, 0);
+        for i in 0..n {
+            let begin = later.len();
+            later_pairs_within(i, positions, radius, periodic, later);
+            for &j in &later[begin..] {
+                earlier_count[j as usize] += 1;
+            }
+            later_start.push(later.len() as u32);
+        }
+        self.start.clear();
+        self.start.push(0);
+        let mut total = 0u32;
+        for i in 0..n {
+            total += earlier_count[i] + (later_start[i + 1] - later_start[i]);
+            self.start.push(total);
+        }
+        self.candidates.clear();
+        self.candidates.resize(total as usize, 0);
+        // The cursor of each row's earlier partners (reusing the counts' room).
+        for (i, cursor) in earlier_count.iter_mut().enumerate() {
+            *cursor = self.start[i];
+        }
+        for i in 0..n {
+            let row = &later[later_start[i] as usize..later_start[i + 1] as usize];
+            for &j in row {
+                let cursor = &mut earlier_count[j as usize];
+                self.candidates[*cursor as usize] = i as u32;
+                *cursor += 1;
+            }
+            // Row i's earlier partners are all written by now (they come from rows < i).
+            let end = self.start[i + 1] as usize;
+            self.candidates[end - row.len()..end].copy_from_slice(row);
+        }
     }
 
     /// Changes whenever the candidates change (a build or a remap): a half list made from
@@ -723,6 +799,45 @@ fn longest_row(start: &[u32]) -> usize {
         .unwrap_or(0)
 }
 
+/// Appends the particles j > i within `radius` of particle i (minimum image), ascending:
+/// every later particle tested, four at a time (their separations in lanes, the hits moved to
+/// the front of the group by [`Compressed`] and the group written at the cursor), the rest
+/// one at a time.
+fn later_pairs_within<const D: usize>(
+    i: usize,
+    positions: &[Vector<D>],
+    radius: f64,
+    periodic: Periodic<D>,
+    out: &mut Vec<u32>,
+) {
+    let radius_squared = radius * radius;
+    let position = positions[i];
+    let later = &positions[i + 1..];
+    let begin = out.len();
+    out.resize(begin + later.len() + PAIR_LANES, 0);
+    let row = &mut out[begin..];
+    let mut count = 0usize;
+    let groups = later.chunks_exact(PAIR_LANES);
+    let rest = groups.remainder();
+    let mut first = (i + 1) as u32;
+    for group in groups {
+        let others: &[Vector<D>; PAIR_LANES] = group.try_into().expect("a group of four");
+        let (_, squared) = periodic.separation_lanes::<true>(&position, others);
+        let hits = squared.less_than(radius_squared).bits();
+        let j: [u32; PAIR_LANES] = std::array::from_fn(|l| first + l as u32);
+        row[count..count + PAIR_LANES].copy_from_slice(&Compressed::new(hits).indices(j));
+        count += hits.count_ones() as usize;
+        first += PAIR_LANES as u32;
+    }
+    for other in rest {
+        let (_, squared) = periodic.separation::<true>(position, *other);
+        row[count] = first;
+        count += (squared < radius_squared) as usize;
+        first += 1;
+    }
+    out.truncate(begin + count);
+}
+
 /// Sorts one row's distinct candidates ascending. A remap after a reordering by cell keeps a
 /// row in order but for the particles that changed cells since the last sort (the sort by cell
 /// is stable), so a row that is sorted is left as it is and a short one is sorted by insertion
@@ -974,6 +1089,45 @@ mod tests {
         check_reuse::<2>([true, true], 3);
         check_reuse::<3>([false, false, false], 4);
         check_reuse::<3>([true, false, true], 5);
+    }
+
+    fn check_builds_agree<const D: usize>(periodic: [bool; D], count: usize, seed: u64) {
+        let domain = domain(periodic);
+        let positions = random_positions(&domain, count, seed);
+        let mut from_grid = NeighborList::new(domain, 0.13).unwrap();
+        from_grid.rebuild_from_grid(&positions);
+        let mut from_all_pairs = NeighborList::new(domain, 0.13).unwrap();
+        from_all_pairs.rebuild_from_all_pairs(&positions);
+        assert_eq!(from_grid.start, from_all_pairs.start, "{count} particles");
+        assert_eq!(from_grid.candidates, from_all_pairs.candidates);
+        assert!(
+            !from_grid.candidates.is_empty(),
+            "{count} particles: no pairs to compare"
+        );
+    }
+
+    #[test]
+    fn the_list_from_all_pairs_holds_the_grids_candidates_in_its_order() {
+        // Counts around the groups of four, and one on each side of the 2D switch.
+        for (k, count) in [1, 2, 5, 130, 257, 511, 513].into_iter().enumerate() {
+            let seed = 40 + k as u64;
+            if count > 100 {
+                check_builds_agree::<2>([false, false], count, seed);
+                check_builds_agree::<2>([true, true], count, seed);
+                check_builds_agree::<3>([true, false, true], count, seed);
+            } else {
+                // Too few for a pair: the rows are empty alike.
+                let domain = domain([true, false]);
+                let positions = random_positions(&domain, count, seed);
+                let mut list = NeighborList::new(domain, 0.13).unwrap();
+                list.rebuild_from_all_pairs(&positions);
+                let mut grid = NeighborList::new(domain, 0.13).unwrap();
+                grid.rebuild_from_grid(&positions);
+                assert_eq!((list.start, list.candidates), (grid.start, grid.candidates));
+            }
+        }
+        check_builds_agree::<2>([true, false], 700, 50);
+        check_builds_agree::<3>([true, true, true], 900, 51);
     }
 
     #[test]
