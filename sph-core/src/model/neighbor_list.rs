@@ -30,11 +30,12 @@ const CHUNK: usize = 1024;
 /// Particles up to which the list of a `dimension`-D model is built by testing every pair
 /// instead of from the grid: there that is the faster build (a small periodic box's stencil
 /// of cells holds each cell as several images, and a row from all pairs comes out ascending,
-/// with nothing to sort). Measured on the benches' periodic boxes, one thread (criterion,
-/// `neighbours`, `list_rebuild`): 2D the two builds break even near 500 particles, 3D near
-/// 2 500.
+/// with nothing to sort). Measured on the benches' periodic boxes (criterion, `neighbours`,
+/// `list_rebuild`): on one thread the two builds break even near 500 particles in 2D, and
+/// in 3D all pairs is still the faster at 2 197; the grid's build runs on every thread, the
+/// other on one, and on two threads the grid is the faster at 2 197 in 3D.
 const fn all_pairs_up_to(dimension: usize) -> usize {
-    if dimension >= 3 { 2048 } else { 512 }
+    if dimension >= 3 { 1536 } else { 512 }
 }
 /// Candidates per batch of the grid query while building.
 const BUILD_BUFFER: usize = 256;
@@ -73,6 +74,8 @@ pub(crate) struct NeighborList<const D: usize> {
     scratch_start: Vec<u32>,
     scratch_candidates: Vec<u32>,
     scratch_positions: Vec<Vector<D>>,
+    /// One row's later partners while the list is built from all pairs.
+    row_scratch: Vec<u32>,
 }
 
 impl<const D: usize> NeighborList<D> {
@@ -120,6 +123,7 @@ impl<const D: usize> NeighborList<D> {
             scratch_start: Vec::new(),
             scratch_candidates: Vec::new(),
             scratch_positions: Vec::new(),
+            row_scratch: Vec::new(),
         })
     }
 
@@ -284,12 +288,13 @@ impl<const D: usize> NeighborList<D> {
         later_start.push(0);
         earlier_count.clear();
         earlier_count.resize(n, 0);
+        let row = &mut self.row_scratch;
         for i in 0..n {
-            let begin = later.len();
-            later_pairs_within(i, positions, radius, periodic, later);
-            for &j in &later[begin..] {
+            let count = later_pairs_within(i, positions, radius, periodic, row);
+            for &j in &row[..count] {
                 earlier_count[j as usize] += 1;
             }
+            later.extend_from_slice(&row[..count]);
             later_start.push(later.len() as u32);
         }
         self.start.clear();
@@ -799,23 +804,24 @@ fn longest_row(start: &[u32]) -> usize {
         .unwrap_or(0)
 }
 
-/// Appends the particles j > i within `radius` of particle i (minimum image), ascending:
-/// every later particle tested, four at a time (their separations in lanes, the hits moved to
-/// the front of the group by [`Compressed`] and the group written at the cursor), the rest
-/// one at a time.
+/// Writes the particles j > i within `radius` of particle i (minimum image), ascending, to the
+/// front of `row`; returns how many. Every later particle tested, four at a time (their
+/// separations in lanes, the hits moved to the front of the group by [`Compressed`] and the
+/// group written at the cursor), the rest one at a time.
 fn later_pairs_within<const D: usize>(
     i: usize,
     positions: &[Vector<D>],
     radius: f64,
     periodic: Periodic<D>,
-    out: &mut Vec<u32>,
-) {
+    row: &mut Vec<u32>,
+) -> usize {
     let radius_squared = radius * radius;
     let position = positions[i];
     let later = &positions[i + 1..];
-    let begin = out.len();
-    out.resize(begin + later.len() + PAIR_LANES, 0);
-    let row = &mut out[begin..];
+    // Room for every later particle and a whole group past the last hit (grown once).
+    if row.len() < later.len() + PAIR_LANES {
+        row.resize(later.len() + PAIR_LANES, 0);
+    }
     let mut count = 0usize;
     let groups = later.chunks_exact(PAIR_LANES);
     let rest = groups.remainder();
@@ -835,7 +841,7 @@ fn later_pairs_within<const D: usize>(
         count += (squared < radius_squared) as usize;
         first += 1;
     }
-    out.truncate(begin + count);
+    count
 }
 
 /// Sorts one row's distinct candidates ascending. A remap after a reordering by cell keeps a
