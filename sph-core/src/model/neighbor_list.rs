@@ -1114,7 +1114,7 @@ mod tests {
 
     #[test]
     fn the_list_from_all_pairs_holds_the_grids_candidates_in_its_order() {
-        // Counts around the groups of four, and one on each side of the 2D switch.
+        // Counts around the groups of four and around the 2D switch of `rebuild`.
         for (k, count) in [1, 2, 5, 130, 257, 511, 513].into_iter().enumerate() {
             let seed = 40 + k as u64;
             if count > 100 {
@@ -1122,7 +1122,7 @@ mod tests {
                 check_builds_agree::<2>([true, true], count, seed);
                 check_builds_agree::<3>([true, false, true], count, seed);
             } else {
-                // Too few for a pair: the rows are empty alike.
+                // So few that there may be no pair: compared without asking for one.
                 let domain = domain([true, false]);
                 let positions = random_positions(&domain, count, seed);
                 let mut list = NeighborList::new(domain, 0.13).unwrap();
