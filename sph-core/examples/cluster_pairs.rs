@@ -613,7 +613,7 @@ fn main() {
     let jitter: f64 = args.next().and_then(|v| v.parse().ok()).unwrap_or(0.0);
     let dimension: usize = args.next().and_then(|v| v.parse().ok()).unwrap_or(2);
     let pool = common::pool(1);
-    let (target, mode) = (target, mode.as_str());
+    let mode = mode.as_str();
     pool.install(|| match (lanes.as_str(), dimension) {
         ("4", 2) => run::<f64, 4, 4, 2>(target, repeats, mode, jitter),
         ("8", 2) => run::<f64, 8, 8, 2>(target, repeats, mode, jitter),

@@ -807,7 +807,10 @@ fn longest_row(start: &[u32]) -> usize {
 /// Writes the particles j > i within `radius` of particle i (minimum image), ascending, to the
 /// front of `row`; returns how many. Every later particle tested, four at a time (their
 /// separations in lanes, the hits moved to the front of the group by [`Compressed`] and the
-/// group written at the cursor), the rest one at a time.
+/// group written at the cursor), the rest one at a time: the compaction of a list row
+/// ([`NeighborList::compact`]) over the contiguous later particles. Written through that
+/// compaction (every index as a candidate, the squared distances stored) the long channel at
+/// 20 across counted 1.6 % more instructions, a fifth more in the build.
 fn later_pairs_within<const D: usize>(
     i: usize,
     positions: &[Vector<D>],
